@@ -1,0 +1,640 @@
+"""The mount's parameter set as typed, validated objects (what a parameter file holds).
+
+A parameter file (``schema = "hydromount/1"``, see ``docs/formats.md``) maps one-to-one onto
+:class:`MountParams`; each section onto one small frozen dataclass.  Keys carry their unit as a
+suffix; the objects keep those stored units and give SI through their methods and properties.
+
+Every missing, misspelled or out-of-range key is an :class:`~hydromount.errors.InputError` that
+names the dotted key (``track.paths.0.length_cm``) and, when known, the file.
+"""
+
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import laws
+from .errors import InputError
+
+__all__ = [
+    "SCHEMA",
+    "Chamber",
+    "EquilibriumOverride",
+    "Fluid",
+    "MountParams",
+    "Operating",
+    "Rubber",
+    "TrackPath",
+]
+
+SCHEMA = "hydromount/1"
+
+
+# --------------------------------------------------------------------------- validation helpers
+class _Section:
+    """Reads keys of one section, naming the dotted key and the file in every error."""
+
+    def __init__(self, data: Any, prefix: str, file: str | None) -> None:
+        if not isinstance(data, Mapping):
+            raise InputError("expected a table (section)", file=file, key=prefix)
+        self.data = dict(data)
+        self.prefix = prefix
+        self.file = file
+        self.used: set[str] = set()
+
+    def key(self, name: str) -> str:
+        return f"{self.prefix}.{name}" if self.prefix else name
+
+    def error(self, name: str, message: str) -> InputError:
+        return InputError(message, file=self.file, key=self.key(name))
+
+    def has(self, name: str) -> bool:
+        return name in self.data
+
+    def raw(self, name: str, required: bool = True) -> Any:
+        if name not in self.data:
+            if required:
+                raise self.error(name, "missing (required)")
+            return None
+        self.used.add(name)
+        return self.data[name]
+
+    def number(
+        self,
+        name: str,
+        required: bool = True,
+        lo: float | None = None,
+        hi: float | None = None,
+        lo_open: bool = False,
+    ) -> float | None:
+        value = self.raw(name, required)
+        if value is None:
+            return None
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise self.error(name, f"expected a number, got {value!r}")
+        value = float(value)
+        if not math.isfinite(value):
+            raise self.error(name, f"expected a finite number, got {value!r}")
+        if lo is not None and (value <= lo if lo_open else value < lo):
+            raise self.error(
+                name, f"{value!r} is out of range: expected {'>' if lo_open else '≥'} {lo}"
+            )
+        if hi is not None and value > hi:
+            raise self.error(name, f"{value!r} is out of range: expected ≤ {hi}")
+        return value
+
+    def numbers(self, name: str, required: bool = True, length: int | None = None):
+        value = self.raw(name, required)
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise self.error(name, f"expected a non-empty list of numbers, got {value!r}")
+        out = []
+        for i, v in enumerate(value):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise self.error(name, f"item {i} is {v!r}: expected a finite number")
+            out.append(float(v))
+        if length is not None and len(out) != length:
+            raise self.error(name, f"expected {length} numbers, got {len(out)}")
+        return tuple(out)
+
+    def text(self, name: str, required: bool = True, choices: Sequence[str] | None = None):
+        value = self.raw(name, required)
+        if value is None:
+            return None
+        if not isinstance(value, str):
+            raise self.error(name, f"expected a string, got {value!r}")
+        if choices is not None and value not in choices:
+            raise self.error(name, f"{value!r} is not one of {', '.join(map(repr, choices))}")
+        return value
+
+    def done(self, allowed_extra: Sequence[str] = ()) -> None:
+        unknown = sorted(set(self.data) - self.used - set(allowed_extra))
+        if unknown:
+            known = sorted(self.used | set(allowed_extra))
+            raise self.error(
+                unknown[0], f"unknown key; the keys read here are: {', '.join(known) or '(none)'}"
+            )
+
+
+def _drop_none(d: dict) -> dict:
+    return {k: v for k, v in d.items() if v is not None}
+
+
+def _listify(v):
+    return list(v) if isinstance(v, tuple) else v
+
+
+# --------------------------------------------------------------------------- sections
+@dataclass(frozen=True)
+class Fluid:
+    """The working fluid.  ``density_kg_m3`` ρ [kg/m^3] (paper: 1059, glycol mixture)."""
+
+    density_kg_m3: float = laws.GLYCOL_DENSITY_KG_M3
+
+    @classmethod
+    def from_dict(cls, d: Any, file: str | None = None, prefix: str = "fluid") -> Fluid:
+        s = _Section(d, prefix, file)
+        out = cls(density_kg_m3=s.number("density_kg_m3", lo=0.0, lo_open=True))
+        s.done()
+        return out
+
+    def to_dict(self) -> dict:
+        return {"density_kg_m3": self.density_kg_m3}
+
+
+@dataclass(frozen=True)
+class Chamber:
+    """One chamber's p–V power series (Eqs. 15–16) and, for the upper one, the trapped air.
+
+    Attributes
+    ----------
+    exponents : tuple of float
+        Exponents e_k [-].
+    coefficients_kPa : tuple of float
+        Coefficients c_k of p − p_atm = Σ c_k V^e_k with p in kPa and V in cc [kPa/cc^e].
+    volume_range_cc : (float, float)
+        Volume range of the data the law was fitted on [cc].
+    trapped_air_cc : float or None
+        V̄_air of Eq. (26b) [cc]; upper chamber only.
+    stderr_kPa : tuple of float or None
+        Standard errors of the coefficients [kPa/cc^e].
+    covariance_kPa2 : tuple of tuples or None
+        Covariance matrix of the coefficients.
+    """
+
+    exponents: tuple[float, ...]
+    coefficients_kPa: tuple[float, ...]
+    volume_range_cc: tuple[float, float]
+    trapped_air_cc: float | None = None
+    stderr_kPa: tuple[float, ...] | None = None
+    covariance_kPa2: tuple[tuple[float, ...], ...] | None = None
+
+    @classmethod
+    def from_dict(cls, d: Any, file: str | None = None, prefix: str = "chamber") -> Chamber:
+        s = _Section(d, prefix, file)
+        exps = s.numbers("exponents")
+        coefs = s.numbers("coefficients_kPa", length=len(exps))
+        vr = s.numbers("volume_range_cc", length=2)
+        if not vr[0] < vr[1]:
+            raise s.error(
+                "volume_range_cc", f"expected [low, high] with low < high, got {list(vr)}"
+            )
+        air = s.number("trapped_air_cc", required=False, lo=0.0, lo_open=True)
+        se = s.numbers("stderr_kPa", required=False, length=len(exps))
+        cov = s.raw("covariance_kPa2", required=False)
+        if cov is not None:
+            try:
+                arr = np.asarray(cov, dtype=float)
+            except (TypeError, ValueError):
+                raise s.error("covariance_kPa2", "expected a square table of numbers") from None
+            if arr.shape != (len(exps), len(exps)):
+                raise s.error(
+                    "covariance_kPa2", f"expected {len(exps)}×{len(exps)}, got {arr.shape}"
+                )
+            cov = tuple(tuple(float(x) for x in row) for row in arr)
+        s.done()
+        return cls(exps, coefs, (vr[0], vr[1]), air, se, cov)
+
+    def to_dict(self) -> dict:
+        d = {
+            "exponents": list(self.exponents),
+            "coefficients_kPa": list(self.coefficients_kPa),
+            "volume_range_cc": list(self.volume_range_cc),
+            "trapped_air_cc": self.trapped_air_cc,
+            "stderr_kPa": None if self.stderr_kPa is None else list(self.stderr_kPa),
+            "covariance_kPa2": None
+            if self.covariance_kPa2 is None
+            else [list(r) for r in self.covariance_kPa2],
+        }
+        return _drop_none(d)
+
+    @property
+    def volume_range_m3(self) -> tuple[float, float]:
+        """The fitted data range [m^3]."""
+        return (self.volume_range_cc[0] * laws.CC_M3, self.volume_range_cc[1] * laws.CC_M3)
+
+    @property
+    def trapped_air_m3(self) -> float | None:
+        """V̄_air [m^3] or None."""
+        return None if self.trapped_air_cc is None else self.trapped_air_cc * laws.CC_M3
+
+    def gauge_pa(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
+        """p − p_atm at a volume increment, positive branch (Eqs. 15–16) [Pa]."""
+        return laws.chamber_pressure(volume_m3, self.exponents, self.coefficients_kPa)
+
+    def slope(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
+        """dp/dV [Pa/m^3]."""
+        return laws.chamber_slope(volume_m3, self.exponents, self.coefficients_kPa)
+
+    def compliance(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
+        """C(V) = dV/dp [m^3/Pa]."""
+        return laws.chamber_compliance(volume_m3, self.exponents, self.coefficients_kPa)
+
+    def volume_m3(self, gauge_pa: ArrayLike, bracket_m3: tuple[float, float] | None = None):
+        """V(p), the inverse law, searched on ``bracket_m3`` (default: the data range) [m^3]."""
+        return laws.chamber_volume(
+            gauge_pa, self.exponents, self.coefficients_kPa, bracket_m3 or self.volume_range_m3
+        )
+
+
+_TRACK_KEYS = {
+    "quadratic": ("k_kPa_per_lpm2",),
+    "power": ("k_kPa_per_lpm_n", "exponent"),
+    "linear-quadratic": ("linear_kPa_per_lpm", "k_kPa_per_lpm2"),
+}
+
+
+@dataclass(frozen=True)
+class TrackPath:
+    """One inertia-track path (Fig. 5, Table 1) and its steady-flow resistance law.
+
+    Attributes
+    ----------
+    name : str
+        Path name, e.g. ``N1``.
+    length_cm, area_cm2 : float
+        l_i [cm] and A_i [cm^2].
+    law : str
+        ``quadratic`` (Δp = k q|q|, Table 1), ``power`` (Δp = k |q|^n sign q) or
+        ``linear-quadratic`` (Δp = a q + k q|q|).
+    k_kPa_per_lpm2 : float or None
+        k of the quadratic and linear-quadratic laws [kPa/lpm^2].
+    linear_kPa_per_lpm : float or None
+        a of the linear-quadratic law [kPa/lpm].
+    k_kPa_per_lpm_n : float or None
+        k of the power law [kPa/lpm^n].
+    exponent : float or None
+        n of the power law [-].
+    discharge_coefficient : float or None
+        C_du of Eq. (17) [-].
+    k_stderr_kPa_per_lpm2 : float or None
+        Standard error of k [kPa/lpm^2] (more uncertainties go into the provenance).
+    flow_range_lpm : (float, float) or None
+        |q| range of the data the law was fitted on [lpm].
+    """
+
+    name: str
+    length_cm: float
+    area_cm2: float
+    law: str = "quadratic"
+    k_kPa_per_lpm2: float | None = None
+    linear_kPa_per_lpm: float | None = None
+    k_kPa_per_lpm_n: float | None = None
+    exponent: float | None = None
+    discharge_coefficient: float | None = None
+    k_stderr_kPa_per_lpm2: float | None = None
+    flow_range_lpm: tuple[float, float] | None = None
+
+    @classmethod
+    def from_dict(cls, d: Any, file: str | None = None, prefix: str = "track.paths.0") -> TrackPath:
+        s = _Section(d, prefix, file)
+        name = s.text("name")
+        length = s.number("length_cm", lo=0.0, lo_open=True)
+        area = s.number("area_cm2", lo=0.0, lo_open=True)
+        law = s.text("law", required=False, choices=tuple(_TRACK_KEYS)) or "quadratic"
+        values = {}
+        for key in _TRACK_KEYS[law]:
+            values[key] = s.number(key, lo=0.0, lo_open=key.startswith("k_"))
+        if law == "power" and not 1.0 <= values["exponent"] <= 3.0:
+            raise s.error("exponent", f"{values['exponent']} is out of range: expected 1 ≤ n ≤ 3")
+        cdu = s.number("discharge_coefficient", required=False, lo=0.0, lo_open=True)
+        kse = s.number("k_stderr_kPa_per_lpm2", required=False, lo=0.0)
+        fr = s.numbers("flow_range_lpm", required=False, length=2)
+        s.done()
+        return cls(
+            name=name,
+            length_cm=length,
+            area_cm2=area,
+            law=law,
+            discharge_coefficient=cdu,
+            k_stderr_kPa_per_lpm2=kse,
+            flow_range_lpm=None if fr is None else (fr[0], fr[1]),
+            **values,
+        )
+
+    def to_dict(self) -> dict:
+        d = {
+            "name": self.name,
+            "length_cm": self.length_cm,
+            "area_cm2": self.area_cm2,
+            "law": self.law,
+            "k_kPa_per_lpm2": self.k_kPa_per_lpm2,
+            "linear_kPa_per_lpm": self.linear_kPa_per_lpm,
+            "k_kPa_per_lpm_n": self.k_kPa_per_lpm_n,
+            "exponent": self.exponent,
+            "discharge_coefficient": self.discharge_coefficient,
+            "k_stderr_kPa_per_lpm2": self.k_stderr_kPa_per_lpm2,
+            "flow_range_lpm": None if self.flow_range_lpm is None else list(self.flow_range_lpm),
+        }
+        return _drop_none(d)
+
+    @property
+    def length_m(self) -> float:
+        return self.length_cm * laws.CM_M
+
+    @property
+    def area_m2(self) -> float:
+        return self.area_cm2 * laws.CM2_M2
+
+    def inertance(self, density_kg_m3: float) -> float:
+        """I = ρ l / A (Eq. 21) [kg/m^4]."""
+        return laws.inertance(density_kg_m3, self.length_m, self.area_m2)
+
+    def law_si(self) -> tuple[float, float, float]:
+        """Coefficients (a [Pa s/m^3], k [Pa (s/m^3)^n], n) of Δp = a q + k sign(q)|q|^n."""
+        if self.law == "power":
+            n = float(self.exponent)
+            return 0.0, laws.k_kpa_lpm_to_si(self.k_kPa_per_lpm_n, n), n
+        a = 0.0
+        if self.law == "linear-quadratic":
+            a = self.linear_kPa_per_lpm * laws.KPA_PA / laws.LPM_M3_S
+        return a, laws.k_kpa_lpm_to_si(self.k_kPa_per_lpm2, 2.0), 2.0
+
+    def pressure_drop(self, q_m3_s: ArrayLike) -> NDArray[np.float64]:
+        """Steady-flow pressure drop Δp_f(q) [Pa] (Table 1)."""
+        return laws.track_pressure_drop(q_m3_s, *self.law_si())
+
+
+@dataclass(frozen=True)
+class Rubber:
+    """The top element (Voigt model, section 2.2): A_p, k_r(ω), b_r(ω).
+
+    Either constants or a table over frequency (linear interpolation, held constant beyond
+    the ends).  ``stiffness_N_m`` k_r [N/m], ``damping_N_s_m`` b_r [N s/m],
+    ``piston_area_m2`` A_p [m^2], ``frequency_Hz`` the table's frequencies [Hz].
+    """
+
+    piston_area_m2: float
+    stiffness_N_m: float | tuple[float, ...]
+    damping_N_s_m: float | tuple[float, ...]
+    frequency_Hz: tuple[float, ...] | None = None
+
+    @classmethod
+    def from_dict(cls, d: Any, file: str | None = None, prefix: str = "rubber") -> Rubber:
+        s = _Section(d, prefix, file)
+        area = s.number("piston_area_m2", lo=0.0, lo_open=True)
+        if s.has("frequency_Hz"):
+            f = s.numbers("frequency_Hz")
+            if any(b <= a for a, b in itertools.pairwise(f)):
+                raise s.error("frequency_Hz", "expected strictly increasing frequencies")
+            k = s.numbers("stiffness_N_m", length=len(f))
+            b = s.numbers("damping_N_s_m", length=len(f))
+            if min(k) < 0 or min(b) < 0:
+                raise s.error("stiffness_N_m", "expected non-negative stiffness and damping")
+            s.done()
+            return cls(area, k, b, f)
+        k = s.number("stiffness_N_m", lo=0.0)
+        b = s.number("damping_N_s_m", lo=0.0)
+        s.done()
+        return cls(area, k, b, None)
+
+    def to_dict(self) -> dict:
+        return _drop_none(
+            {
+                "piston_area_m2": self.piston_area_m2,
+                "frequency_Hz": _listify(self.frequency_Hz),
+                "stiffness_N_m": _listify(self.stiffness_N_m),
+                "damping_N_s_m": _listify(self.damping_N_s_m),
+            }
+        )
+
+    def stiffness(self, frequency_hz: ArrayLike) -> NDArray[np.float64]:
+        """k_r at a frequency [N/m]."""
+        if self.frequency_Hz is None:
+            return np.full(np.shape(frequency_hz), float(self.stiffness_N_m))
+        return np.interp(frequency_hz, self.frequency_Hz, self.stiffness_N_m)
+
+    def damping(self, frequency_hz: ArrayLike) -> NDArray[np.float64]:
+        """b_r at a frequency [N s/m]."""
+        if self.frequency_Hz is None:
+            return np.full(np.shape(frequency_hz), float(self.damping_N_s_m))
+        return np.interp(frequency_hz, self.frequency_Hz, self.damping_N_s_m)
+
+    @property
+    def static_stiffness_N_m(self) -> float:
+        """k̄_r used for the static equilibrium: the constant, or the table's lowest entry [N/m]."""
+        if self.frequency_Hz is None:
+            return float(self.stiffness_N_m)
+        return float(self.stiffness_N_m[0])
+
+
+@dataclass(frozen=True)
+class Operating:
+    """The test condition: static load F̄ (negative: compressive, the paper's −1200 N) [N] and
+    the barometer p_atm [kPa]."""
+
+    preload_N: float = -1200.0
+    p_atm_kPa: float = laws.P_ATM_PA / laws.KPA_PA
+
+    @classmethod
+    def from_dict(cls, d: Any, file: str | None = None, prefix: str = "operating") -> Operating:
+        s = _Section(d, prefix, file)
+        out = cls(
+            preload_N=s.number("preload_N"),
+            p_atm_kPa=s.number("p_atm_kPa", lo=0.0, lo_open=True),
+        )
+        s.done()
+        return out
+
+    def to_dict(self) -> dict:
+        return {"preload_N": self.preload_N, "p_atm_kPa": self.p_atm_kPa}
+
+    @property
+    def p_atm_pa(self) -> float:
+        return self.p_atm_kPa * laws.KPA_PA
+
+
+@dataclass(frozen=True)
+class EquilibriumOverride:
+    """Optional V̄1 [cc], V̄2 [cc], p̄ [kPa, absolute] that override the computed equilibrium."""
+
+    V1_cc: float | None = None
+    V2_cc: float | None = None
+    p_kPa: float | None = None
+
+    @classmethod
+    def from_dict(
+        cls, d: Any, file: str | None = None, prefix: str = "equilibrium"
+    ) -> EquilibriumOverride:
+        s = _Section(d, prefix, file)
+        out = cls(
+            V1_cc=s.number("V1_cc", required=False),
+            V2_cc=s.number("V2_cc", required=False, lo=0.0, lo_open=True),
+            p_kPa=s.number("p_kPa", required=False, lo=0.0, lo_open=True),
+        )
+        s.done()
+        return out
+
+    def to_dict(self) -> dict:
+        return _drop_none({"V1_cc": self.V1_cc, "V2_cc": self.V2_cc, "p_kPa": self.p_kPa})
+
+    @property
+    def is_empty(self) -> bool:
+        return self.V1_cc is None and self.V2_cc is None and self.p_kPa is None
+
+
+# --------------------------------------------------------------------------- the whole set
+_SECTIONS = (
+    "schema",
+    "name",
+    "fluid",
+    "upper_chamber",
+    "lower_chamber",
+    "track",
+    "rubber",
+    "operating",
+    "equilibrium",
+    "provenance",
+)
+
+
+@dataclass(frozen=True)
+class MountParams:
+    """A complete parameter set of the mount: what one parameter file holds.
+
+    Build it with :meth:`from_dict` (validating) from a parsed TOML table; read and write files
+    with :func:`hydromount.datasets.load_params` and :func:`hydromount.datasets.save_params`.
+    """
+
+    fluid: Fluid
+    upper_chamber: Chamber
+    lower_chamber: Chamber
+    track: tuple[TrackPath, ...]
+    rubber: Rubber
+    operating: Operating = field(default_factory=Operating)
+    equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
+    provenance: Mapping[str, Any] = field(default_factory=dict)
+    name: str | None = None
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], file: str | None = None) -> MountParams:
+        """Validate a parsed parameter file.
+
+        Raises
+        ------
+        InputError
+            Naming the dotted key (and the file) of the first missing, unknown or bad entry.
+        """
+        s = _Section(d, "", file)
+        schema = s.text("schema")
+        if schema != SCHEMA:
+            raise s.error("schema", f"{schema!r} is not supported: expected {SCHEMA!r}")
+        name = s.text("name", required=False)
+        fluid = Fluid.from_dict(s.raw("fluid"), file)
+        upper = Chamber.from_dict(s.raw("upper_chamber"), file, "upper_chamber")
+        if upper.trapped_air_cc is None:
+            raise InputError("missing (required)", file=file, key="upper_chamber.trapped_air_cc")
+        lower = Chamber.from_dict(s.raw("lower_chamber"), file, "lower_chamber")
+        if lower.trapped_air_cc is not None:
+            raise InputError(
+                "trapped air is a property of the upper chamber only (Eq. 26b)",
+                file=file,
+                key="lower_chamber.trapped_air_cc",
+            )
+        t = _Section(s.raw("track"), "track", file)
+        paths_raw = t.raw("paths")
+        t.done()
+        if not isinstance(paths_raw, list) or not paths_raw:
+            raise InputError(
+                "expected at least one [[track.paths]] entry", file=file, key="track.paths"
+            )
+        paths = tuple(
+            TrackPath.from_dict(p, file, f"track.paths.{i}") for i, p in enumerate(paths_raw)
+        )
+        rubber = Rubber.from_dict(s.raw("rubber"), file)
+        operating = Operating.from_dict(s.raw("operating"), file)
+        eq_raw = s.raw("equilibrium", required=False)
+        equilibrium = (
+            EquilibriumOverride() if eq_raw is None else EquilibriumOverride.from_dict(eq_raw, file)
+        )
+        prov = s.raw("provenance", required=False) or {}
+        if not isinstance(prov, Mapping):
+            raise s.error("provenance", "expected a table")
+        s.done()
+        return cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+
+    def to_dict(self) -> dict:
+        """The parameter file as a TOML-ready table (inverse of :meth:`from_dict`)."""
+        d: dict[str, Any] = {"schema": SCHEMA}
+        if self.name is not None:
+            d["name"] = self.name
+        d["fluid"] = self.fluid.to_dict()
+        d["upper_chamber"] = self.upper_chamber.to_dict()
+        d["lower_chamber"] = self.lower_chamber.to_dict()
+        d["track"] = {"paths": [p.to_dict() for p in self.track]}
+        d["rubber"] = self.rubber.to_dict()
+        d["operating"] = self.operating.to_dict()
+        if not self.equilibrium.is_empty:
+            d["equilibrium"] = self.equilibrium.to_dict()
+        if self.provenance:
+            d["provenance"] = copy.deepcopy(dict(self.provenance))
+        return d
+
+    # ---- dotted paths: the names that `fit dynamic --free` and `sweep --uncertainty` use
+    def numeric_paths(self) -> list[str]:
+        """Every dotted path to a numeric scalar entry (provenance excluded)."""
+        out: list[str] = []
+
+        def walk(node: Any, prefix: str) -> None:
+            if isinstance(node, Mapping):
+                for k, v in node.items():
+                    walk(v, f"{prefix}.{k}" if prefix else str(k))
+            elif isinstance(node, list):
+                for i, v in enumerate(node):
+                    walk(v, f"{prefix}.{i}")
+            elif isinstance(node, (int, float)) and not isinstance(node, bool):
+                out.append(prefix)
+
+        d = self.to_dict()
+        d.pop("provenance", None)
+        walk(d, "")
+        return out
+
+    def get(self, path: str) -> float:
+        """The numeric entry at a dotted path, e.g. ``upper_chamber.trapped_air_cc``."""
+        node: Any = self.to_dict()
+        for part in path.split("."):
+            node = _step(node, part, path, self)
+        if isinstance(node, bool) or not isinstance(node, (int, float)):
+            raise self._unknown(path)
+        return float(node)
+
+    def with_values(self, values: Mapping[str, float]) -> MountParams:
+        """A copy with the entries at the given dotted paths replaced (and re-validated)."""
+        d = self.to_dict()
+        for path, value in values.items():
+            self.get(path)  # raises for an unknown path
+            parts = path.split(".")
+            node: Any = d
+            for part in parts[:-1]:
+                node = node[int(part)] if isinstance(node, list) else node[part]
+            last = parts[-1]
+            if isinstance(node, list):
+                node[int(last)] = float(value)
+            else:
+                node[last] = float(value)
+        return MountParams.from_dict(d)
+
+    def _unknown(self, path: str) -> InputError:
+        return InputError(
+            "unknown parameter; valid names are: " + ", ".join(self.numeric_paths()), key=path
+        )
+
+
+def _step(node: Any, part: str, path: str, params: MountParams) -> Any:
+    if isinstance(node, list):
+        try:
+            return node[int(part)]
+        except (ValueError, IndexError):
+            raise params._unknown(path) from None
+    if isinstance(node, Mapping) and part in node and part != "provenance":
+        return node[part]
+    raise params._unknown(path)
