@@ -1,0 +1,80 @@
+"""The ``sweep`` format: K, φ_K and the track flows over frequency and amplitude.
+
+The simulator writes every column; a measured spectrum needs only ``frequency [Hz]``,
+``amplitude [mm]``, ``K [N/mm]`` and ``phi_K [deg]`` (any pint unit of the right kind is read).
+Inside, values are SI: frequency [Hz], amplitude [m], K [N/m], angles [rad], F_T0 [N],
+Q_i1, Q_i2 = |q̂_i| / |ẋ̂| [m^2] (Eqs. 35–36), p1_min, p1_max absolute [Pa].
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError, LeftOutRow
+from .table import read_table
+
+__all__ = ["SWEEP_COLUMNS", "SweepData", "read_sweep", "write_sweep"]
+
+#: (name, unit written, quantity, scale from SI to the written unit), in the order of DESIGN.md.
+SWEEP_COLUMNS = (
+    ("frequency", "Hz", "frequency", 1.0),
+    ("amplitude", "mm", "length", 1e3),
+    ("K", "N/mm", "stiffness", 1e-3),
+    ("phi_K", "deg", "angle", 180.0 / np.pi),
+    ("F_T0", "N", "force", 1.0),
+    ("Q_i1", "cm^2", "area", 1e4),
+    ("phi_qi1", "deg", "angle", 180.0 / np.pi),
+    ("Q_i2", "cm^2", "area", 1e4),
+    ("phi_qi2", "deg", "angle", 180.0 / np.pi),
+    ("p1_min", "kPa", "pressure", 1e-3),
+    ("p1_max", "kPa", "pressure", 1e-3),
+)
+_REQUIRED = ("frequency", "amplitude", "K", "phi_K")
+
+
+@dataclass
+class SweepData:
+    """A sweep table in SI: ``values[name]`` arrays for the names of ``SWEEP_COLUMNS`` present."""
+
+    values: dict[str, np.ndarray]
+    metadata: dict[str, str] = field(default_factory=dict)
+    path: str | None = None
+    rows_left_out: list[LeftOutRow] = field(default_factory=list)
+
+    def __len__(self) -> int:
+        return len(self.values["frequency"])
+
+
+def read_sweep(path: str | Path) -> SweepData:
+    """Read a ``sweep`` CSV; rows with a bad cell in a present column are left out and reported."""
+    table = read_table(path, "sweep")
+    spec = {}
+    for name, _unit, quantity, _scale in SWEEP_COLUMNS:
+        col = table.require(name) if name in _REQUIRED else table.find(name)
+        if col is not None:
+            spec[name] = (col, quantity)
+    values, _lines, left = table.numeric(spec)
+    if len(values["frequency"]) == 0:
+        raise InputError(f"no usable rows ({len(left)} left out)", file=table.path)
+    return SweepData(values, dict(table.metadata), table.path, left)
+
+
+def write_sweep(
+    path: str | Path, values: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None
+) -> Path:
+    """Write SI sweep values (names of ``SWEEP_COLUMNS``; missing ones are left out) as CSV."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    cols = [(n, u, s) for n, u, _q, s in SWEEP_COLUMNS if n in values]
+    data = np.column_stack([np.asarray(values[n], dtype=float) * s for n, _u, s in cols])
+    with p.open("w", encoding="utf-8", newline="\n") as fh:
+        fh.write("# hydromount: sweep\n")
+        for k, v in (metadata or {}).items():
+            fh.write(f"# {k}: {v}\n")
+        fh.write(",".join(f"{n} [{u}]" for n, u, _s in cols) + "\n")
+        np.savetxt(fh, data, delimiter=",", fmt="%.10g")
+    return p
