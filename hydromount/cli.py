@@ -70,6 +70,175 @@ def fit_command(fn: Registrar) -> Registrar:
 # (owned by the identify work; see hydromount/identify)
 
 
+# ---- fit track, fit rubber, build (identify-track)
+def _write_fragment(args: argparse.Namespace, fragment: dict) -> None:
+    if args.output:
+        from .datasets.paramfile import write_toml
+
+        _note(f"wrote {write_toml(fragment, args.output)}")
+
+
+@fit_command
+def _add_fit_track(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "track",
+            help="fit inertia-track Δp–q laws (Table 1) and C_du (Eq. 17)",
+            description=(
+                "Fit a pressure-drop law to steady-flow tests of inertia-track paths, one fit "
+                "per channel and path over all files given; readings outside their flowmeter's "
+                "range are left out and reported."
+            ),
+        )
+    )
+    p.add_argument("csv", nargs="+", metavar="CSV", help="track CSV files")
+    p.add_argument(
+        "--law",
+        choices=("quadratic", "power", "linear-quadratic"),
+        default="quadratic",
+        help="Δp = k q|q| (default, Table 1), k |q|^n, or a q + b q|q|",
+    )
+    p.add_argument(
+        "--weights",
+        choices=("none", "relative"),
+        default="none",
+        help="relative: weight residuals by 1/Δp so high-q readings do not dominate",
+    )
+    p.add_argument("--confidence", type=float, metavar="LEVEL", help="e.g. 0.95: intervals")
+    p.add_argument("-o", "--output", metavar="FILE.toml", help="write the track fragment")
+    p.add_argument("--plot", metavar="FILE.png", help="write Δp–q and residual plots")
+    p.set_defaults(handler=_run_fit_track)
+
+
+def _run_fit_track(args: argparse.Namespace) -> int:
+    from .datasets.track import read_track
+    from .identify.track import fit_track, summarize
+
+    fits = fit_track(
+        [read_track(f) for f in args.csv],
+        law=args.law,
+        weights=args.weights,
+        confidence=args.confidence,
+    )
+    if args.output:
+        from .identify.fragments import track_fragment
+
+        _write_fragment(args, track_fragment(fits))
+    if args.plot:
+        from .reports.track_plot import plot_track_fits
+
+        _note(f"wrote {plot_track_fits(fits, args.plot)}")
+    _emit(args, summarize(fits), [f.to_dict() for f in fits])
+    return EXIT_OK
+
+
+@fit_command
+def _add_fit_rubber(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "rubber",
+            help="read a rubber test into a k_r(f), b_r(f) table",
+            description=(
+                "Read a top-element (no fluid) dynamic test, k_r and b_r or K and phi against "
+                "frequency, into the frequency table the simulator interpolates."
+            ),
+        )
+    )
+    p.add_argument("csv", metavar="CSV", help="rubber CSV file")
+    p.add_argument("-o", "--output", metavar="FILE.toml", help="write the rubber fragment")
+    p.add_argument("--plot", metavar="FILE.png", help="write k_r, b_r against frequency")
+    p.set_defaults(handler=_run_fit_rubber)
+
+
+def _run_fit_rubber(args: argparse.Namespace) -> int:
+    from .datasets.rubber import read_rubber
+    from .identify.rubber import fit_rubber
+
+    fit = fit_rubber(read_rubber(args.csv))
+    if args.output:
+        from .identify.fragments import rubber_fragment
+
+        _write_fragment(args, rubber_fragment(fit))
+    if args.plot:
+        from .reports.rubber_plot import plot_rubber_fit
+
+        _note(f"wrote {plot_rubber_fit(fit, args.plot)}")
+    _emit(args, fit.summary(), fit.to_dict())
+    return EXIT_OK
+
+
+@command
+def _add_build(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "build",
+            help="join fit fragments into one parameter file",
+            description=(
+                "Join the fragments written by 'fit compliance', 'fit track' and 'fit rubber' "
+                "into one parameter file. What the bench cannot give (trapped air, piston area, "
+                "rubber without a rubber test, preload, p_atm) defaults to the paper's set "
+                "kim-singh-1993-N; each default used is recorded in [provenance]."
+            ),
+        )
+    )
+    p.add_argument("--upper", required=True, metavar="U.toml", help="upper-chamber fragment")
+    p.add_argument("--lower", required=True, metavar="L.toml", help="lower-chamber fragment")
+    p.add_argument("--track", required=True, metavar="T.toml", help="track fragment")
+    p.add_argument("--rubber", metavar="R.toml", help="rubber fragment")
+    p.add_argument("--preload", type=float, metavar="N", help="static load F̄ [N] (negative)")
+    p.add_argument("--p-atm", type=float, metavar="KPA", help="barometer [kPa]")
+    p.add_argument("--trapped-air", type=float, metavar="CC", help="trapped air V̄_air [cc]")
+    p.add_argument("--piston-area", type=float, metavar="M2", help="piston area A_p [m^2]")
+    p.add_argument("--name", help="name of the parameter set")
+    p.add_argument("-o", "--output", required=True, metavar="MOUNT.toml", help="output file")
+    p.set_defaults(handler=_run_build)
+
+
+def _run_build(args: argparse.Namespace) -> int:
+    from .datasets.paramfile import save_params
+    from .identify.build import build_params
+
+    params = build_params(
+        args.upper,
+        args.lower,
+        args.track,
+        args.rubber,
+        preload_N=args.preload,
+        p_atm_kPa=args.p_atm,
+        trapped_air_cc=args.trapped_air,
+        piston_area_m2=args.piston_area,
+        name=args.name,
+    )
+    out = save_params(params, args.output)
+    defaults = params.provenance.get("defaults", {})
+    lines = [
+        f"wrote {out} (schema hydromount/1)",
+        f"  upper chamber  exponents {list(params.upper_chamber.exponents)}, "
+        f"V̄_air {params.upper_chamber.trapped_air_cc:g} cc",
+        f"  lower chamber  exponents {list(params.lower_chamber.exponents)}",
+        "  track paths    "
+        + ", ".join(
+            f"{t.name} ({t.law}, C_du {_cdu(t.discharge_coefficient)})" for t in params.track
+        ),
+        f"  rubber         A_p {params.rubber.piston_area_m2:g} m², "
+        + (
+            "constant k_r, b_r"
+            if params.rubber.frequency_Hz is None
+            else f"table of {len(params.rubber.frequency_Hz)} frequencies"
+        ),
+        f"  operating      F̄ {params.operating.preload_N:g} N, "
+        f"p_atm {params.operating.p_atm_kPa:g} kPa",
+        f"  defaults from {params.provenance['defaults_from']}: "
+        + (", ".join(f"{k} = {v['value']}" for k, v in defaults.items()) or "none"),
+    ]
+    _emit(args, "\n".join(lines), {"file": str(out), "defaults": defaults, **params.to_dict()})
+    return EXIT_OK
+
+
+def _cdu(value: float | None) -> str:
+    return "not given" if value is None else f"{value:.3f}"
+
+
 # --------------------------------------------------------------------------- simulate
 # (owned by the simulate work: equilibrium, simulate, sweep)
 

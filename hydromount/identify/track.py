@@ -1,0 +1,447 @@
+"""Inertia-track resistance: fit Δp–q laws to steady-flow tests and C_du by Eq. (17).
+
+One fit per channel and path (Table 1) over all the files given for it.  Three laws, all of the
+form Δp = a q + k sign(q)|q|^n of :func:`hydromount.laws.track_pressure_drop`:
+
+``quadratic`` (default, Table 1)
+    Δp = k q|q|, ordinary least squares through the origin, so that any OLS on the same data
+    reproduces it.
+``linear-quadratic``
+    Δp = a q + b q|q|, linear least squares.
+``power``
+    Δp = k |q|^n sign q, nonlinear least squares (lmfit, Levenberg–Marquardt) started from the
+    log–log line.
+
+The fit works in the paper's units (q in lpm, Δp in kPa).  ``weights="relative"`` minimizes the
+relative residuals (Δp − Δp̂)/Δp̂ instead of the absolute ones, so the high-q readings, whose
+absolute errors are largest, do not dominate (the paper notes that its regression does).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import laws
+from ..datasets.track import TrackData
+from ..errors import InputError, LeftOutRow
+from ..params import TrackPath
+from ._linear import linear_lstsq
+
+__all__ = ["LAWS", "WEIGHTS", "TrackFit", "fit_track", "summarize"]
+
+LAWS = ("quadratic", "power", "linear-quadratic")
+WEIGHTS = ("none", "relative")
+_FORMULA = {
+    "quadratic": "Δp = k q|q|",
+    "power": "Δp = k |q|^n sign(q)",
+    "linear-quadratic": "Δp = a q + b q|q|",
+}
+_UNITS = {
+    "k_kPa_per_lpm2": "kPa/lpm²",
+    "linear_kPa_per_lpm": "kPa/lpm",
+    "k_kPa_per_lpm_n": "kPa/lpm^n",
+    "exponent": "-",
+}
+
+
+@dataclass
+class TrackFit:
+    """The fitted resistance law of one inertia-track path.
+
+    Attributes
+    ----------
+    channel : str
+        Channel code.
+    path : int
+        1 or 2.
+    length_cm, area_cm2 : float
+        l_i [cm], A_i [cm^2].
+    density_kg_m3 : float
+        ρ used for C_du [kg/m^3].
+    law, weights : str
+        As passed to :func:`fit_track`.
+    coefficients, stderr : dict of str to float
+        The law's coefficients and standard errors under the parameter file's keys:
+        ``k_kPa_per_lpm2`` [kPa/lpm²] (quadratic; b of linear-quadratic), ``linear_kPa_per_lpm``
+        [kPa/lpm], ``k_kPa_per_lpm_n`` [kPa/lpm^n], ``exponent`` [-].
+    covariance : numpy.ndarray
+        Covariance of the coefficients, in the order of ``coefficients``.
+    k_kPa_per_lpm2, k_stderr_kPa_per_lpm2 : float
+        The quadratic coefficient behind C_du [kPa/lpm²]: k (quadratic), b (linear-quadratic,
+        the high-flow limit of Δp/q²), or for the power law the secant Δp̂(q_max)/q_max² at the
+        highest flow fitted (for n = 2 that is k itself).
+    discharge_coefficient, discharge_coefficient_stderr : float
+        C_du of Eq. (17) from that k, A_i and ρ, and its standard error (propagated) [-].
+    flow_range_lpm, dp_range_kPa : (float, float)
+        |q| and |Δp| range of the rows fitted [lpm], [kPa].
+    rows_used : int
+        Rows fitted.
+    rows_left_out : list of LeftOutRow
+        Rows the readers and the fit left out; the reason starts with the file's name.
+    rms_residual_kPa : float
+        Root mean square of Δp − Δp̂ [kPa].
+    sources : list of str
+        The files.
+    result : object
+        The solver's result: :class:`~hydromount.identify._linear.LinearFit` for the linear
+        laws, lmfit's ``MinimizerResult`` for the power law.
+    confidence : dict or None
+        ``{"level": c, key: [low, high], ...}`` when asked for (t-distribution, n − p dof).
+    q_lpm, dp_kPa : numpy.ndarray
+        The rows fitted; ``out_of_range_q_lpm``, ``out_of_range_dp_kPa`` the readings left out
+        for being outside their flowmeter's range (for plots).
+    """
+
+    channel: str
+    path: int
+    length_cm: float
+    area_cm2: float
+    density_kg_m3: float
+    law: str
+    weights: str
+    coefficients: dict[str, float]
+    stderr: dict[str, float]
+    covariance: np.ndarray
+    k_kPa_per_lpm2: float
+    k_stderr_kPa_per_lpm2: float
+    discharge_coefficient: float
+    discharge_coefficient_stderr: float
+    flow_range_lpm: tuple[float, float]
+    dp_range_kPa: tuple[float, float]
+    rows_used: int
+    rows_left_out: list[LeftOutRow]
+    rms_residual_kPa: float
+    sources: list[str]
+    result: Any
+    q_lpm: np.ndarray
+    dp_kPa: np.ndarray
+    out_of_range_q_lpm: np.ndarray = field(default_factory=lambda: np.empty(0))
+    out_of_range_dp_kPa: np.ndarray = field(default_factory=lambda: np.empty(0))
+    confidence: dict[str, Any] | None = None
+
+    @property
+    def name(self) -> str:
+        """``N1``: channel and path."""
+        return f"{self.channel}{self.path}"
+
+    def predict_kPa(self, q_lpm: np.ndarray) -> np.ndarray:
+        """Δp̂(q) of the fitted law [kPa] for q [lpm]."""
+        return _model(self.law, self.coefficients, np.asarray(q_lpm, dtype=float))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``fit track --json`` entry (keys of DESIGN.md first, then more)."""
+        d: dict[str, Any] = {
+            "channel": self.channel,
+            "path": self.path,
+            "length_cm": self.length_cm,
+            "area_cm2": self.area_cm2,
+            "k_kPa_per_lpm2": self.k_kPa_per_lpm2,
+            "k_stderr_kPa_per_lpm2": self.k_stderr_kPa_per_lpm2,
+            "discharge_coefficient": self.discharge_coefficient,
+            "rows_used": self.rows_used,
+            "rows_left_out": [r.to_dict() for r in self.rows_left_out],
+            "name": self.name,
+            "law": self.law,
+            "weights": self.weights,
+            "coefficients": dict(self.coefficients),
+            "stderr": dict(self.stderr),
+            "discharge_coefficient_stderr": self.discharge_coefficient_stderr,
+            "density_kg_m3": self.density_kg_m3,
+            "flow_range_lpm": list(self.flow_range_lpm),
+            "dp_range_kPa": list(self.dp_range_kPa),
+            "rms_residual_kPa": self.rms_residual_kPa,
+            "files": list(self.sources),
+        }
+        if self.confidence is not None:
+            d["confidence"] = dict(self.confidence)
+        return d
+
+    def to_path(self) -> TrackPath:
+        """The path's entry of a parameter file (``[[track.paths]]``), validated."""
+        d: dict[str, Any] = {
+            "name": self.name,
+            "length_cm": self.length_cm,
+            "area_cm2": self.area_cm2,
+            "law": self.law,
+            **self.coefficients,
+            "discharge_coefficient": self.discharge_coefficient,
+            "flow_range_lpm": list(self.flow_range_lpm),
+        }
+        if self.law != "power":
+            d["k_stderr_kPa_per_lpm2"] = self.k_stderr_kPa_per_lpm2
+        return TrackPath.from_dict(d, prefix=f"track.paths[{self.name}]")
+
+    def summary(self) -> str:
+        """A table of the fitted law, with units and the rows left out."""
+        lines = [
+            f"{self.name}  (channel {self.channel}, path {self.path}; l = {self.length_cm:.4g} cm, "
+            f"A = {self.area_cm2:.4g} cm²; {len(self.sources)} file"
+            + ("s" if len(self.sources) != 1 else "")
+            + ")",
+            f"  law        {_FORMULA[self.law]}  ({self.law}; weights: {self.weights})",
+        ]
+        for key, value in self.coefficients.items():
+            label = {"linear_kPa_per_lpm": "a", "exponent": "n"}.get(key, "k")
+            if self.law == "linear-quadratic" and key == "k_kPa_per_lpm2":
+                label = "b"
+            lines.append(
+                f"  {label:<10} {value:.6g} ± {self.stderr[key]:.3g} {_UNITS[key]}"
+                + _interval(self.confidence, key)
+            )
+        note = {
+            "power": f", from the secant k = {self.k_kPa_per_lpm2:.5g} kPa/lpm² at |q|max",
+            "linear-quadratic": ", from b",
+        }.get(self.law, "")
+        lines += [
+            f"  C_du       {self.discharge_coefficient:.4f} ± "
+            f"{self.discharge_coefficient_stderr:.2g}  (Eq. 17, ρ = {self.density_kg_m3:.5g} "
+            f"kg/m³{note})",
+            f"  range      |q| {self.flow_range_lpm[0]:.4g}..{self.flow_range_lpm[1]:.4g} lpm, "
+            f"|Δp| {self.dp_range_kPa[0]:.4g}..{self.dp_range_kPa[1]:.4g} kPa",
+            f"  rows       {self.rows_used} used, {len(self.rows_left_out)} left out; "
+            f"rms residual {self.rms_residual_kPa:.3g} kPa",
+        ]
+        lines += [f"  left out   line {r.row}: {r.reason}" for r in self.rows_left_out]
+        return "\n".join(lines)
+
+
+def _interval(confidence: dict | None, key: str) -> str:
+    if not confidence or key not in confidence:
+        return ""
+    lo, hi = confidence[key]
+    return f"   ({confidence['level']:.0%} interval {lo:.6g}..{hi:.6g})"
+
+
+def summarize(fits: Sequence[TrackFit]) -> str:
+    """The summaries of several fits, one block per path."""
+    return "\n\n".join(f.summary() for f in fits)
+
+
+# --------------------------------------------------------------------------- the laws
+def _model(law: str, c: dict[str, float], q: np.ndarray) -> np.ndarray:
+    if law == "quadratic":
+        return c["k_kPa_per_lpm2"] * q * np.abs(q)
+    if law == "linear-quadratic":
+        return c["linear_kPa_per_lpm"] * q + c["k_kPa_per_lpm2"] * q * np.abs(q)
+    return c["k_kPa_per_lpm_n"] * np.sign(q) * np.abs(q) ** c["exponent"]
+
+
+def _fit_linear(law: str, q: np.ndarray, dp: np.ndarray, weights: str):
+    cols = [q * np.abs(q)] if law == "quadratic" else [q, q * np.abs(q)]
+    a = np.column_stack(cols)
+    keys = ["k_kPa_per_lpm2"] if law == "quadratic" else ["linear_kPa_per_lpm", "k_kPa_per_lpm2"]
+    fit = linear_lstsq(a, dp)
+    if weights == "relative":
+        # w = 1/|Δp̂|: for Δp = k q|q| that is 1/(k q²) and k cancels (one pass is exact);
+        # for a q + b q|q| it is refined from the previous pass (iteratively reweighted).
+        for _ in range(1 if law == "quadratic" else 6):
+            pred = np.abs(a @ fit.coefficients) if law != "quadratic" else q * q
+            fit = linear_lstsq(a, dp, 1.0 / np.maximum(pred, 1e-300))
+    return keys, fit.coefficients, fit.covariance, fit
+
+
+def _fit_power(q: np.ndarray, dp: np.ndarray, weights: str, where: str):
+    import lmfit  # imported here: it costs ~1 s, and only the power law needs it
+
+    ok = (q != 0) & (dp * q > 0)
+    if ok.sum() < 3:
+        raise InputError(f"{where}: the power law needs 3 readings with Δp and q of one sign")
+    slope, intercept = np.polyfit(np.log(np.abs(q[ok])), np.log(np.abs(dp[ok])), 1)
+    params = lmfit.Parameters()
+    params.add("k_kPa_per_lpm_n", value=float(np.exp(intercept)))
+    params.add("exponent", value=float(slope))
+    w = np.ones_like(q)
+
+    def residual(p):
+        c = {"k_kPa_per_lpm_n": p["k_kPa_per_lpm_n"].value, "exponent": p["exponent"].value}
+        return (_model("power", c, q) - dp) * w
+
+    passes = 3 if weights == "relative" else 1
+    for _ in range(passes):
+        if weights == "relative":
+            c = {k: params[k].value for k in params}
+            w = 1.0 / np.maximum(np.abs(_model("power", c, q)), 1e-300)
+        result = lmfit.minimize(residual, params, method="leastsq")
+        if not result.success or result.covar is None:
+            raise InputError(f"{where}: the power-law fit failed: {result.message}")
+        params = result.params
+    keys = ["k_kPa_per_lpm_n", "exponent"]
+    return keys, np.array([params[k].value for k in keys]), np.asarray(result.covar), result
+
+
+def _confidence(keys, beta, cov, dof: int, level: float) -> dict[str, Any]:
+    from scipy import stats  # only when asked: scipy.stats is slow to import
+
+    t = float(stats.t.ppf(0.5 + level / 2.0, dof))
+    out: dict[str, Any] = {"level": level, "method": f"t({dof}) × standard error"}
+    for i, key in enumerate(keys):
+        half = t * math.sqrt(cov[i, i])
+        out[key] = [float(beta[i] - half), float(beta[i] + half)]
+    return out
+
+
+# --------------------------------------------------------------------------- grouping
+def _group(datas: Sequence[TrackData]) -> dict[tuple[str, int], list[TrackData]]:
+    groups: dict[tuple[str, int], list[TrackData]] = {}
+    seen: dict[str, str] = {}
+    for d in datas:
+        real = str(Path(d.source).resolve())
+        if real in seen:
+            raise InputError("the same file is given twice", file=d.source)
+        seen[real] = d.source
+        groups.setdefault((d.channel, d.path), []).append(d)
+    for group in groups.values():
+        first = group[0]
+        for d in group[1:]:
+            for attr, label in (
+                ("length_m", "length"),
+                ("area_m2", "area"),
+                ("density_kg_m3", "density"),
+            ):
+                a, b = getattr(first, attr), getattr(d, attr)
+                if not math.isclose(a, b, rel_tol=1e-9):
+                    raise InputError(
+                        f"metadata '{label}' is {b:.6g} (SI) here but {a:.6g} in {first.source}, "
+                        f"another file of path {first.name}",
+                        file=d.source,
+                    )
+    return groups
+
+
+def fit_track(
+    datas: TrackData | Sequence[TrackData],
+    law: str = "quadratic",
+    weights: str = "none",
+    confidence: float | None = None,
+) -> list[TrackFit]:
+    """Fit a Δp–q law to each channel and path of the given steady-flow tests.
+
+    Parameters
+    ----------
+    datas : TrackData or sequence of TrackData
+        Tests as read by :func:`hydromount.datasets.track.read_track`; files of one channel and
+        path are fitted together.
+    law : {"quadratic", "power", "linear-quadratic"}
+        The resistance law (see the module docstring); default Table 1's Δp = k q|q|.
+    weights : {"none", "relative"}
+        ``none``: OLS on Δp.  ``relative``: residuals weighted by 1/|Δp̂| (readings with q = 0
+        carry no relative information and are left out with a reason).
+    confidence : float, optional
+        Confidence level (e.g. 0.95) for intervals of the coefficients.
+
+    Returns
+    -------
+    list of TrackFit
+        One per (channel, path), in the order first met.
+
+    Raises
+    ------
+    InputError
+        For an unknown law or weights, inconsistent metadata between files of one path, the
+        same file twice, too few rows, or a failed nonlinear fit (with the solver's message).
+
+    Notes
+    -----
+    Standard errors are s² (AᵀA)⁻¹ (s² = RSS/(n − p) of the weighted residuals) for the linear
+    laws, computed by QR on scaled columns; lmfit's for the power law.  C_du by Eq. (17),
+    C_du = (ρ / (2 k A²))^(1/2), with σ_C = C_du σ_k / (2 k).
+    """
+    if law not in LAWS:
+        raise InputError(f"unknown law '{law}': expected one of {', '.join(LAWS)}")
+    if weights not in WEIGHTS:
+        raise InputError(f"unknown weights '{weights}': expected one of {', '.join(WEIGHTS)}")
+    if confidence is not None and not 0 < confidence < 1:
+        raise InputError(f"confidence {confidence} must be between 0 and 1")
+    if isinstance(datas, TrackData):
+        datas = [datas]
+    if not datas:
+        raise InputError("no track files given")
+    return [_fit_one(group, law, weights, confidence) for group in _group(datas).values()]
+
+
+def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> TrackFit:
+    first = group[0]
+    left: list[LeftOutRow] = []
+    qs, dps = [], []
+    for d in group:
+        name = Path(d.source).name
+        mine = list(d.rows_left_out)
+        q, dp = d.q_m3_s / laws.LPM_M3_S, d.dp_pa / laws.KPA_PA
+        keep = np.ones(len(q), dtype=bool)
+        if weights == "relative":
+            keep = q != 0
+            mine += [
+                LeftOutRow(int(line), "q = 0 carries no weight in a relative fit")
+                for line in d.lines[~keep]
+            ]
+        left += [LeftOutRow(r.row, f"{name}: {r.reason}") for r in sorted(mine, key=_row)]
+        qs.append(q[keep])
+        dps.append(dp[keep])
+    q, dp = np.concatenate(qs), np.concatenate(dps)
+    where = f"path {first.name}"
+    n_coef = 2 if law != "quadratic" else 1
+    if len(q) <= n_coef:
+        raise InputError(
+            f"{where}: {len(q)} usable rows for {n_coef} coefficients: need at least {n_coef + 1}",
+            file=first.source,
+        )
+    if law == "power":
+        keys, beta, cov, result = _fit_power(q, dp, weights, where)
+    else:
+        keys, beta, cov, result = _fit_linear(law, q, dp, weights)
+    coefs = {k: float(v) for k, v in zip(keys, beta, strict=True)}
+    stderr = {k: float(math.sqrt(cov[i, i])) for i, k in enumerate(keys)}
+    qmax = float(np.max(np.abs(q)))
+    if law == "power":
+        kn, n = coefs["k_kPa_per_lpm_n"], coefs["exponent"]
+        k2 = kn * qmax ** (n - 2.0)
+        grad = np.array([qmax ** (n - 2.0), k2 * math.log(qmax)])
+        k2_se = float(math.sqrt(max(grad @ cov @ grad, 0.0)))
+    else:
+        k2, k2_se = coefs["k_kPa_per_lpm2"], stderr["k_kPa_per_lpm2"]
+    if not k2 > 0:
+        raise InputError(
+            f"{where}: the fitted quadratic coefficient {k2:.4g} kPa/lpm² is not positive"
+        )
+    cdu = laws.discharge_coefficient(laws.k_kpa_lpm_to_si(k2), first.area_m2, first.density_kg_m3)
+    residual = dp - _model(law, coefs, q)
+    return TrackFit(
+        channel=first.channel,
+        path=first.path,
+        length_cm=first.length_m / laws.CM_M,
+        area_cm2=first.area_m2 / laws.CM2_M2,
+        density_kg_m3=first.density_kg_m3,
+        law=law,
+        weights=weights,
+        coefficients=coefs,
+        stderr=stderr,
+        covariance=np.asarray(cov),
+        k_kPa_per_lpm2=float(k2),
+        k_stderr_kPa_per_lpm2=k2_se,
+        discharge_coefficient=cdu,
+        discharge_coefficient_stderr=cdu * k2_se / (2.0 * k2),
+        flow_range_lpm=(float(np.min(np.abs(q))), qmax),
+        dp_range_kPa=(float(np.min(np.abs(dp))), float(np.max(np.abs(dp)))),
+        rows_used=len(q),
+        rows_left_out=left,
+        rms_residual_kPa=float(np.sqrt(np.mean(residual**2))),
+        sources=[d.source for d in group],
+        result=result,
+        q_lpm=q,
+        dp_kPa=dp,
+        out_of_range_q_lpm=np.concatenate([d.out_of_range_q_m3_s for d in group]) / laws.LPM_M3_S,
+        out_of_range_dp_kPa=np.concatenate([d.out_of_range_dp_pa for d in group]) / laws.KPA_PA,
+        confidence=None
+        if confidence is None
+        else _confidence(keys, beta, cov, len(q) - len(keys), confidence),
+    )
+
+
+def _row(r: LeftOutRow) -> int:
+    return r.row
