@@ -120,15 +120,15 @@ def _run_fit_track(args: argparse.Namespace) -> int:
         weights=args.weights,
         confidence=args.confidence,
     )
-    if args.output:
-        from .identify.fragments import track_fragment
-
-        _write_fragment(args, track_fragment(fits))
+    _emit(args, summarize(fits), [f.to_dict() for f in fits])
     if args.plot:
         from .reports.track_plot import plot_track_fits
 
         _note(f"wrote {plot_track_fits(fits, args.plot)}")
-    _emit(args, summarize(fits), [f.to_dict() for f in fits])
+    if args.output:
+        from .identify.fragments import track_fragment
+
+        _write_fragment(args, track_fragment(fits))
     return EXIT_OK
 
 

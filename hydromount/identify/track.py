@@ -163,7 +163,23 @@ class TrackFit:
         return d
 
     def to_path(self) -> TrackPath:
-        """The path's entry of a parameter file (``[[track.paths]]``), validated."""
+        """The path's entry of a parameter file (``[[track.paths]]``), validated.
+
+        Raises
+        ------
+        InputError
+            If the linear-quadratic fit gives a negative linear coefficient (no physical
+            laminar resistance: the data show no linear term).
+        """
+        a = self.coefficients.get("linear_kPa_per_lpm")
+        if a is not None and a < 0:
+            raise InputError(
+                f"path {self.name}: the linear-quadratic fit gives a = {a:.4g} ± "
+                f"{self.stderr['linear_kPa_per_lpm']:.2g} kPa/lpm < 0, which is not a laminar "
+                "resistance and which a parameter file does not take; the data show no linear "
+                "term: fit the quadratic law",
+                file=self.sources[0],
+            )
         d: dict[str, Any] = {
             "name": self.name,
             "length_cm": self.length_cm,
