@@ -151,58 +151,40 @@ def test_bad_entries_and_disagreeing_densities_are_errors(tmp_path, fragments):
         build_params(u2, f["lower"], f["track"])
 
 
+def _build(f, out, **files):
+    roles = {"upper": f["upper"], "lower": f["lower"], "track": f["track"], **files}
+    args = [x for role, path in roles.items() for x in (f"--{role}", str(path))]
+    return main(["build", *args, "-o", str(out)])
+
+
 def test_cli_build_prints_a_summary_and_exit_codes(tmp_path, fragments, capsys):
     f = fragments
     out = tmp_path / "mount.toml"
-    code = main(
-        [
-            "build",
-            "--upper",
-            str(f["upper"]),
-            "--lower",
-            str(f["lower"]),
-            "--track",
-            str(f["track"]),
-            "--rubber",
-            str(f["rubber"]),
-            "--preload",
-            "-1100",
-            "-o",
-            str(out),
-        ]
+    assert (
+        main(
+            [
+                "build",
+                "--preload",
+                "-1100",
+                "--upper",
+                str(f["upper"]),
+                "--lower",
+                str(f["lower"]),
+                "--track",
+                str(f["track"]),
+                "--rubber",
+                str(f["rubber"]),
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
     )
-    assert code == 0
     text = capsys.readouterr().out
     assert "N1 (quadratic, C_du 0.61" in text
     assert "upper_chamber.trapped_air_cc = 0.025" in text
     assert load_params(out).operating.preload_N == -1100.0
-    code = main(
-        [
-            "build",
-            "--upper",
-            str(f["track"]),
-            "--lower",
-            str(f["lower"]),
-            "--track",
-            str(f["track"]),
-            "-o",
-            str(tmp_path / "x.toml"),
-        ]
-    )
-    assert code == 2
+    assert _build(f, tmp_path / "x.toml", upper=f["track"]) == 2
     assert "not an upper-chamber fragment" in capsys.readouterr().err
-    code = main(
-        [
-            "build",
-            "--upper",
-            str(f["upper"]),
-            "--lower",
-            str(f["lower"]),
-            "--track",
-            str(tmp_path / "missing.toml"),
-            "-o",
-            str(tmp_path / "x.toml"),
-        ]
-    )
-    assert code == 2
+    assert _build(f, tmp_path / "x.toml", track=tmp_path / "missing.toml") == 2
     assert "missing.toml: no such file" in capsys.readouterr().err
