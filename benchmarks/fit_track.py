@@ -30,7 +30,9 @@ def _median_seconds(cmd: list[str], runs: int) -> float:
     times = []
     for _ in range(runs):
         t0 = time.perf_counter()
-        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env, cwd=ROOT)
+        subprocess.run(
+            cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env, cwd=ROOT
+        )
         times.append(time.perf_counter() - t0)
     return statistics.median(times)
 
@@ -45,43 +47,18 @@ def main() -> None:
         )
         rows = sum(1 for line in csv.read_text().splitlines() if line[:1].isdigit())
         py = sys.executable
+        fit = [py, "-m", "hydromount", "fit", "track", str(csv)]
+        t_toml, t_png = str(Path(tmp) / "t.toml"), str(Path(tmp) / "t.png")
         cases = [
             ("bare interpreter (python -c pass)", [py, "-c", "pass"]),
             ("import hydromount.cli", [py, "-c", "import hydromount.cli"]),
-            ("fit track (quadratic)", [py, "-m", "hydromount", "fit", "track", str(csv)]),
+            ("fit track (quadratic)", fit),
             (
                 "fit track --weights relative --json -o",
-                [
-                    py,
-                    "-m",
-                    "hydromount",
-                    "fit",
-                    "track",
-                    str(csv),
-                    "--weights",
-                    "relative",
-                    "--json",
-                    "-o",
-                    str(Path(tmp) / "t.toml"),
-                ],
+                [*fit, "--weights", "relative", "--json", "-o", t_toml],
             ),
-            (
-                "fit track --law power (imports lmfit)",
-                [py, "-m", "hydromount", "fit", "track", str(csv), "--law", "power"],
-            ),
-            (
-                "fit track --plot FILE.png (imports matplotlib)",
-                [
-                    py,
-                    "-m",
-                    "hydromount",
-                    "fit",
-                    "track",
-                    str(csv),
-                    "--plot",
-                    str(Path(tmp) / "t.png"),
-                ],
-            ),
+            ("fit track --law power (imports lmfit)", [*fit, "--law", "power"]),
+            ("fit track --plot FILE.png (imports matplotlib)", [*fit, "--plot", t_png]),
         ]
         print(f"fit track benchmark: {rows} data rows, median of {runs} runs, {py}")
         base = None
