@@ -46,7 +46,7 @@ _UNITS = {
     "k_kPa_per_lpm2": "kPa/lpm²",
     "linear_kPa_per_lpm": "kPa/lpm",
     "k_kPa_per_lpm_n": "kPa/lpm^n",
-    "exponent": "-",
+    "exponent": "",
 }
 
 
@@ -223,7 +223,9 @@ class TrackFit:
             f"  rows       {self.rows_used} used, {len(self.rows_left_out)} left out; "
             f"rms residual {self.rms_residual_kPa:.3g} kPa",
         ]
-        lines += [f"  left out   line {r.row}: {r.reason}" for r in self.rows_left_out]
+        for r in self.rows_left_out:
+            file, _, why = r.reason.partition(": ")
+            lines.append(f"  left out   {file}:{r.row}: {why}")
         return "\n".join(lines)
 
 
@@ -367,6 +369,12 @@ def fit_track(
     Standard errors are s² (AᵀA)⁻¹ (s² = RSS/(n − p) of the weighted residuals) for the linear
     laws, computed by QR on scaled columns; lmfit's for the power law.  C_du by Eq. (17),
     C_du = (ρ / (2 k A²))^(1/2), with σ_C = C_du σ_k / (2 k).
+
+    OLS's s² (AᵀA)⁻¹ assumes readings of equal variance.  Flowmeters and transducers err in
+    proportion to their reading, and then it is optimistic: for the three-meter test of
+    section 3.2 with 1 % relative noise it is ~3× too small, because the few highest readings
+    carry the fit.  ``weights="relative"`` both spreads the weight over the range and gives
+    honest standard errors for such noise (``tests/identify/test_track.py`` shows both).
     """
     if law not in LAWS:
         raise InputError(f"unknown law '{law}': expected one of {', '.join(LAWS)}")

@@ -41,7 +41,7 @@ def test_fit_track_prints_the_table(csvs, capsys):
     assert "N1  (channel N, path 1; l = 16.1 cm, A = 0.2726 cm²; 1 file)" in out
     assert "kPa/lpm²" in out
     assert "C_du" in out
-    assert "left out   line 52: N1.csv: q = " in out
+    assert "left out   N1.csv:52: q = " in out
 
 
 def test_fit_track_json_has_the_design_keys(csvs, capsys):

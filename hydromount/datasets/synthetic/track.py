@@ -23,7 +23,14 @@ import numpy as np
 from ... import laws
 from ..units import to_si
 
-__all__ = ["FLOWMETERS_LPM", "TrackReadings", "track_readings", "write_track_csv"]
+__all__ = [
+    "FLOWMETERS_LPM",
+    "TABLE_1",
+    "TrackReadings",
+    "track_readings",
+    "write_paper_track_samples",
+    "write_track_csv",
+]
 
 #: The paper's three flowmeters and their operating ranges [lpm] (section 3.2).
 FLOWMETERS_LPM = {"turbine1": (0.19, 1.9), "turbine2": (1.9, 19.0), "rotameter": (2.3, 23.0)}
@@ -220,3 +227,31 @@ def write_track_csv(
         for i in idx:
             fh.write(f"{q[i]:.12g},{dp[i]:.12g},{readings.meters[i]}\n")
     return p
+
+
+#: Table 1 of the paper: path name -> (channel, path, l_i [cm], k [kPa/lpm²]); A_i = 0.2726 cm².
+TABLE_1 = {
+    "N1": ("N", 1, 16.1, 0.529),
+    "N2": ("N", 2, 5.0, 0.958),
+    "A1": ("A", 1, 2.5, 0.305),
+    "A2": ("A", 2, 18.6, 2.064),
+}
+
+
+def write_paper_track_samples(folder: str | Path, seed: int = 1993) -> list[Path]:
+    """Write synthetic steady-flow tests of the paper's four paths (Table 1), one CSV each.
+
+    Files ``track-N1.csv`` … ``track-A2.csv``, made with the default noise of
+    :func:`track_readings` and seeds ``seed + i``; returns their paths.
+    """
+    out = []
+    for i, (name, (channel, path, length, k)) in enumerate(TABLE_1.items()):
+        r = track_readings(
+            truth={"k_kPa_per_lpm2": k},
+            channel=channel,
+            path=path,
+            length_cm=length,
+            seed=seed + i,
+        )
+        out.append(write_track_csv(Path(folder) / f"track-{name}.csv", r))
+    return out
