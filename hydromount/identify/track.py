@@ -31,7 +31,7 @@ from .. import laws
 from ..datasets.track import TrackData
 from ..errors import InputError, LeftOutRow
 from ..params import TrackPath
-from ._linear import linear_lstsq
+from ._track_solvers import confidence_intervals, fit_linear, fit_power, model
 
 __all__ = ["LAWS", "WEIGHTS", "TrackFit", "fit_track", "summarize"]
 
@@ -132,7 +132,7 @@ class TrackFit:
 
     def predict_kPa(self, q_lpm: np.ndarray) -> np.ndarray:
         """Δp̂(q) of the fitted law [kPa] for q [lpm]."""
-        return _model(self.law, self.coefficients, np.asarray(q_lpm, dtype=float))
+        return model(self.law, self.coefficients, np.asarray(q_lpm, dtype=float))
 
     def to_dict(self) -> dict[str, Any]:
         """The ``fit track --json`` entry (keys of DESIGN.md first, then more)."""
@@ -239,69 +239,6 @@ def _interval(confidence: dict | None, key: str) -> str:
 def summarize(fits: Sequence[TrackFit]) -> str:
     """The summaries of several fits, one block per path."""
     return "\n\n".join(f.summary() for f in fits)
-
-
-# --------------------------------------------------------------------------- the laws
-def _model(law: str, c: dict[str, float], q: np.ndarray) -> np.ndarray:
-    if law == "quadratic":
-        return c["k_kPa_per_lpm2"] * q * np.abs(q)
-    if law == "linear-quadratic":
-        return c["linear_kPa_per_lpm"] * q + c["k_kPa_per_lpm2"] * q * np.abs(q)
-    return c["k_kPa_per_lpm_n"] * np.sign(q) * np.abs(q) ** c["exponent"]
-
-
-def _fit_linear(law: str, q: np.ndarray, dp: np.ndarray, weights: str):
-    cols = [q * np.abs(q)] if law == "quadratic" else [q, q * np.abs(q)]
-    a = np.column_stack(cols)
-    keys = ["k_kPa_per_lpm2"] if law == "quadratic" else ["linear_kPa_per_lpm", "k_kPa_per_lpm2"]
-    fit = linear_lstsq(a, dp)
-    if weights == "relative":
-        # w = 1/|Δp̂|: for Δp = k q|q| that is 1/(k q²) and k cancels (one pass is exact);
-        # for a q + b q|q| it is refined from the previous pass (iteratively reweighted).
-        for _ in range(1 if law == "quadratic" else 6):
-            pred = np.abs(a @ fit.coefficients) if law != "quadratic" else q * q
-            fit = linear_lstsq(a, dp, 1.0 / np.maximum(pred, 1e-300))
-    return keys, fit.coefficients, fit.covariance, fit
-
-
-def _fit_power(q: np.ndarray, dp: np.ndarray, weights: str, where: str):
-    import lmfit  # imported here: it costs ~1 s, and only the power law needs it
-
-    ok = (q != 0) & (dp * q > 0)
-    if ok.sum() < 3:
-        raise InputError(f"{where}: the power law needs 3 readings with Δp and q of one sign")
-    slope, intercept = np.polyfit(np.log(np.abs(q[ok])), np.log(np.abs(dp[ok])), 1)
-    params = lmfit.Parameters()
-    params.add("k_kPa_per_lpm_n", value=float(np.exp(intercept)))
-    params.add("exponent", value=float(slope))
-    w = np.ones_like(q)
-
-    def residual(p):
-        c = {"k_kPa_per_lpm_n": p["k_kPa_per_lpm_n"].value, "exponent": p["exponent"].value}
-        return (_model("power", c, q) - dp) * w
-
-    passes = 3 if weights == "relative" else 1
-    for _ in range(passes):
-        if weights == "relative":
-            c = {k: params[k].value for k in params}
-            w = 1.0 / np.maximum(np.abs(_model("power", c, q)), 1e-300)
-        result = lmfit.minimize(residual, params, method="leastsq")
-        if not result.success or result.covar is None:
-            raise InputError(f"{where}: the power-law fit failed: {result.message}")
-        params = result.params
-    keys = ["k_kPa_per_lpm_n", "exponent"]
-    return keys, np.array([params[k].value for k in keys]), np.asarray(result.covar), result
-
-
-def _confidence(keys, beta, cov, dof: int, level: float) -> dict[str, Any]:
-    from scipy import stats  # only when asked: scipy.stats is slow to import
-
-    t = float(stats.t.ppf(0.5 + level / 2.0, dof))
-    out: dict[str, Any] = {"level": level, "method": f"t({dof}) × standard error"}
-    for i, key in enumerate(keys):
-        half = t * math.sqrt(cov[i, i])
-        out[key] = [float(beta[i] - half), float(beta[i] + half)]
-    return out
 
 
 # --------------------------------------------------------------------------- grouping
@@ -416,9 +353,9 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
             file=first.source,
         )
     if law == "power":
-        keys, beta, cov, result = _fit_power(q, dp, weights, where)
+        keys, beta, cov, result = fit_power(q, dp, weights, where)
     else:
-        keys, beta, cov, result = _fit_linear(law, q, dp, weights)
+        keys, beta, cov, result = fit_linear(law, q, dp, weights)
     coefs = {k: float(v) for k, v in zip(keys, beta, strict=True)}
     stderr = {k: float(math.sqrt(cov[i, i])) for i, k in enumerate(keys)}
     qmax = float(np.max(np.abs(q)))
@@ -434,7 +371,7 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
             f"{where}: the fitted quadratic coefficient {k2:.4g} kPa/lpm² is not positive"
         )
     cdu = laws.discharge_coefficient(laws.k_kpa_lpm_to_si(k2), first.area_m2, first.density_kg_m3)
-    residual = dp - _model(law, coefs, q)
+    residual = dp - model(law, coefs, q)
     return TrackFit(
         channel=first.channel,
         path=first.path,
@@ -463,7 +400,7 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
         out_of_range_dp_kPa=np.concatenate([d.out_of_range_dp_pa for d in group]) / laws.KPA_PA,
         confidence=None
         if confidence is None
-        else _confidence(keys, beta, cov, len(q) - len(keys), confidence),
+        else confidence_intervals(keys, beta, cov, len(q) - len(keys), confidence),
     )
 
 
