@@ -151,7 +151,7 @@ def read_compliance(path: str | Path) -> ComplianceData:
         )
     if v_col.name == "level_drop" and tube is None:
         raise table.error(
-            f"column '{v_col.text}' needs the sight-glass diameter: add a metadata line "
+            "a level drop needs the sight-glass diameter: add a metadata line "
             "'# tube_diameter: 10 mm' (volume = π d²/4 · level drop)",
             row=table.header_line,
             column=v_col.text,
