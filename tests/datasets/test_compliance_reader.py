@@ -174,3 +174,18 @@ def test_bad_input_exits_2_without_traceback(tmp_path, capsys, case):
 def test_missing_file_exits_2(tmp_path, capsys):
     assert cli.main(["fit", "compliance", str(tmp_path / "nope.csv")]) == 2
     assert "nope.csv: no such file" in capsys.readouterr().err
+
+
+def test_examples_in_the_format_docs_read(tmp_path):
+    """The two example files of docs/formats-compliance.md read as documented."""
+    from pathlib import Path
+
+    doc = (Path(__file__).parents[2] / "docs" / "formats-compliance.md").read_text()
+    blocks = [b.split("```", 1)[0] for b in doc.split("```\n")[1::2]]
+    examples = [b for b in blocks if b.startswith("# hydromount: compliance")]
+    assert len(examples) == 2
+    first = read_compliance(_write(tmp_path, examples[0], "a.csv"))
+    assert first.run.count("unloading") == 4
+    assert_allclose(first.volume_m3[1], math.pi * 0.01**2 / 4 * 6.5e-3)
+    second = read_compliance(_write(tmp_path, examples[1], "b.csv"))
+    assert_allclose(second.gauge_pa[0], 14.475 * 6894.757293168361 - 99.8e3, atol=1.0)

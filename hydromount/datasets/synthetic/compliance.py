@@ -210,7 +210,7 @@ def write_compliance_csv(
 
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
-    law = " + ".join(f"{c:.6g} V^{e:.6g}" for e, c in zip(exps, coefs, strict=True))
+    law = " ".join(f"{c:+.6g} V^{e:.6g}" for e, c in zip(exps, coefs, strict=True)).lstrip("+")
     with p.open("w", encoding="utf-8", newline="\n") as fh:
         fh.write("# hydromount: compliance\n")
         fh.write(f"# chamber: {chamber}\n")
@@ -222,8 +222,8 @@ def write_compliance_csv(
             fh.write(f"# specimen: {specimen}\n")
         fh.write("# synthetic: true\n")
         fh.write(f"# true_law: p - p_atm [kPa] = {law} (V in cc)\n")
-        fh.write(f"# true_exponents: {', '.join(f'{e:.17g}' for e in exps)}\n")
-        fh.write(f"# true_coefficients_kPa: {', '.join(f'{c:.17g}' for c in coefs)}\n")
+        fh.write(f"# true_exponents: {', '.join(repr(e) for e in exps)}\n")
+        fh.write(f"# true_coefficients_kPa: {', '.join(repr(c) for c in coefs)}\n")
         fh.write(
             f"# synthetic_reading: resolution {resolution_mm:g} mm, noise sigma {noise_mm:g} mm, "
             f"gauge noise sigma {pressure_noise_kPa:g} kPa, seed {seed}\n"
