@@ -50,7 +50,8 @@ def plot_compliance(fits: Sequence[ComplianceFit], path: str | Path | None = Non
         v0, v1 = fit.volume_range_cc
         grid = np.linspace(max(v0, 0.0), v1, 300)
         top.plot(grid, fit.gauge_kpa(grid), "k-", lw=1.2, label="fit")
-        top.set_title(f"{fit.chamber} chamber\n{fit.law}", fontsize=8)
+        law = fit.law.replace("   (V in cc)", "")
+        top.set_title(f"{fit.chamber} chamber (V in cc)\n{law}", fontsize=8)
         top.set_ylabel("p − p_atm [kPa]")
         top.legend(fontsize=8)
         top.grid(alpha=0.3)
