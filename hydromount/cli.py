@@ -121,9 +121,10 @@ def _add_fit_compliance(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--solver",
         choices=("lmfit", "qr"),
-        default="lmfit",
-        help="where the standard errors come from: lmfit (default) or the QR factor alone "
-        "(same numbers, skips importing lmfit)",
+        default="qr",
+        help="where the standard errors come from: the QR factor of the scaled power basis "
+        "(default; s^2 (A^T A)^-1 without forming A^T A) or lmfit's covariance (the same "
+        "numbers to 7 digits, checked in the tests; importing lmfit costs 1.5-2.5 s)",
     )
     p.set_defaults(handler=_run_fit_compliance)
 

@@ -406,7 +406,7 @@ def fit_compliance(
     data: ComplianceData | Sequence[ComplianceData],
     exponents: Sequence[float] | str | None = None,
     confidence: float | None = None,
-    solver: str = "lmfit",
+    solver: str = "qr",
 ) -> ComplianceFit:
     """Fit p − p_atm = Σ c_k V^e_k (Eqs. 15–16) to one chamber's compliance tests.
 
@@ -420,9 +420,10 @@ def fit_compliance(
         law for the chamber: (1, 7/6) upper, Eq. (15); (2.5, 6, 6.5) lower, Eq. (16).
     confidence : float, optional
         Level (e.g. 0.95) of t-based confidence intervals on the coefficients.
-    solver : {"lmfit", "qr"}
-        Where the standard errors come from (same numbers to ≥ 7 digits; ``qr`` avoids
-        importing lmfit).
+    solver : {"qr", "lmfit"}
+        Where the standard errors come from: ``qr`` (default), s²(AᵀA)⁻¹ from the QR factor
+        of the scaled basis, or ``lmfit``'s covariance of the same least-squares problem in
+        scaled coordinates (same numbers to ≥ 7 digits; importing lmfit costs 1.5–2.5 s).
 
     Returns
     -------

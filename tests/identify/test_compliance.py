@@ -52,7 +52,7 @@ def test_recovers_paper_law(tmp_path, chamber, seed):
     0.24 cc lower), gauge σ = 0.05 kPa; 2 runs × 21 set-points 0..100 kPa.
     """
     path, truth = write_compliance_csv(tmp_path / f"{chamber}.csv", chamber, seed=seed)
-    fit = _fit(path)
+    fit = _fit(path, solver="lmfit")
     assert fit.exponents == truth.exponents
     z = (np.array(fit.coefficients_kPa) - truth.coefficients_kPa) / fit.stderr_kPa
     assert np.all(np.abs(z) < K_SIGMA), z
