@@ -1,0 +1,218 @@
+"""The periodic steady state: Newton's method on the one-cycle map.
+
+The steady state of x = X sin ωt is the fixed point y* = P(y*) of the map P that integrates one
+cycle (θ from 0 to 2π) from the state y at θ = 0.  Each iteration integrates one cycle from y
+with its monodromy matrix Φ = ∂P/∂y and takes the Newton step y ← y − (Φ − I)⁻¹ (P(y) − y)
+(the plain step y ← P(y) when Newton's would leave the neighbourhood).  The cycle count is not
+fixed: iteration stops when both
+
+* the cycle-to-cycle change of F_T between the last two cycles, measured on its Fourier series
+  up to the M-th harmonic, |ΔF_T0| + Σ_m |ΔF̂*_m|, relative to F̂_T1 (a bound on the largest
+  change of the filtered F_T over the cycle), and
+* the periodicity residual of the last cycle, max |P(y) − y| with V scaled by A_p X and the
+  flows by A_p X ω,
+
+are below ``tol``.  The integrator's own tolerance ``rtol`` sits well below ``tol``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel
+
+__all__ = ["DEFAULT_RTOL", "DEFAULT_TOL", "PeriodicOut", "periodic_states", "series"]
+
+#: Default relative tolerance of the Dormand–Prince step control (see docs/performance.md).
+DEFAULT_RTOL = 1e-8
+#: Default tolerance of the cycle-to-cycle change of F_T and of the periodicity residual.
+DEFAULT_TOL = 1e-7
+#: A replayed step grid whose largest error estimate exceeds this many tolerances is re-adapted.
+REPLAY_ERROR = 4.0
+#: While the periodicity residual is above this, every cycle adapts its own step grid.
+READAPT_RESIDUAL = 1e-3
+
+
+def series(quad: np.ndarray, harmonics: int) -> np.ndarray:
+    """Fourier series of F_T from the quadratures: (F_T0, a_1..a_M, b_1..b_M) with
+    F_T ≈ F_T0 + Σ a_m sin mθ + b_m cos mθ (Eqs. 28–30: a_m = 2 P_m, b_m = 2 Q_m)."""
+    q = np.atleast_2d(quad)
+    out = np.empty((q.shape[0], 1 + 2 * harmonics))
+    out[:, 0] = q[:, 0] / (2.0 * np.pi)
+    out[:, 1:] = q[:, 1 : 1 + 2 * harmonics] / np.pi
+    return out
+
+
+@dataclass
+class PeriodicOut:
+    """Per lane: the periodic start state, the last cycle's kernel output, convergence info."""
+
+    y0: np.ndarray  # (L, S) state at θ = 0 of the last cycle
+    out: list  # the last cycle's kernel.CycleOut, one per lane
+    cycles: np.ndarray  # (L,) cycles integrated
+    delta_F: np.ndarray  # (L,) last cycle-to-cycle change of F_T (relative)
+    residual: np.ndarray  # (L,) last periodicity residual (scaled)
+    converged: np.ndarray  # (L,) bool
+    steps: np.ndarray  # (L,) accepted steps of the last cycle
+    h_next: np.ndarray  # (L,) next step proposal [rad]
+
+
+def scales(X: np.ndarray, omega: float, a_p: float, n_states: int) -> np.ndarray:
+    """State scales per lane: A_p X for V [m^3], A_p X ω for the flows [m^3/s]."""
+    sc = np.empty((len(X), n_states))
+    sc[:, 0] = a_p * X
+    sc[:, 1:] = (a_p * X * omega)[:, None]
+    return sc
+
+
+def periodic_states(
+    packed: tuple,
+    X: np.ndarray,
+    y_guess: np.ndarray,
+    *,
+    harmonics: int,
+    force_scale: np.ndarray,
+    h0: np.ndarray | None = None,
+    tol: float = DEFAULT_TOL,
+    rtol: float = DEFAULT_RTOL,
+    max_cycles: int = 60,
+    backend: str | None = None,
+    on_failure=None,
+) -> PeriodicOut:
+    """Periodic steady states for the lanes ``X`` of one system (one frequency).
+
+    Parameters
+    ----------
+    packed : tuple
+        :func:`~.kernel.pack` of the system.
+    X : numpy.ndarray, shape (L,)
+        Amplitudes [m].
+    y_guess : numpy.ndarray, shape (L, S)
+        Start guesses (rest, or the periodic state at a neighbouring frequency).
+    harmonics : int
+        Harmonics of F_T to integrate.
+    force_scale : numpy.ndarray, shape (L,)
+        A scale of F_T's amplitude per lane (sets the quadratures' absolute tolerance) [N].
+    h0 : numpy.ndarray, optional
+        First step per lane [rad].
+    tol, rtol, max_cycles
+        Convergence tolerance, integrator tolerance, most cycles per lane.
+    backend : str, optional
+        Kernel backend.
+    on_failure : callable(lane, status_row, X_lane)
+        Called (and expected to raise) when a lane leaves a law's domain.
+    """
+    X = np.asarray(X, float)
+    L, S = y_guess.shape
+    c = packed[0]
+    omega, a_p = c[8], c[0]
+    scale = scales(X, omega, a_p, S)
+    atol_y = rtol * scale
+    atol_f = rtol * 2.0 * np.pi * np.asarray(force_scale, float)
+    y = np.array(y_guess, float)
+    h = np.full(L, 2.0 * np.pi / 256) if h0 is None else np.array(h0, float)
+    cycles = np.zeros(L, int)
+    delta = np.full(L, np.inf)
+    resid = np.full(L, np.inf)
+    steps = np.zeros(L, int)
+    done = np.zeros(L, bool)
+    adapt = np.ones(L, bool)  # adapt the step grid on the next cycle
+    grid = np.zeros((L, kernel.MAX_GRID))
+    grid_n = np.zeros(L, np.int64)
+    prev = np.full((L, 1 + 2 * harmonics), np.nan)
+    base_y = y.copy()  # line search: where the current Newton step was taken
+    base_r = np.full(L, np.inf)  # ... the residual there
+    step = np.zeros((L, S))  # ... the step, scaled
+    lam = np.ones(L)  # ... and the fraction of it being tried
+    last: list = [None] * L
+    while not done.all():
+        for adaptive in (True, False):
+            lanes = np.flatnonzero(~done & (adapt == adaptive))
+            if lanes.size == 0:
+                continue
+            out = kernel.cycle(
+                y[lanes], X[lanes], harmonics, packed, rtol=rtol, atol_y=atol_y[lanes],
+                atol_f=atol_f[lanes], h0=h[lanes], jacobian=True, backend=backend,
+                grid=None if adaptive else grid[lanes], grid_n=None if adaptive else grid_n[lanes],
+            )  # fmt: skip
+            coef = series(out.quad, harmonics)
+            for i, lane in enumerate(lanes):
+                cycles[lane] += 1
+                code = out.status[i, 0]
+                if adaptive:
+                    grid_n[lane] = out.grid_n[i]
+                    grid[lane, : out.grid_n[i]] = out.grid[i, : out.grid_n[i]]
+                    h[lane] = out.h_next[i]
+                elif code == kernel.STATUS_READAPT:
+                    adapt[lane] = True  # a replayed step left the domain: adapt from the same y
+                    continue
+                if code != kernel.STATUS_OK and on_failure is not None:
+                    on_failure(lane, out.status[i], X[lane])
+                d = coef[i] - prev[lane]
+                f1 = float(np.hypot(coef[i, 1], coef[i, 1 + harmonics])) or 1.0
+                change = abs(d[0]) + np.hypot(d[1 : 1 + harmonics], d[1 + harmonics :]).sum()
+                delta[lane] = float(change / f1) if np.isfinite(change) else np.inf
+                prev[lane] = coef[i]
+                resid[lane] = float(np.max(np.abs((out.y_end[i] - y[lane]) / scale[lane])))
+                steps[lane] = int(out.steps[i, 0])
+                last[lane] = _row(out, i)
+                if (delta[lane] < tol and resid[lane] < tol) or cycles[lane] >= max_cycles:
+                    done[lane] = True
+                    continue
+                # adapt the grid again while the orbit still moves, or when the grid no
+                # longer meets the tolerance on it; otherwise replay it (a smooth map)
+                adapt[lane] = resid[lane] > READAPT_RESIDUAL or (
+                    not adaptive and out.status[i, 3] > REPLAY_ERROR
+                )
+                if adapt[lane]:
+                    prev[lane] = np.nan
+                if resid[lane] > (1.0 - 0.1 * lam[lane]) * base_r[lane]:
+                    # Newton's step did not reduce the residual: halve it (line search), and
+                    # after a few halvings fall back on the plain map y <- P(y)
+                    if lam[lane] > 1.0 / 16.0:
+                        lam[lane] *= 0.5
+                        y[lane] = base_y[lane] + lam[lane] * step[lane] * scale[lane]
+                        continue
+                    y[lane] = out.y_end[i]
+                    base_r[lane] = np.inf
+                    lam[lane] = 1.0
+                    continue
+                newton = _newton_step(y[lane], out.y_end[i], out.jac[i], scale[lane])
+                if newton is None:
+                    y[lane] = out.y_end[i]
+                    base_r[lane] = np.inf
+                    continue
+                base_y[lane] = y[lane]
+                base_r[lane] = resid[lane]
+                step[lane] = newton
+                lam[lane] = 1.0
+                y[lane] = y[lane] + newton * scale[lane]
+    conv = (delta < tol) & (resid < tol)
+    return PeriodicOut(y, last, cycles, delta, resid, conv, steps, h)
+
+
+def _row(out: kernel.CycleOut, i: int) -> kernel.CycleOut:
+    return kernel.CycleOut(
+        out.y_end[i : i + 1],
+        out.quad[i : i + 1],
+        out.extremes[i : i + 1],
+        out.status[i : i + 1],
+        out.steps[i : i + 1],
+        out.h_next[i : i + 1],
+        None if out.jac is None else out.jac[i : i + 1],
+    )
+
+
+def _newton_step(y, y_end, phi, scale):
+    """Newton's step on P(y) − y = 0 in scaled variables, or None if it is unusable."""
+    r = (y_end - y) / scale
+    a = phi * scale[None, :] / scale[:, None] - np.eye(len(y))
+    try:
+        step = np.linalg.solve(a, -r)
+    except np.linalg.LinAlgError:
+        return None
+    if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 10.0:
+        return None
+    return step

@@ -1,0 +1,397 @@
+"""The periodic steady state at one test point, with its time history (sections 4.2–4.3).
+
+:func:`steady_state` is what ``hydromount simulate`` runs, and what the comparator and the
+dynamic fit call: x(t) = X sin ωt about the static equilibrium, the periodic response found by
+Newton's method on the one-cycle map (see :mod:`.periodic`), the Fourier filter of F_T
+(Eqs. 27–34) from quadratures integrated with the state, and Q_i1*, Q_i2* against ẋ
+(Eqs. 35–36).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import laws
+from ..datasets.timehistory import TimeHistory
+from ..errors import RangeWarning
+from ..params import MountParams
+from . import kernel, periodic
+from .equilibrium import Equilibrium, equilibrium
+from .fourier import Harmonics
+from .model import chamber_volumes, lower_pressure, transmitted_force, upper_pressure
+from .solve import FrequencySolution, force_scale, range_problems, solve_frequency
+
+__all__ = ["DEFAULT_SAMPLES", "SteadyState", "steady_state"]
+
+#: Samples per cycle of the time-history arrays, unless asked otherwise.
+DEFAULT_SAMPLES = 512
+
+
+@dataclass
+class SteadyState:
+    """The periodic steady state at one frequency and amplitude (SI throughout).
+
+    Attributes
+    ----------
+    params_name : str or None
+        Name of the parameter set.
+    frequency_hz, amplitude_m : float
+        f [Hz] and X [m].
+    equilibrium : Equilibrium
+        The static state about which x moves.
+    harmonics : Harmonics
+        F_T0, F̂_Tm, φ_m of F_T (Eqs. 28–32), exact to the integrator's tolerance.
+    Q : numpy.ndarray of complex
+        Q_j* = q̂_j / (jωX) per track path (Eqs. 35–36) [m^2].
+    p1_min_pa, p1_max_pa : float
+        Extremes of the upper-chamber pressure over the cycle (absolute) [Pa].
+    cycles, delta_F, residual, tol, converged
+        Convergence: cycles integrated, last cycle-to-cycle change of F_T (relative), the
+        periodicity residual of the last cycle (scaled), the tolerance both had to meet.
+    steps_per_cycle : int
+        Accepted integrator steps of the last cycle.
+    loop_area_J, track_loss_J, rubber_loss_J : float
+        ∮ F_T dx over one cycle, and the energy dissipated in the track resistances and in b_r.
+    t, x, F_T, p1, p2, V1, V2 : numpy.ndarray
+        One steady cycle sampled at ``samples_per_cycle`` + 1 points from t = 0 to T
+        (x = X sin ωt) [s, m, N, Pa, Pa, m^3, m^3].
+    q : dict of str to numpy.ndarray
+        Path flows over that cycle, keyed ``q_i1``, ``q_i2``, … [m^3/s].
+    """
+
+    params_name: str | None
+    frequency_hz: float
+    amplitude_m: float
+    equilibrium: Equilibrium
+    harmonics: Harmonics
+    Q: np.ndarray
+    p1_min_pa: float
+    p1_max_pa: float
+    cycles: int
+    delta_F: float
+    residual: float
+    tol: float
+    converged: bool
+    steps_per_cycle: int
+    loop_area_J: float
+    track_loss_J: float
+    rubber_loss_J: float
+    t: np.ndarray
+    x: np.ndarray
+    F_T: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    V1: np.ndarray
+    V2: np.ndarray
+    q: dict[str, np.ndarray]
+    preload_n: float | None = None
+    path_names: tuple[str, ...] = ()
+    p_atm_pa: float = laws.P_ATM_PA
+    _resample: object = field(default=None, repr=False)
+
+    # ---- the paper's frequency-response quantities (Eqs. 33-36)
+    @property
+    def K_N_m(self) -> float:
+        """K = F̂_T1 / X (Eq. 34) [N/m]."""
+        return float(self.harmonics.amplitude[0] / self.amplitude_m)
+
+    @property
+    def phi_K_rad(self) -> float:
+        """φ_K, phase lead of F_T over x (Eq. 34) [rad]."""
+        return float(self.harmonics.phase[0])
+
+    @property
+    def F_T0_N(self) -> float:
+        """F_T0, mean of F_T (Eq. 28) [N]."""
+        return float(self.harmonics.mean)
+
+    @property
+    def q_i1(self) -> np.ndarray:
+        return self.q["q_i1"]
+
+    @property
+    def q_i2(self) -> np.ndarray:
+        return self.q["q_i2"]
+
+    @property
+    def Q_i1_m2(self) -> float:
+        """Q_i1 = |q̂_i1| / |ẋ̂| (Eq. 35) [m^2]."""
+        return float(abs(self.Q[0]))
+
+    @property
+    def phi_qi1_rad(self) -> float:
+        """φ_qi1, phase lead of q_i1 over ẋ (Eq. 35) [rad]."""
+        return float(np.angle(self.Q[0]))
+
+    @property
+    def Q_i2_m2(self) -> float:
+        """Q_i2 (Eq. 36) [m^2] (NaN-free: 0 for a one-path track)."""
+        return float(abs(self.Q[1])) if len(self.Q) > 1 else 0.0
+
+    @property
+    def phi_qi2_rad(self) -> float:
+        """φ_qi2 (Eq. 36) [rad]."""
+        return float(np.angle(self.Q[1])) if len(self.Q) > 1 else 0.0
+
+    @property
+    def energy_balance(self) -> float:
+        """(∮F_T dx − dissipation) / ∮F_T dx: zero for an exact periodic solution [-]."""
+        loss = self.track_loss_J + self.rubber_loss_J
+        return float((self.loop_area_J - loss) / self.loop_area_J) if self.loop_area_J else 0.0
+
+    # ---- outputs
+    def to_timehistory(self, cycles: int = 1, samples_per_cycle: int | None = None) -> TimeHistory:
+        """The steady state as a ``timehistory`` (source ``predicted``), time from 0 with
+        x = X sin ωt, ``cycles`` whole cycles at ``samples_per_cycle`` (default: as stored)."""
+        stored = len(self.t) - 1
+        arrs = (
+            self if samples_per_cycle in (None, stored) else self._resample(int(samples_per_cycle))
+        )
+        period = 1.0 / self.frequency_hz
+        reps = max(int(cycles), 1)
+
+        def tile(a):
+            return np.concatenate([np.asarray(a)[:-1]] * reps + [np.asarray(a)[-1:]])
+
+        t = np.concatenate([arrs.t[:-1] + k * period for k in range(reps)] + [[reps * period]])
+        signals = {"p1": tile(arrs.p1), "p2": tile(arrs.p2), "V1": tile(arrs.V1),
+                   "V2": tile(arrs.V2)}  # fmt: skip
+        for name, v in arrs.q.items():
+            signals[name] = tile(v)
+        return TimeHistory(
+            t=t,
+            x=self.amplitude_m * np.sin(2.0 * np.pi * self.frequency_hz * t),
+            F_T=tile(arrs.F_T),
+            frequency_hz=self.frequency_hz,
+            amplitude_m=self.amplitude_m,
+            signals=signals,
+            preload_n=self.preload_n,
+            channel=self.params_name,
+            source="predicted",
+            metadata={"model": "Kim & Singh (1993) Eqs. 14, 19-26", "generator": "hydromount"},
+        )
+
+    def to_dict(self) -> dict:
+        """Machine-readable results (units in the keys), as printed by ``--json``."""
+        h = self.harmonics
+        out = {
+            "params": self.params_name,
+            "frequency_Hz": self.frequency_hz,
+            "amplitude_mm": self.amplitude_m * 1e3,
+            "equilibrium": self.equilibrium.to_dict(),
+            "F_T0_N": self.F_T0_N,
+            "harmonics": [
+                {
+                    "m": m + 1,
+                    "amplitude_N": float(h.amplitude[m]),
+                    "phase_deg": float(np.degrees(h.phase[m])),
+                }
+                for m in range(len(h.amplitude))
+            ],
+            "K_N_per_mm": self.K_N_m * 1e-3,
+            "phi_K_deg": float(np.degrees(self.phi_K_rad)),
+            "p1_min_kPa": self.p1_min_pa / laws.KPA_PA,
+            "p1_max_kPa": self.p1_max_pa / laws.KPA_PA,
+            "loop_area_J": self.loop_area_J,
+            "dissipated_J": self.track_loss_J + self.rubber_loss_J,
+            "convergence": {
+                "converged": bool(self.converged),
+                "cycles": int(self.cycles),
+                "delta_F": float(self.delta_F),
+                "residual": float(self.residual),
+                "tol": float(self.tol),
+                "steps_per_cycle": int(self.steps_per_cycle),
+            },
+        }
+        for j, name in enumerate(self.path_names):
+            out[f"Q_i{j + 1}_cm2"] = float(abs(self.Q[j]) * 1e4)
+            out[f"phi_qi{j + 1}_deg"] = float(np.degrees(np.angle(self.Q[j])))
+            out[f"path{j + 1}_name"] = name
+        return out
+
+    def summary(self) -> str:
+        """The harmonics table and the frequency-response quantities, as text."""
+        h = self.harmonics
+        lines = [
+            f"steady state of {self.params_name or 'mount'} at f = {self.frequency_hz:g} Hz, "
+            f"X = {self.amplitude_m * 1e3:g} mm",
+            f"  F_T0 = {self.F_T0_N:.4g} N (mean, Eq. 28)",
+            "   m   F_Tm [N]   phi_m [deg]",
+        ]
+        for m in range(len(h.amplitude)):
+            lines.append(f"  {m + 1:2d} {h.amplitude[m]:10.4g} {np.degrees(h.phase[m]):12.3f}")
+        phi_k = np.degrees(self.phi_K_rad)
+        lines.append(f"  K     = {self.K_N_m * 1e-3:.5g} N/mm,  phi_K = {phi_k:.4f} deg")
+        for j, name in enumerate(self.path_names):
+            lines.append(
+                f"  Q_i{j + 1} ({name}) = {abs(self.Q[j]) * 1e4:.5g} cm^2,  "
+                f"phi_qi{j + 1} = {np.degrees(np.angle(self.Q[j])):.3f} deg"
+            )
+        lines += [
+            f"  p1 min/max = {self.p1_min_pa / 1e3:.4g} / {self.p1_max_pa / 1e3:.4g} kPa (abs)",
+            f"  loop area {self.loop_area_J:.5g} J, "
+            f"dissipated {self.track_loss_J + self.rubber_loss_J:.5g} J",
+            f"  convergence: {'converged' if self.converged else 'NOT converged'} after "
+            f"{self.cycles} cycles; cycle-to-cycle change of F_T {self.delta_F:.1e}, "
+            f"periodicity residual {self.residual:.1e} (tol {self.tol:.0e}); "
+            f"{self.steps_per_cycle} steps/cycle",
+        ]
+        return "\n".join(lines)
+
+    def plot(self, path=None):
+        """The paper's Fig. 6/8 views: x(t) and F_T(t), the F_T–x loop, p1(t), the p1–x loop."""
+        from .plots import plot_steady_state
+
+        return plot_steady_state(self, path)
+
+
+@dataclass
+class _Samples:
+    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}."""
+
+    t: np.ndarray
+    F_T: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    V1: np.ndarray
+    V2: np.ndarray
+    q: dict
+
+
+def _sample_arrays(params, sol: FrequencySolution, lane: int, n: int, rtol: float, backend):
+    """States at θ_i = 2π i / n over one cycle from the periodic state, and derived signals."""
+    s = sol.system
+    packed = kernel.pack(s)
+    X = sol.X[lane : lane + 1]
+    scale = periodic.scales(X, s.omega, s.piston_area_m2, 1 + s.n_paths)
+    out = kernel.cycle(
+        sol.y0[lane : lane + 1], X, sol.harmonics, packed, rtol=rtol, atol_y=rtol * scale,
+        atol_f=rtol * 2 * np.pi * force_scale(s, X), n_samples=n, backend=backend,
+    )  # fmt: skip
+    rec = out.record[0]
+    t = np.arange(n + 1) / (n * s.frequency_hz)
+    x = X[0] * np.sin(2 * np.pi * np.arange(n + 1) / n)
+    xd = X[0] * s.omega * np.cos(2 * np.pi * np.arange(n + 1) / n)
+    V1, V2 = chamber_volumes(rec[:, 0], x, s)
+    p1 = upper_pressure(V1, s)
+    p2 = lower_pressure(V2, s)
+    F = transmitted_force(x, xd, p1, s)
+    q = {f"q_i{j + 1}": rec[:, 1 + j] for j in range(s.n_paths)}
+
+    return _Samples(t, F, p1, p2, V1, V2, q)
+
+
+def steady_state(
+    params: MountParams,
+    frequency_hz: float,
+    amplitude_m: float,
+    *,
+    harmonics: int = 5,
+    samples_per_cycle: int = DEFAULT_SAMPLES,
+    tol: float = periodic.DEFAULT_TOL,
+    rtol: float = periodic.DEFAULT_RTOL,
+    max_cycles: int = 60,
+    equilibrium_method: str = "paper",
+    eq: Equilibrium | None = None,
+    backend: str | None = None,
+) -> SteadyState:
+    """Periodic steady state of the mount for x(t) = X sin ωt (Eqs. 1, 14, 19–36).
+
+    Parameters
+    ----------
+    params : MountParams
+        The parameter set (:func:`hydromount.datasets.load_params`).
+    frequency_hz : float
+        Excitation frequency f [Hz].
+    amplitude_m : float
+        Stroke amplitude X [m].
+    harmonics : int, optional
+        Highest harmonic M of the Fourier filter, default 5.
+    samples_per_cycle : int, optional
+        Samples of the stored cycle (time history), default 512.
+    tol : float, optional
+        Tolerance of the cycle-to-cycle change of F_T and of the periodicity residual.
+    rtol : float, optional
+        Relative tolerance of the integrator's step control.
+    max_cycles : int, optional
+        Most cycles to integrate; ``converged`` says whether ``tol`` was met.
+    equilibrium_method : {"paper", "exact"}, optional
+        See :func:`equilibrium`; ignored when ``eq`` is given.
+    eq : Equilibrium, optional
+        A static state to use instead.
+    backend : {"numba", "python"}, optional
+        Integrator backend (default: numba when installed).
+
+    Returns
+    -------
+    SteadyState
+
+    Raises
+    ------
+    DomainError
+        The state leaves a law's domain (V2 ≤ 0): which law, which volume, at what time.
+
+    Warns
+    -----
+    RangeWarning
+        The state leaves a law's fitted range (once per law).
+
+    Examples
+    --------
+    >>> from hydromount.datasets import load_params
+    >>> ss = steady_state(load_params("kim-singh-1993-N"), 10.0, 0.5e-3)
+    >>> round(ss.K_N_m / 1e3, 1), round(float(np.degrees(ss.phi_K_rad)), 2)
+    (342.6, 77.67)
+    """
+    if not frequency_hz > 0 or not amplitude_m > 0:
+        raise ValueError("frequency and amplitude must be positive")
+    eq = equilibrium(params, equilibrium_method) if eq is None else eq
+    sol = solve_frequency(
+        params, eq, frequency_hz, np.array([amplitude_m]), harmonics=harmonics, tol=tol,
+        rtol=rtol, max_cycles=max_cycles, backend=backend,
+    )  # fmt: skip
+    seen = set()
+    for key, _excess, message in range_problems(params, sol):
+        if key not in seen:
+            seen.add(key)
+            warnings.warn(f"{message} ({key})", RangeWarning, stacklevel=2)
+
+    def resample(n):
+        return _sample_arrays(params, sol, 0, n, rtol, backend)
+
+    arr = resample(int(samples_per_cycle))
+    ext = sol.extremes[0]
+    return SteadyState(
+        params_name=params.name,
+        frequency_hz=float(frequency_hz),
+        amplitude_m=float(amplitude_m),
+        equilibrium=eq,
+        harmonics=sol.harmonics_of(0),
+        Q=sol.Q[0],
+        p1_min_pa=float(min(ext[0, kernel.EXT_P1MIN], arr.p1.min())),
+        p1_max_pa=float(max(ext[0, kernel.EXT_P1MAX], arr.p1.max())),
+        cycles=int(sol.cycles[0]),
+        delta_F=float(sol.delta_F[0]),
+        residual=float(sol.residual[0]),
+        tol=float(tol),
+        converged=bool(sol.converged[0]),
+        steps_per_cycle=int(sol.steps[0]),
+        loop_area_J=float(sol.energy[0, 0]),
+        track_loss_J=float(sol.energy[0, 1]),
+        rubber_loss_J=float(sol.energy[0, 2]),
+        t=arr.t,
+        x=amplitude_m * np.sin(2 * np.pi * frequency_hz * arr.t),
+        F_T=arr.F_T,
+        p1=arr.p1,
+        p2=arr.p2,
+        V1=arr.V1,
+        V2=arr.V2,
+        q=arr.q,
+        preload_n=params.operating.preload_N,
+        path_names=tuple(p.name for p in params.track),
+        p_atm_pa=params.operating.p_atm_pa,
+        _resample=resample,
+    )
