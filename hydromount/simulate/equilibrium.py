@@ -87,6 +87,8 @@ def _upper_volume(params: MountParams, gauge_pa: float) -> float:
         hi *= 2.0
     # Eq. (15) dips below zero gauge for V1 < (6.4/34.07)^6 cc; bracket above the dip.
     lo = _zero_crossing(upper)
+    if float(upper.gauge_pa(lo)) >= gauge_pa:
+        return lo  # within the dip of Eq. (15) just above V1 = 0 (below 1e-4 cc)
     return float(brentq(lambda v: float(upper.gauge_pa(v)) - gauge_pa, lo, hi, xtol=1e-18))
 
 
