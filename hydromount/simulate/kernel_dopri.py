@@ -185,8 +185,10 @@ def _cycle(
                     slope = 0.0
                     for t in range(ee.shape[0]):
                         kind = kinds[t]
-                        if kind >= 0:
-                            term = cf[t] * vv ** (kind // 2)
+                        if kind >= 0:  # whole or half power: products (the same in
+                            term = cf[t]  # both backends, unlike pow)
+                            for _ in range(kind // 2):
+                                term *= vv
                             if kind % 2 == 1:
                                 term *= math.sqrt(vv)
                         else:
