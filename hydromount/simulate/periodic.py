@@ -31,6 +31,8 @@ DEFAULT_RTOL = 1e-8
 DEFAULT_TOL = 1e-7
 #: A replayed step grid whose largest error estimate exceeds this many tolerances is re-adapted.
 REPLAY_ERROR = 4.0
+#: Below this periodicity residual the next cycle skips the variational equations.
+JACOBIAN_RESIDUAL = 1e-9
 #: While the periodicity residual is above this, every cycle adapts its own step grid.
 READAPT_RESIDUAL = 1e-3
 
@@ -119,7 +121,7 @@ def periodic_states(
     steps = np.zeros(L, int)
     done = np.zeros(L, bool)
     adapt = np.ones(L, bool)  # adapt the step grid on the next cycle
-    grid = np.zeros((L, kernel.MAX_GRID))
+    grids: list[np.ndarray | None] = [None] * L  # each lane's step grid (a view)
     grid_n = np.zeros(L, np.int64)
     prev = np.full((L, 1 + 2 * harmonics), np.nan)
     base_y = y.copy()  # line search: where the current Newton step was taken
@@ -132,10 +134,17 @@ def periodic_states(
             lanes = np.flatnonzero(~done & (adapt == adaptive))
             if lanes.size == 0:
                 continue
+            grid = None
+            if not adaptive:
+                width = int(grid_n[lanes].max())
+                grid = np.stack([grids[lane][:width] for lane in lanes])
+            # the monodromy matrix is needed for Newton's step only: not on a cycle that will
+            # most likely be the last (residual already far below the tolerance's square root)
+            jac = not np.all(resid[lanes] < JACOBIAN_RESIDUAL)
             out = kernel.cycle(
                 y[lanes], X[lanes], harmonics, packed, rtol=rtol, atol_y=atol_y[lanes],
-                atol_f=atol_f[lanes], h0=h[lanes], jacobian=True, backend=backend,
-                grid=None if adaptive else grid[lanes], grid_n=None if adaptive else grid_n[lanes],
+                atol_f=atol_f[lanes], h0=h[lanes], jacobian=jac, backend=backend,
+                grid=grid, grid_n=None if adaptive else grid_n[lanes],
             )  # fmt: skip
             coef = series(out.quad, harmonics)
             for i, lane in enumerate(lanes):
@@ -143,7 +152,7 @@ def periodic_states(
                 code = out.status[i, 0]
                 if adaptive:
                     grid_n[lane] = out.grid_n[i]
-                    grid[lane, : out.grid_n[i]] = out.grid[i, : out.grid_n[i]]
+                    grids[lane] = out.grid[i]  # the full row: the stack below pads
                     h[lane] = out.h_next[i]
                 elif code == kernel.STATUS_READAPT:
                     adapt[lane] = True  # a replayed step left the domain: adapt from the same y
@@ -178,6 +187,10 @@ def periodic_states(
                     y[lane] = out.y_end[i]
                     base_r[lane] = np.inf
                     lam[lane] = 1.0
+                    continue
+                if out.jac is None:  # a cycle without the matrix: the plain map
+                    y[lane] = out.y_end[i]
+                    base_r[lane] = np.inf
                     continue
                 newton = _newton_step(y[lane], out.y_end[i], out.jac[i], scale[lane])
                 if newton is None:

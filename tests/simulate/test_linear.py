@@ -39,3 +39,29 @@ def test_static_limit(params_n):
     c2 = 1.0 / float(params_n.lower_chamber.slope(eq.V2_m3))
     expect = params_n.rubber.stiffness_N_m + params_n.rubber.piston_area_m2**2 / (c1 + c2)
     np.testing.assert_allclose(abs(linear_stiffness(params_n, 1e-6)), expect, rtol=1e-9)
+
+
+def test_rubber_table_and_power_law(params_n, with_track_law):
+    """k_r(f), b_r(f) from an interpolated table enter both models alike (Eq. 14)."""
+    from dataclasses import replace
+
+    from hydromount.params import Rubber
+
+    table = Rubber(5.027e-3, (1.8e5, 2.2e5, 2.6e5), (50.0, 120.0, 200.0), (1.0, 20.0, 50.0))
+    p = replace(with_track_law(params_n, 2.0, 1e-3), rubber=table)
+    for f in (4.0, 33.0):
+        ss = steady_state(p, f, X_SMALL, samples_per_cycle=64)
+        np.testing.assert_allclose(ss.K_N_m, abs(linear_stiffness(p, f)), rtol=5e-3)
+        np.testing.assert_allclose(ss.phi_K_rad, np.angle(linear_stiffness(p, f)), atol=5e-3)
+
+
+def test_power_law_energy_balance(params_n):
+    from dataclasses import replace
+
+    paths = tuple(
+        replace(t, law="power", k_kPa_per_lpm_n=t.k_kPa_per_lpm2, exponent=1.75)
+        for t in params_n.track
+    )
+    ss = steady_state(replace(params_n, track=paths), 12.0, 0.7e-3, samples_per_cycle=2048)
+    assert ss.converged
+    np.testing.assert_allclose(np.trapezoid(ss.F_T, ss.x), ss.track_loss_J, rtol=1e-3)

@@ -1,0 +1,199 @@
+"""Speed and accuracy of the frequency-amplitude map (issue 3): hydromount against solve_ivp.
+
+Runs, in one process:
+
+1. hydromount's map: 50 frequencies 1–50 Hz × 10 amplitudes 0.1–1.0 mm, channel code N
+   (``hydromount.simulate.sweep``), several times; the median wall time.  The numba JIT cost
+   is measured apart: in a child process with an empty cache (compile) and here (cache load).
+2. The baseline written the obvious way: ``scipy.integrate.solve_ivp(method="LSODA",
+   rtol=1e-6)`` from rest for 12 cycles, the last 4 kept, sampled at 256 points per cycle and
+   filtered by least squares (hydromount.simulate.fourier_filter).  It is timed on a subset of
+   the map points and scaled to the 500 points (printed as such).
+3. A tight reference on 11 map points: LSODA at rtol = 1e-10 from rest, with the Fourier
+   integrals of F_T integrated as extra states (no sampling error), cycle after cycle until its
+   own K changes by less than 1e-10 from one cycle to the next.
+
+Prints both wall times, their ratio, and the largest |ΔK|/K and |Δφ_K| of each method against
+the reference.  Usage: ``python benchmarks/sweep.py [--repeat N] [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from hydromount.datasets import load_params
+from hydromount.simulate import fourier_filter, sweep
+from hydromount.simulate.kernel import default_backend
+from hydromount.simulate.model import rhs, system, transmitted_force, upper_pressure
+
+FREQS = np.linspace(1.0, 50.0, 50)
+AMPS = np.linspace(0.1e-3, 1.0e-3, 10)
+#: The 11 reference points (f [Hz], X [m]): low, near the track resonance, the trapped-air
+#: regime at large X, high frequency, and the two points where hydromount's map differs most
+#: from its own rtol = 1e-11 solution (39 Hz / 0.9 mm and 47 Hz / 0.6 mm).
+REF_POINTS = [
+    (1.0, 1e-3), (5.0, 0.5e-3), (8.0, 1e-3), (10.0, 0.3e-3), (12.0, 0.8e-3),
+    (15.0, 0.5e-3), (15.0, 1e-3), (22.0, 0.2e-3), (39.0, 0.9e-3), (47.0, 0.6e-3),
+    (50.0, 0.1e-3),
+]  # fmt: skip
+#: The baseline's timing subset: 10 frequencies × 2 amplitudes, plus the reference points.
+BASE_FREQS = [1.0, 5.0, 8.0, 10.0, 12.0, 15.0, 22.0, 30.0, 35.0, 50.0]
+BASE_AMPS = [0.3e-3, 1e-3]
+
+
+def _fun(s, X, with_quad):
+    w = s.omega
+
+    def fun(t, y):
+        x, xd = X * np.sin(w * t), X * w * np.cos(w * t)
+        dy = rhs(t, y[:3], (x, xd), s)
+        if not with_quad:
+            return dy
+        v1 = s.V1_bar_m3 + y[0] - s.piston_area_m2 * x
+        F = transmitted_force(x, xd, upper_pressure(v1, s), s)
+        return np.concatenate([dy, [F * np.sin(w * t), F * np.cos(w * t)]])
+
+    return fun
+
+
+def baseline_point(params, f, X):
+    """The obvious way: LSODA, rtol 1e-6, 12 cycles from rest, the last 4 filtered."""
+    s = system(params, f)
+    T = 1.0 / f
+    scale = np.array([s.piston_area_m2 * X] + [s.piston_area_m2 * X * s.omega] * 2)
+    t_eval = np.linspace(8 * T, 12 * T, 4 * 256 + 1)
+    sol = solve_ivp(_fun(s, X, False), (0.0, 12 * T), np.zeros(3), method="LSODA", rtol=1e-6,
+                    atol=1e-6 * scale, t_eval=t_eval)  # fmt: skip
+    x = X * np.sin(s.omega * sol.t)
+    v1 = s.V1_bar_m3 + sol.y[0] - s.piston_area_m2 * x
+    F = transmitted_force(x, X * s.omega * np.cos(s.omega * sol.t), upper_pressure(v1, s), s)
+    h = fourier_filter(sol.t[:-1], F[:-1], f, harmonics=5)
+    return h.amplitude[0] / X, h.phase[0]
+
+
+def reference_point(params, f, X, max_cycles=80):
+    """LSODA at rtol 1e-10 with the Fourier integrals as states, until K settles to 1e-10."""
+    s = system(params, f)
+    T = 1.0 / f
+    scale = np.array([s.piston_area_m2 * X] + [s.piston_area_m2 * X * s.omega] * 2)
+    fscale = 1e6 * X * T
+    atol = 1e-10 * np.concatenate([scale, [fscale, fscale]])
+    y = np.zeros(5)
+    k_prev = None
+    for n in range(max_cycles):
+        y[3:] = 0.0
+        sol = solve_ivp(_fun(s, X, True), (n * T, (n + 1) * T), y, method="LSODA", rtol=1e-10,
+                        atol=atol)  # fmt: skip
+        y = sol.y[:, -1].copy()
+        a, b = 2 * y[3] / T, 2 * y[4] / T
+        k, phi = np.hypot(a, b) / X, np.arctan2(b, a)
+        if k_prev is not None and abs(k - k_prev) < 1e-10 * k:
+            return k, phi, n + 1
+        k_prev = k
+    return k, phi, max_cycles
+
+
+def jit_compile_seconds() -> float | None:
+    """Compile time of the kernel in a child process with an empty numba cache."""
+    if default_backend() != "numba":
+        return None
+    code = (
+        "import time, numpy as np;"
+        "from hydromount.datasets import load_params;"
+        "from hydromount.simulate import steady_state;"
+        "p = load_params('kim-singh-1993-N'); t = time.perf_counter();"
+        "steady_state(p, 50.0, 1e-4, samples_per_cycle=16);"
+        "print(time.perf_counter() - t)"
+    )
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        root = str(Path(__file__).resolve().parents[1])
+        env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                             text=True, check=True, cwd=root)  # fmt: skip
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=7, help="timed repeats of the map (median)")
+    ap.add_argument("--quick", action="store_true", help="fewer baseline and reference points")
+    args = ap.parse_args()
+    params = load_params("kim-singh-1993-N")
+    print(f"hydromount backend: {default_backend()}; machine: {os.cpu_count()} cores")
+
+    compile_s = jit_compile_seconds()
+    t0 = time.perf_counter()
+    sweep(params, [50.0], [1e-4])
+    first_s = time.perf_counter() - t0
+    if compile_s is not None:
+        print(f"numba JIT: compile {compile_s:.2f} s (empty cache, child process); "
+              f"first call here {first_s:.2f} s (cache load)")  # fmt: skip
+
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        res = sweep(params, FREQS, AMPS)
+        times.append(time.perf_counter() - t0)
+    t_hm = float(np.median(times))
+    print(f"hydromount map 50 x 10 = 500 points: median {t_hm:.3f} s over {args.repeat} runs "
+          f"(min {min(times):.3f}, max {max(times):.3f}); {res.converged.sum()} of 500 converged "
+          f"(tol {res.tol:g}); mean cycles/point {res.cycles.mean():.2f}, "
+          f"mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
+
+    base_pts = [(f, x) for f in BASE_FREQS for x in BASE_AMPS]
+    base_pts += [p for p in REF_POINTS if p not in base_pts]
+    if args.quick:
+        base_pts = REF_POINTS[:4]
+    base = {}
+    base_t = []
+    for f, x in base_pts:
+        t0 = time.perf_counter()
+        base[(f, x)] = baseline_point(params, f, x)
+        base_t.append(time.perf_counter() - t0)
+    per_point = float(np.median(base_t))
+    t_base = per_point * FREQS.size * AMPS.size
+    print(f"baseline solve_ivp LSODA rtol=1e-6 (12 cycles from rest, last 4 kept): timed on "
+          f"{len(base_pts)} map points, median {per_point * 1e3:.0f} ms/point (mean "
+          f"{np.mean(base_t) * 1e3:.0f}), scaled to 500 points: {t_base:.1f} s")  # fmt: skip
+    print(f"ratio baseline / hydromount: {t_base / t_hm:.0f}x")
+
+    ref_pts = REF_POINTS[:4] if args.quick else REF_POINTS
+    dk_hm, dp_hm, dk_b, dp_b = [], [], [], []
+    print("reference LSODA rtol=1e-10 with integrated Fourier sums:")
+    print("    f [Hz]  X [mm]   K_ref [N/mm]  phi_ref [deg]  cycles  dK/K hydromount  "
+          "dphi [deg]    dK/K baseline  dphi [deg]")  # fmt: skip
+    for f, x in ref_pts:
+        k_ref, phi_ref, n = reference_point(params, f, x)
+        i, j = (
+            int(np.argmin(abs(res.frequencies_hz - f))),
+            int(np.argmin(abs(res.amplitudes_m - x))),
+        )
+        dk_hm.append(abs(res.K[i, j] / k_ref - 1))
+        dp_hm.append(abs(np.degrees(res.phi_K[i, j] - phi_ref)))
+        kb, pb = base[(f, x)]
+        dk_b.append(abs(kb / k_ref - 1))
+        dp_b.append(abs(np.degrees(pb - phi_ref)))
+        print(f"  {f:8g} {x * 1e3:7g} {k_ref / 1e3:14.4f} {np.degrees(phi_ref):14.5f} {n:7d} "
+              f"{dk_hm[-1]:16.1e} {dp_hm[-1]:11.1e} {dk_b[-1]:16.1e} {dp_b[-1]:11.1e}")  # fmt: skip
+    print(f"max deviation from the reference on {len(ref_pts)} points: hydromount |dK|/K = "
+          f"{max(dk_hm):.1e}, |dphi_K| = {max(dp_hm):.1e} deg; baseline |dK|/K = {max(dk_b):.1e}, "
+          f"|dphi_K| = {max(dp_b):.1e} deg")  # fmt: skip
+    ok = t_hm < 1.0 and t_base / t_hm >= 30 and max(dk_hm) <= 1e-4 and max(dp_hm) <= 0.01
+    print(f"targets (map < 1 s, >= 30x, |dK|/K <= 1e-4, |dphi| <= 0.01 deg): "
+          f"{'met' if ok else 'NOT met'}")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
