@@ -169,9 +169,13 @@ class SteadyState:
             amplitude_m=self.amplitude_m,
             signals=signals,
             preload_n=self.preload_n,
-            channel=self.params_name,
+            channel=_channel_code(self.path_names) or self.params_name,
             source="predicted",
-            metadata={"model": "Kim & Singh (1993) Eqs. 14, 19-26", "generator": "hydromount"},
+            metadata={
+                "params": str(self.params_name),
+                "model": "Kim & Singh (1993) Eqs. 14, 19-26",
+                "generator": "hydromount simulate",
+            },
         )
 
     def to_dict(self) -> dict:
@@ -246,6 +250,12 @@ class SteadyState:
         from .plots import plot_steady_state
 
         return plot_steady_state(self, path)
+
+
+def _channel_code(path_names) -> str | None:
+    """The channel code shared by the path names (``N1``, ``N2`` → ``N``), if any."""
+    codes = {name.rstrip("0123456789") for name in path_names}
+    return codes.pop() if len(codes) == 1 and "" not in codes else None
 
 
 @dataclass
