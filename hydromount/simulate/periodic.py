@@ -52,7 +52,8 @@ class PeriodicOut:
     """Per lane: the periodic start state, the last cycle's kernel output, convergence info."""
 
     y0: np.ndarray  # (L, S) state at θ = 0 of the last cycle
-    out: list  # the last cycle's kernel.CycleOut, one per lane
+    quad: np.ndarray  # (L, NQ) the last cycle's quadratures
+    extremes: np.ndarray  # (L, 2, 6 + J) the last cycle's extremes
     cycles: np.ndarray  # (L,) cycles integrated
     delta_F: np.ndarray  # (L,) last cycle-to-cycle change of F_T (relative)
     residual: np.ndarray  # (L,) last periodicity residual (scaled)
@@ -128,7 +129,8 @@ def periodic_states(
     base_r = np.full(L, np.inf)  # ... the residual there
     step = np.zeros((L, S))  # ... the step, scaled
     lam = np.ones(L)  # ... and the fraction of it being tried
-    last: list = [None] * L
+    quad = np.zeros((L, kernel.quad_layout(harmonics, S - 1)["size"]))
+    extremes = np.zeros((L, 2, 6 + S - 1))
     while not done.all():
         for adaptive in (True, False):
             lanes = np.flatnonzero(~done & (adapt == adaptive))
@@ -146,86 +148,90 @@ def periodic_states(
                 atol_f=atol_f[lanes], h0=h[lanes], jacobian=jac, backend=backend,
                 grid=grid, grid_n=None if adaptive else grid_n[lanes],
             )  # fmt: skip
-            coef = series(out.quad, harmonics)
-            for i, lane in enumerate(lanes):
-                cycles[lane] += 1
-                code = out.status[i, 0]
-                if adaptive:
-                    grid_n[lane] = out.grid_n[i]
-                    grids[lane] = out.grid[i]  # the full row: the stack below pads
-                    h[lane] = out.h_next[i]
-                elif code == kernel.STATUS_READAPT:
-                    adapt[lane] = True  # a replayed step left the domain: adapt from the same y
-                    continue
-                if code != kernel.STATUS_OK and on_failure is not None:
-                    on_failure(lane, out.status[i], X[lane])
-                d = coef[i] - prev[lane]
-                f1 = float(np.hypot(coef[i, 1], coef[i, 1 + harmonics])) or 1.0
-                change = abs(d[0]) + np.hypot(d[1 : 1 + harmonics], d[1 + harmonics :]).sum()
-                delta[lane] = float(change / f1) if np.isfinite(change) else np.inf
-                prev[lane] = coef[i]
-                resid[lane] = float(np.max(np.abs((out.y_end[i] - y[lane]) / scale[lane])))
-                steps[lane] = int(out.steps[i, 0])
-                last[lane] = _row(out, i)
-                if (delta[lane] < tol and resid[lane] < tol) or cycles[lane] >= max_cycles:
-                    done[lane] = True
-                    continue
-                # adapt the grid again while the orbit still moves, or when the grid no
-                # longer meets the tolerance on it; otherwise replay it (a smooth map)
-                adapt[lane] = resid[lane] > READAPT_RESIDUAL or (
-                    not adaptive and out.status[i, 3] > REPLAY_ERROR
-                )
-                if adapt[lane]:
-                    prev[lane] = np.nan
-                if resid[lane] > (1.0 - 0.1 * lam[lane]) * base_r[lane]:
-                    # Newton's step did not reduce the residual: halve it (line search), and
-                    # after a few halvings fall back on the plain map y <- P(y)
-                    if lam[lane] > 1.0 / 16.0:
-                        lam[lane] *= 0.5
-                        y[lane] = base_y[lane] + lam[lane] * step[lane] * scale[lane]
-                        continue
-                    y[lane] = out.y_end[i]
-                    base_r[lane] = np.inf
-                    lam[lane] = 1.0
-                    continue
-                if out.jac is None:  # a cycle without the matrix: the plain map
-                    y[lane] = out.y_end[i]
-                    base_r[lane] = np.inf
-                    continue
-                newton = _newton_step(y[lane], out.y_end[i], out.jac[i], scale[lane])
-                if newton is None:
-                    y[lane] = out.y_end[i]
-                    base_r[lane] = np.inf
-                    continue
-                base_y[lane] = y[lane]
-                base_r[lane] = resid[lane]
-                step[lane] = newton
-                lam[lane] = 1.0
-                y[lane] = y[lane] + newton * scale[lane]
+            cycles[lanes] += 1
+            code = out.status[:, 0]
+            if adaptive:
+                grid_n[lanes] = out.grid_n
+                for i, lane in enumerate(lanes):
+                    grids[lane] = out.grid[i]  # the full row: the stack above pads
+                h[lanes] = out.h_next
+            # a replayed step that left the domain: adapt again from the same y
+            again = (code == kernel.STATUS_READAPT) & (not adaptive)
+            adapt[lanes[again]] = True
+            keep = ~again
+            for i in np.flatnonzero(keep & (code != kernel.STATUS_OK)):
+                if on_failure is not None:
+                    on_failure(lanes[i], out.status[i], X[lanes[i]])
+            lanes, out_i = lanes[keep], np.flatnonzero(keep)
+            if lanes.size == 0:
+                continue
+            coef = series(out.quad[out_i], harmonics)
+            d = coef - prev[lanes]
+            f1 = np.hypot(coef[:, 1], coef[:, 1 + harmonics])
+            f1 = np.where(f1 > 0, f1, 1.0)
+            change = np.abs(d[:, 0]) + np.hypot(d[:, 1 : 1 + harmonics], d[:, 1 + harmonics :]).sum(
+                1
+            )
+            delta[lanes] = np.where(np.isfinite(change), change / f1, np.inf)
+            prev[lanes] = coef
+            y_end = out.y_end[out_i]
+            r = (y_end - y[lanes]) / scale[lanes]
+            resid[lanes] = np.abs(r).max(axis=1)
+            steps[lanes] = out.steps[out_i, 0]
+            quad[lanes] = out.quad[out_i]
+            extremes[lanes] = out.extremes[out_i]
+            finished = ((delta[lanes] < tol) & (resid[lanes] < tol)) | (cycles[lanes] >= max_cycles)
+            done[lanes[finished]] = True
+            go = ~finished
+            lanes, y_end, r = lanes[go], y_end[go], r[go]
+            err_max = out.status[out_i[go], 3]
+            jac_m = None if out.jac is None else out.jac[out_i[go]]
+            # adapt the grid again while the orbit still moves, or when the grid no longer
+            # meets the tolerance on it; otherwise replay it (a smooth, deterministic map)
+            adapt[lanes] = (resid[lanes] > READAPT_RESIDUAL) | (
+                (not adaptive) & (err_max > REPLAY_ERROR)
+            )
+            prev[lanes[adapt[lanes]]] = np.nan
+            # Newton's step did not reduce the residual: halve it (a line search), and after
+            # a few halvings fall back on the plain map y <- P(y)
+            worse = resid[lanes] > (1.0 - 0.1 * lam[lanes]) * base_r[lanes]
+            halve = worse & (lam[lanes] > 1.0 / 16.0)
+            hl = lanes[halve]
+            lam[hl] *= 0.5
+            y[hl] = base_y[hl] + lam[hl, None] * step[hl] * scale[hl]
+            if jac_m is None:  # a cycle without the matrix: the plain map
+                newton, ok = None, np.zeros(len(lanes), bool)
+            else:
+                newton = _newton_steps(r, jac_m, scale[lanes])
+                size = np.abs(np.where(np.isfinite(newton), newton, np.inf)).max(axis=1)
+                ok = ~worse & (size <= 10.0)
+            plain = (worse & ~halve) | (~worse & ~ok)
+            pl = lanes[plain]
+            y[pl] = y_end[plain]
+            base_r[pl] = np.inf
+            lam[pl] = 1.0
+            nl = lanes[ok]
+            if nl.size:
+                base_y[nl] = y[nl]
+                base_r[nl] = resid[nl]
+                step[nl] = newton[ok]
+                lam[nl] = 1.0
+                y[nl] = y[nl] + newton[ok] * scale[nl]
     conv = (delta < tol) & (resid < tol)
-    return PeriodicOut(y, last, cycles, delta, resid, conv, steps, h)
+    return PeriodicOut(y, quad, extremes, cycles, delta, resid, conv, steps, h)
 
 
-def _row(out: kernel.CycleOut, i: int) -> kernel.CycleOut:
-    return kernel.CycleOut(
-        out.y_end[i : i + 1],
-        out.quad[i : i + 1],
-        out.extremes[i : i + 1],
-        out.status[i : i + 1],
-        out.steps[i : i + 1],
-        out.h_next[i : i + 1],
-        None if out.jac is None else out.jac[i : i + 1],
-    )
-
-
-def _newton_step(y, y_end, phi, scale):
-    """Newton's step on P(y) − y = 0 in scaled variables, or None if it is unusable."""
-    r = (y_end - y) / scale
-    a = phi * scale[None, :] / scale[:, None] - np.eye(len(y))
+def _newton_steps(r, phi, scale):
+    """Newton's steps (Φ − I) Δ = −r on P(y) − y = 0 in scaled variables, per lane (NaN rows
+    where the matrix is singular)."""
+    a = phi * scale[:, None, :] / scale[:, :, None] - np.eye(r.shape[1])
     try:
-        step = np.linalg.solve(a, -r)
+        return np.linalg.solve(a, -r[..., None])[..., 0]
     except np.linalg.LinAlgError:
-        return None
-    if not np.all(np.isfinite(step)) or np.max(np.abs(step)) > 10.0:
-        return None
-    return step
+        out = np.full_like(r, np.nan)
+        for i in range(len(r)):
+            try:
+                out[i] = np.linalg.solve(a[i], -r[i])
+            except np.linalg.LinAlgError:
+                pass
+        return out

@@ -123,7 +123,7 @@ def solve_frequency(
         rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail,
     )  # fmt: skip
     lay = kernel.quad_layout(harmonics, s.n_paths)
-    quad = np.vstack([o.quad for o in po.out])
+    quad = po.quad
     coef = periodic.series(quad, harmonics)
     qs, qc = quad[:, lay["qsin"]] / np.pi, quad[:, lay["qcos"]] / np.pi
     # q_j ≈ qs sin θ + qc cos θ: complex amplitude (qs + j qc) against sin θ; ẋ = Xω cos θ
@@ -138,7 +138,7 @@ def solve_frequency(
         y0=po.y0,
         coef=coef,
         Q=Q,
-        extremes=np.vstack([o.extremes for o in po.out]),
+        extremes=po.extremes,
         energy=energy,
         cycles=po.cycles,
         delta_F=po.delta_F,
