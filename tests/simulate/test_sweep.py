@@ -64,3 +64,12 @@ def test_numba_and_python_paths_agree(params_n):
     np.testing.assert_allclose(b.phi_K_rad, a.phi_K_rad, atol=1e-12)
     np.testing.assert_allclose(b.harmonics.amplitude, a.harmonics.amplitude, rtol=1e-10)
     np.testing.assert_allclose(b.p1, a.p1, rtol=1e-12)
+
+
+def test_backend_switch(monkeypatch):
+    from hydromount.simulate import default_backend
+
+    monkeypatch.setenv("HYDROMOUNT_NO_NUMBA", "1")
+    assert default_backend() == "python"
+    monkeypatch.setenv("HYDROMOUNT_NO_NUMBA", "0")
+    assert default_backend() == ("numba" if kernel_dopri.HAVE_NUMBA else "python")
