@@ -204,8 +204,8 @@ class SteadyState:
             "convergence": {
                 "converged": bool(self.converged),
                 "cycles": int(self.cycles),
-                "delta_F": float(self.delta_F),
-                "residual": float(self.residual),
+                "delta_F": _finite_or_none(self.delta_F),
+                "residual": _finite_or_none(self.residual),
                 "tol": float(self.tol),
                 "steps_per_cycle": int(self.steps_per_cycle),
             },
@@ -250,6 +250,11 @@ class SteadyState:
         from .plots import plot_steady_state
 
         return plot_steady_state(self, path)
+
+
+def _finite_or_none(value: float) -> float | None:
+    """JSON has no inf/NaN: a change not yet measured (no second cycle) is None."""
+    return float(value) if np.isfinite(value) else None
 
 
 def _channel_code(path_names) -> str | None:

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..datasets.sweepfile import SWEEP_COLUMNS, write_sweep
+from ..datasets.sweepfile import write_sweep
 from ..errors import RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
@@ -84,7 +84,6 @@ class SweepResult:
             "p1_min": self.p1_min.ravel(),
             "p1_max": self.p1_max.ravel(),
         }
-        assert list(out) == [c[0] for c in SWEEP_COLUMNS]
         return out
 
     def to_csv(self, path):
@@ -108,7 +107,7 @@ class SweepResult:
             "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
                               len(self.amplitudes_m)],
             "converged_points": int(self.converged.sum()),
-            "max_delta_F": float(self.delta_F.max()),
+            "max_delta_F": float(d) if np.isfinite(d := self.delta_F.max()) else None,
             "tol": self.tol,
             "peak_phi_K_deg": float(np.degrees(self.phi_K[i, j])),
             "peak_phi_K_frequency_Hz": float(self.frequencies_hz[i]),
@@ -128,7 +127,7 @@ class SweepResult:
             f"sweep of {self.params_name or 'mount'}: {d['points']} points "
             f"({len(self.frequencies_hz)} frequencies × {len(self.amplitudes_m)} amplitudes) in "
             f"{self.seconds:.2f} s; {d['converged_points']} converged (tol {self.tol:.0e}, "
-            f"largest cycle-to-cycle change of F_T {d['max_delta_F']:.1e}); peak loss angle "
+            f"largest cycle-to-cycle change of F_T {self.delta_F.max():.1e}); peak loss angle "
             f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
             f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
         )
@@ -164,7 +163,8 @@ def sweep(
     ----------
     params : MountParams
     frequencies_hz : array_like
-        Frequencies [Hz] (sorted ascending for the continuation).
+        Frequencies [Hz]; the result holds them sorted ascending without repeats (the order
+        of the continuation).
     amplitudes_m : array_like
         Amplitudes X [m].
     progress : bool, optional

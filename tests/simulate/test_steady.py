@@ -152,3 +152,14 @@ def test_timehistory_round_trip(ss15, tmp_path):
 def test_equilibrium_method_option(params_n):
     ss = steady_state(params_n, 8.0, 0.3e-3, equilibrium_method="exact")
     np.testing.assert_allclose(ss.equilibrium.V2_m3, equilibrium(params_n, "exact").V2_m3)
+
+
+def test_not_converged_is_reported(params_n):
+    import json
+
+    ss = steady_state(params_n, 15.0, 0.5e-3, max_cycles=2)
+    assert not ss.converged
+    assert ss.cycles == 2
+    d = json.loads(json.dumps(ss.to_dict(), allow_nan=False))
+    assert d["convergence"]["converged"] is False
+    assert "NOT converged" in ss.summary()
