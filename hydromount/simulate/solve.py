@@ -18,9 +18,23 @@ from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium
 from .fourier import Harmonics
-from .model import System, system, upper_pressure
+from .model import (
+    System,
+    chamber_volumes,
+    lower_pressure,
+    system,
+    transmitted_force,
+    upper_pressure,
+)
 
-__all__ = ["FrequencySolution", "force_scale", "range_problems", "solve_frequency"]
+__all__ = [
+    "CycleSamples",
+    "FrequencySolution",
+    "force_scale",
+    "range_problems",
+    "sample_cycle",
+    "solve_frequency",
+]
 
 
 @dataclass
@@ -192,3 +206,39 @@ def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[st
                             f"{qmax / laws.LPM_M3_S:.4g} lpm {where}, "
                             f"t = {t_of(kernel.EXT_Q + j):.4g} s into the cycle"))  # fmt: skip
     return out
+
+
+@dataclass
+class CycleSamples:
+    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}."""
+
+    t: np.ndarray
+    F_T: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    V1: np.ndarray
+    V2: np.ndarray
+    q: dict
+
+
+def sample_cycle(sol: FrequencySolution, lane: int, n: int, rtol: float, backend=None):
+    """States at θ_i = 2π i / n over one cycle from the periodic state, and derived signals."""
+    s = sol.system
+    packed = kernel.pack(s)
+    X = sol.X[lane : lane + 1]
+    scale = periodic.scales(X, s.omega, s.piston_area_m2, 1 + s.n_paths)
+    out = kernel.cycle(
+        sol.y0[lane : lane + 1], X, sol.harmonics, packed, rtol=rtol, atol_y=rtol * scale,
+        atol_f=rtol * 2 * np.pi * force_scale(s, X), n_samples=n, backend=backend,
+    )  # fmt: skip
+    rec = out.record[0]
+    t = np.arange(n + 1) / (n * s.frequency_hz)
+    x = X[0] * np.sin(2 * np.pi * np.arange(n + 1) / n)
+    xd = X[0] * s.omega * np.cos(2 * np.pi * np.arange(n + 1) / n)
+    V1, V2 = chamber_volumes(rec[:, 0], x, s)
+    p1 = upper_pressure(V1, s)
+    p2 = lower_pressure(V2, s)
+    F = transmitted_force(x, xd, p1, s)
+    q = {f"q_i{j + 1}": rec[:, 1 + j] for j in range(s.n_paths)}
+
+    return CycleSamples(t, F, p1, p2, V1, V2, q)

@@ -21,8 +21,7 @@ from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium, equilibrium
 from .fourier import Harmonics
-from .model import chamber_volumes, lower_pressure, transmitted_force, upper_pressure
-from .solve import FrequencySolution, force_scale, range_problems, solve_frequency
+from .solve import range_problems, sample_cycle, solve_frequency
 
 __all__ = ["DEFAULT_SAMPLES", "SteadyState", "steady_state"]
 
@@ -263,42 +262,6 @@ def _channel_code(path_names) -> str | None:
     return codes.pop() if len(codes) == 1 and "" not in codes else None
 
 
-@dataclass
-class _Samples:
-    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}."""
-
-    t: np.ndarray
-    F_T: np.ndarray
-    p1: np.ndarray
-    p2: np.ndarray
-    V1: np.ndarray
-    V2: np.ndarray
-    q: dict
-
-
-def _sample_arrays(params, sol: FrequencySolution, lane: int, n: int, rtol: float, backend):
-    """States at θ_i = 2π i / n over one cycle from the periodic state, and derived signals."""
-    s = sol.system
-    packed = kernel.pack(s)
-    X = sol.X[lane : lane + 1]
-    scale = periodic.scales(X, s.omega, s.piston_area_m2, 1 + s.n_paths)
-    out = kernel.cycle(
-        sol.y0[lane : lane + 1], X, sol.harmonics, packed, rtol=rtol, atol_y=rtol * scale,
-        atol_f=rtol * 2 * np.pi * force_scale(s, X), n_samples=n, backend=backend,
-    )  # fmt: skip
-    rec = out.record[0]
-    t = np.arange(n + 1) / (n * s.frequency_hz)
-    x = X[0] * np.sin(2 * np.pi * np.arange(n + 1) / n)
-    xd = X[0] * s.omega * np.cos(2 * np.pi * np.arange(n + 1) / n)
-    V1, V2 = chamber_volumes(rec[:, 0], x, s)
-    p1 = upper_pressure(V1, s)
-    p2 = lower_pressure(V2, s)
-    F = transmitted_force(x, xd, p1, s)
-    q = {f"q_i{j + 1}": rec[:, 1 + j] for j in range(s.n_paths)}
-
-    return _Samples(t, F, p1, p2, V1, V2, q)
-
-
 def steady_state(
     params: MountParams,
     frequency_hz: float,
@@ -375,7 +338,7 @@ def steady_state(
             warnings.warn(f"{message} ({key})", RangeWarning, stacklevel=2)
 
     def resample(n):
-        return _sample_arrays(params, sol, 0, n, rtol, backend)
+        return sample_cycle(sol, 0, n, rtol, backend)
 
     arr = resample(int(samples_per_cycle))
     ext = sol.extremes[0]
