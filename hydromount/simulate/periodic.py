@@ -104,7 +104,7 @@ def periodic_states(
         Convergence tolerance, integrator tolerance, most cycles per lane.
     backend : str, optional
         Kernel backend.
-    on_failure : callable(lane, status_row, X_lane)
+    on_failure : callable(lane, status_row, X_lane, cycle)
         Called (and expected to raise) when a lane leaves a law's domain.
     """
     X = np.asarray(X, float)
@@ -161,7 +161,7 @@ def periodic_states(
             keep = ~again
             for i in np.flatnonzero(keep & (code != kernel.STATUS_OK)):
                 if on_failure is not None:
-                    on_failure(lanes[i], out.status[i], X[lanes[i]])
+                    on_failure(lanes[i], out.status[i], X[lanes[i]], int(cycles[lanes[i]]))
             lanes, out_i = lanes[keep], np.flatnonzero(keep)
             if lanes.size == 0:
                 continue

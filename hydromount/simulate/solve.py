@@ -114,10 +114,13 @@ def solve_frequency(
     X = np.atleast_1d(np.asarray(X, float))
     y_guess = np.zeros((len(X), 1 + s.n_paths)) if y_guess is None else y_guess
 
-    def fail(lane, status, x_lane):
+    def fail(lane, status, x_lane, cycle):
         code, theta = int(status[0]), float(status[1])
         t = theta / s.omega
-        where = f"at f = {frequency_hz:g} Hz, X = {x_lane * 1e3:g} mm, t = {t:.6g} s into a cycle"
+        where = (
+            f"at f = {frequency_hz:g} Hz, X = {x_lane * 1e3:g} mm, t = {t:.6g} s into "
+            f"integrated cycle {cycle} (x = {x_lane * np.sin(theta) * 1e3:.4g} mm)"
+        )
         if code == kernel.STATUS_DOMAIN:
             raise DomainError(
                 "the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0 only; "
