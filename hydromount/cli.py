@@ -76,6 +76,49 @@ def fit_command(fn: Registrar) -> Registrar:
 
 # --------------------------------------------------------------------------- compare, report, demo
 # (owned by the compare/report work)
+@command
+def _add_compare(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "compare",
+            help="score a prediction against a measured time history or spectrum",
+            description=(
+                "Score a predicted time history (a timehistory CSV, or a parameter file or "
+                "built-in set, simulated at the measured frequency and amplitude) against a "
+                "measured one: nrmse and fit of F_T and p1, K and phi_K errors, loop area and "
+                "shape. Two sweep CSVs compare K and phi_K per point. See docs/scores.md."
+            ),
+        )
+    )
+    p.add_argument("measured", metavar="MEASURED.csv", help="measured timehistory or sweep CSV")
+    p.add_argument(
+        "predicted",
+        metavar="PREDICTED.csv|PARAMS",
+        help="predicted timehistory (or sweep) CSV, or a parameter file or built-in name",
+    )
+    p.add_argument(
+        "--keep-mean",
+        action="store_true",
+        help="keep the means of F_T (default: remove them; a piezo transducer sees no DC)",
+    )
+    p.add_argument("--plot", metavar="FILE.png", help="draw the measured and predicted signals")
+    p.set_defaults(handler=_run_compare)
+
+
+def _run_compare(args: argparse.Namespace) -> int:
+    from .compare import compare
+
+    result = compare(args.measured, args.predicted, keep_mean=args.keep_mean)
+    if args.plot:
+        try:
+            result.plot(args.plot)
+        except OSError as exc:
+            raise InputError(
+                f"cannot write the figure: {exc.strerror or exc}", file=args.plot
+            ) from None
+        _note(f"figure written to {args.plot}")
+    _emit(args, result.summary(), result.to_dict())
+    return EXIT_OK
 
 
 # --------------------------------------------------------------------------- parser and main

@@ -1,0 +1,76 @@
+"""Scores of predicted against measured F_T, p1 and F_T–x loops; spectra against spectra.
+
+- :func:`compare_histories` (two records) and :func:`compare_timehistory` (files, records or a
+  parameter set that is simulated) give a :class:`CompareResult`;
+- :func:`compare_spectra` (two sweeps) gives a :class:`SpectraResult`;
+- :func:`compare` takes two files (or objects) and picks the one that fits.
+
+Each result has ``.to_dict()`` (the ``compare --json`` object), ``.summary()`` (the table) and
+``.plot(path)``.  What every score means: ``docs/scores.md``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from .histories import CompareResult, compare_analyses, compare_histories, compare_timehistory
+from .records import RecordAnalysis, analyse_record
+from .sine import SineFit, fit_sine
+from .spectra import SpectraResult, compare_spectra
+
+__all__ = [
+    "CompareResult",
+    "RecordAnalysis",
+    "SineFit",
+    "SpectraResult",
+    "analyse_record",
+    "compare",
+    "compare_analyses",
+    "compare_histories",
+    "compare_spectra",
+    "compare_timehistory",
+    "fit_sine",
+]
+
+
+def compare(
+    measured: Any, predicted: Any, *, keep_mean: bool = False, harmonics: int = 5
+) -> CompareResult | SpectraResult:
+    """Compare a measured file (or record) with a prediction, whichever kind the inputs are.
+
+    Parameters
+    ----------
+    measured : str, path, TimeHistory or SweepData
+        A measured ``timehistory`` or ``sweep`` CSV, or the object read from one.
+    predicted : str, path, TimeHistory, SweepData or MountParams
+        For a time history: a predicted ``timehistory`` CSV or record, a parameter file or
+        built-in name (then simulated, see :func:`compare_timehistory`).  For a sweep: a
+        predicted ``sweep`` CSV or SweepData.
+    keep_mean, harmonics
+        As for :func:`compare_histories` (time histories only).
+
+    Returns
+    -------
+    CompareResult or SpectraResult
+    """
+    from ..datasets.sweepfile import SweepData, read_sweep
+    from ..datasets.table import read_table
+    from ..errors import InputError
+
+    if isinstance(measured, (str, Path)):
+        kind = read_table(measured, ("timehistory", "sweep")).kind
+    else:
+        kind = "sweep" if isinstance(measured, SweepData) else "timehistory"
+    if kind == "timehistory":
+        return compare_timehistory(measured, predicted, keep_mean=keep_mean, harmonics=harmonics)
+    meas = measured if isinstance(measured, SweepData) else read_sweep(measured)
+    if isinstance(predicted, SweepData):
+        return compare_spectra(meas, predicted)
+    if isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv":
+        return compare_spectra(meas, read_sweep(predicted))
+    raise InputError(
+        "a measured sweep is compared with a predicted sweep CSV "
+        "(make one with 'hydromount sweep PARAMS ... -o SWEEP.csv')",
+        file=str(predicted),
+    )

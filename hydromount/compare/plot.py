@@ -1,0 +1,133 @@
+"""Figures of a comparison: time histories and loops (Figs. 6 and 8), spectra (Figs. 9–10).
+
+Figures are built with :class:`matplotlib.figure.Figure` directly, not pyplot, so they need no
+display and leave no global state (saving uses the Agg canvas).  Measured is drawn solid,
+predicted dashed, as in the paper.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from .align import loop_polyline
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from .histories import CompareResult
+    from .spectra import SpectraResult
+
+__all__ = ["plot_histories", "plot_spectra"]
+
+_MAX_CYCLES_SHOWN = 3
+_MEAS = {"color": "k", "lw": 1.2}
+_PRED = {"color": "tab:red", "lw": 1.2, "ls": "--"}
+_X = {"color": "tab:blue", "lw": 0.8, "ls": ":"}
+
+
+def _save(fig: Figure, path: Any) -> Figure:
+    if path is None:
+        return fig
+    if isinstance(path, (str, Path)):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=120)
+    else:  # a file-like object
+        fig.savefig(path, format="png", dpi=120)
+    return fig
+
+
+def _signal_row(ax_t, ax_loop, res: CompareResult, name: str, scale: float, unit: str) -> None:
+    """One row: the signal against time with x, and its loop against x."""
+    meas, pred = res.measured, res.predicted
+    t0 = meas.window_s[1] - min(meas.cycles_used, _MAX_CYCLES_SHOWN) / meas.sine.frequency_hz
+    shown = meas.t >= t0
+    t_ms = (meas.t[shown] - t0) * 1e3
+    y_meas = getattr(meas, name)
+    ax_t.plot(t_ms, y_meas[shown] * scale, label="measured", **_MEAS)
+    ax_t.plot(t_ms, res.aligned[name][shown] * scale, label="predicted", **_PRED)
+    ax_t.set_xlabel("t [ms]")
+    ax_t.set_ylabel(f"{name} [{unit}]")
+    ax_x = ax_t.twinx()
+    ax_x.plot(t_ms, meas.x[shown] * 1e3, label="x (measured)", **_X)
+    ax_x.set_ylabel("x [mm]", color=_X["color"])
+    ax_t.legend(loc="upper right", fontsize="small")
+    xm = meas.x - meas.sine.offset_m
+    ax_loop.plot(xm * 1e3, y_meas * scale, label="measured", **_MEAS)
+    xl, yl = loop_polyline(pred, getattr(pred, name))
+    ax_loop.plot(
+        np.append(xl, xl[0]) * 1e3, np.append(yl, yl[0]) * scale, label="predicted", **_PRED
+    )
+    ax_loop.set_xlabel("x [mm]")
+    ax_loop.set_ylabel(f"{name} [{unit}]")
+    ax_loop.legend(loc="upper left", fontsize="small")
+
+
+def plot_histories(res: CompareResult, path: Any = None) -> Figure:
+    """F_T(t) with x(t) and the F_T–x loops; p1(t) and the p1–x loops where both have p1.
+
+    Parameters
+    ----------
+    res : CompareResult
+        The comparison.
+    path : str, path-like or file-like, optional
+        Where to save the figure (PNG for a file-like object).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.figure import Figure
+
+    with_p1 = "p1" in res.aligned
+    rows = 2 if with_p1 else 1
+    fig = Figure(figsize=(11, 4.2 * rows), layout="constrained")
+    axes = fig.subplots(rows, 2, squeeze=False, width_ratios=[1.6, 1])
+    _signal_row(axes[0, 0], axes[0, 1], res, "F_T", 1.0, "N")
+    if with_p1:
+        _signal_row(axes[1, 0], axes[1, 1], res, "p1", 1e-3, "kPa")
+    d = res.scores
+    meas = res.measured
+    fig.suptitle(
+        f"{Path(meas.label).name}: {meas.sine.frequency_hz:.4g} Hz, "
+        f"X = {meas.sine.amplitude_m * 1e3:.3g} mm — K error "
+        f"{_num(d['K_error_percent'], '+.3g')} %, phi_K error "
+        f"{_num(d['phi_error_deg'], '+.3g')} deg, F_T fit {_num(d['F_T']['fit_percent'], '.3g')} %"
+    )
+    return _save(fig, path)
+
+
+def _num(v: float | None, fmt: str) -> str:
+    return "-" if v is None else format(v, fmt)
+
+
+def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
+    """K and φ_K against frequency, measured (solid, markers) and predicted (dashed), per X."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8, 7), layout="constrained")
+    ax_k, ax_p = fig.subplots(2, 1, sharex=True)
+    mv, pv = res.measured.values, res.predicted.values
+    colors = ("k", "tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple")
+    amps = sorted({float(a) for a in mv["amplitude"]})
+    for i, a in enumerate(amps):
+        c = colors[i % len(colors)]
+        lab = f"X = {a * 1e3:.3g} mm"
+        for vals, style, what in ((mv, "-o", "measured"), (pv, "--", "predicted")):
+            sel = np.abs(vals["amplitude"] - a) <= 1e-3 * a
+            order = np.argsort(vals["frequency"][sel])
+            f = vals["frequency"][sel][order]
+            ax_k.plot(f, vals["K"][sel][order] * 1e-3, style, color=c, ms=3, label=f"{lab} {what}")
+            ax_p.plot(f, np.degrees(vals["phi_K"][sel][order]), style, color=c, ms=3)
+    ax_k.set_ylabel("K [N/mm]")
+    ax_p.set_ylabel("phi_K [deg]")
+    ax_p.set_xlabel("frequency [Hz]")
+    ax_k.legend(fontsize="small")
+    d = res.to_dict()
+    fig.suptitle(
+        f"dynamic stiffness: worst K error {_num(d['K_error_percent'], '+.3g')} %, "
+        f"worst phi_K error {_num(d['phi_error_deg'], '+.3g')} deg"
+    )
+    return _save(fig, path)

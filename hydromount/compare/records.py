@@ -1,0 +1,285 @@
+"""One record, measured or predicted, reduced to its settled whole cycles.
+
+:func:`analyse_record` checks a :class:`~hydromount.datasets.timehistory.TimeHistory`, fits the
+sine of x(t) (:mod:`.sine`), cuts the record into whole cycles counted back from its end, keeps
+the trailing cycles that are settled, and computes on them what the scores need: the harmonics
+of F_T against x (Eqs. 27–34), the loop area and the energy-based loss angle.
+
+Settledness test
+----------------
+Each whole cycle j gets the complex amplitudes c_j = (F̂_m e^{jφ_m}, m = 1..M) of F_T against
+x (and F_T0 too when the mean is kept), and x̂_j, the complex first harmonic of x.  With the
+last cycle as reference, cycle j is settled when
+
+    ‖c_j − c_last‖ / ‖c_last‖ ≤ max(tol, 3 σ_F √(8M/N) / ‖c_last‖)  and
+    |x̂_j − x̂_last| / |x̂_last| ≤ max(tol, 3 σ_x √(8/N) / |x̂_last|),
+
+where σ_F, σ_x are the rms residuals of the last cycle's harmonic fit and N its samples:
+3σ√(8M/N) is three standard deviations of the difference of two cycles' coefficient vectors under
+white noise alone (each sine or cosine coefficient has variance 2σ²/N), so noise is not read as a
+transient.  The settled cycles are the unbroken run of settled cycles that ends the record (at
+least the last cycle).  Default tol = 1 %: a decaying transient then biases K by well under 1 %.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..datasets.timehistory import TimeHistory
+from ..errors import InputError
+from ..simulate.fourier import Harmonics, fourier_filter
+from .loops import energy_loss_angle, loop_area
+from .sine import SineFit, fit_sine
+
+__all__ = [
+    "FREQUENCY_TOLERANCE",
+    "SETTLE_TOLERANCE",
+    "SINE_RESIDUAL_LIMIT",
+    "RecordAnalysis",
+    "analyse_record",
+]
+
+#: Largest relative cycle-to-cycle change of the harmonics counted as settled [-].
+SETTLE_TOLERANCE = 0.01
+#: Largest rms(x − sine fit)/(X/√2) accepted as "x is sinusoidal" [-].  A triangle wave leaves
+#: 12 %, a servo rig's displacement typically under 2 % with sensor noise: 5 % separates them,
+#: and at 5 % distortion the harmonics of x still move F̂_T1 by well under 1 %.
+SINE_RESIDUAL_LIMIT = 0.05
+#: Largest relative difference between the fitted and the metadata frequency [-].
+FREQUENCY_TOLERANCE = 0.02
+_NOISE_SIGMAS = 3.0
+
+
+@dataclass
+class RecordAnalysis:
+    """A record reduced to its settled whole cycles (SI).
+
+    Attributes
+    ----------
+    role : str
+        ``measured`` or ``predicted``.
+    label : str
+        The file it came from, or ``<measured record>`` for one built in memory.
+    history : TimeHistory
+        The record as read.
+    sine : SineFit
+        The sine fit of x on the settled window.
+    t, x, F_T : numpy.ndarray
+        Samples of the settled window [s], [m], [N]; F_T without its mean unless kept.
+    p1 : numpy.ndarray or None
+        Upper-chamber pressure in the window, absolute [Pa].
+    F_T_mean_n : float
+        The mean F_T0 of the window (Eq. 28), removed from ``F_T`` unless ``keep_mean`` [N].
+    window_s : tuple of float
+        Start and end of the settled window [s].
+    cycles_in_record : float
+        Length of the record in cycles (N samples cover N sample intervals) [-].
+    cycles_used : int
+        Whole settled cycles in the window [-].
+    cycle_changes : numpy.ndarray
+        Relative change of each whole cycle's F_T harmonics against the last (oldest first) [-].
+    harmonics : Harmonics
+        Mean and harmonics of ``F_T`` against x (Eqs. 27–32) [N], [rad].
+    keep_mean : bool
+        Whether the mean of F_T was kept.
+    """
+
+    role: str
+    label: str
+    history: TimeHistory
+    sine: SineFit
+    t: np.ndarray
+    x: np.ndarray
+    F_T: np.ndarray
+    p1: np.ndarray | None
+    F_T_mean_n: float
+    window_s: tuple[float, float]
+    cycles_in_record: float
+    cycles_used: int
+    cycle_changes: np.ndarray
+    harmonics: Harmonics
+    keep_mean: bool
+
+    @property
+    def K_n_per_m(self) -> float:
+        """Dynamic stiffness K = F̂_T1 / X (Eq. 34) [N/m]."""
+        return float(self.harmonics.amplitude[0] / self.sine.amplitude_m)
+
+    @property
+    def phi_rad(self) -> float:
+        """Loss angle φ_K = φ_1, the phase lead of F̂_T1 over x (Eq. 34) [rad]."""
+        return float(self.harmonics.phase[0])
+
+    @property
+    def loop_area_j(self) -> float:
+        """Loop area per cycle W = ∮ F_T dx, from the samples, polygon bias removed [J]."""
+        step = self.sine.omega * float(np.median(np.diff(self.t)))
+        return loop_area(self.x, self.F_T, self.cycles_used, step)
+
+    @property
+    def loss_angle_energy_rad(self) -> float:
+        """asin(W / (π F̂_T1 X)), the loss angle the loop area gives [rad]."""
+        return energy_loss_angle(
+            self.loop_area_j, float(self.harmonics.amplitude[0]), self.sine.amplitude_m
+        )
+
+    @property
+    def p1_min_pa(self) -> float | None:
+        """Lowest p1 in the window, absolute [Pa] (noise biases it low by ~2–3 σ)."""
+        return None if self.p1 is None else float(np.min(self.p1))
+
+
+def _cycle_vectors(t, x, F, sine: SineFit, harmonics: int, keep_mean: bool):
+    """Harmonic vector, x first harmonic and residual rms of F and x for one cycle."""
+    hf = fourier_filter(t, F, sine.frequency_hz, harmonics, sine.t0_s)
+    hx = fourier_filter(t, x, sine.frequency_hz, 1, sine.t0_s)
+    c = hf.amplitude * np.exp(1j * hf.phase)
+    if keep_mean:
+        c = np.concatenate([[hf.mean], c])
+    m = np.arange(1, harmonics + 1)
+    arg = np.outer(sine.omega * (t - sine.t0_s), m)
+    fit_f = hf.mean + (hf.amplitude * np.sin(arg + hf.phase)).sum(axis=1)
+    fit_x = hx.mean + hx.amplitude[0] * np.sin(sine.omega * (t - sine.t0_s) + hx.phase[0])
+    sig_f = float(np.sqrt(np.mean((F - fit_f) ** 2)))
+    sig_x = float(np.sqrt(np.mean((x - fit_x) ** 2)))
+    return c, hx.complex(1), sig_f, sig_x
+
+
+def _settled_from(vectors, n_samples: int, harmonics: int, tol: float) -> tuple[int, np.ndarray]:
+    """Index of the first cycle of the trailing settled run, and every cycle's change."""
+    c_ref, x_ref, sig_f, sig_x = vectors[-1]
+    norm_c = float(np.linalg.norm(c_ref)) or 1.0
+    norm_x = abs(x_ref) or 1.0
+    lim_f = max(tol, _NOISE_SIGMAS * sig_f * math.sqrt(8 * harmonics / n_samples) / norm_c)
+    lim_x = max(tol, _NOISE_SIGMAS * sig_x * math.sqrt(8 / n_samples) / norm_x)
+    changes = np.array([float(np.linalg.norm(v[0] - c_ref)) / norm_c for v in vectors])
+    x_changes = np.array([abs(v[1] - x_ref) / norm_x for v in vectors])
+    first = len(vectors) - 1
+    while first > 0 and changes[first - 1] <= lim_f and x_changes[first - 1] <= lim_x:
+        first -= 1
+    return first, changes
+
+
+def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    t = np.asarray(th.t, dtype=float)
+    x = np.asarray(th.x, dtype=float)
+    F = np.asarray(th.F_T, dtype=float)
+    if not (t.shape == x.shape == F.shape) or t.ndim != 1:
+        raise InputError("t, x and F_T must be 1-D arrays of one length", file=label)
+    for name, v in (("t", t), ("x", x), ("F_T", F)):
+        if not np.all(np.isfinite(v)):
+            raise InputError(f"column '{name}' has non-finite values", file=label, column=name)
+    if len(t) < 4 or np.any(np.diff(t) <= 0):
+        raise InputError("needs at least 4 samples at increasing times", file=label, column="t")
+    return t, x, F
+
+
+def _check_cycles(cycles: float, f: float, what: str, label: str) -> None:
+    if cycles < 1.0:
+        raise InputError(
+            f"the record covers {cycles:.2f} cycles at the {what} frequency {f:.6g} Hz; "
+            "at least one whole cycle is needed",
+            file=label,
+        )
+
+
+def analyse_record(
+    th: TimeHistory,
+    role: str,
+    *,
+    keep_mean: bool = False,
+    harmonics: int = 5,
+    settle_tolerance: float = SETTLE_TOLERANCE,
+    label: str | None = None,
+) -> RecordAnalysis:
+    """Reduce a record to its settled whole cycles, checking it on the way.
+
+    Parameters
+    ----------
+    th : TimeHistory
+        The record.
+    role : str
+        ``measured`` or ``predicted`` (names the record in errors made in memory).
+    keep_mean : bool, optional
+        Keep the mean of F_T (default: remove it, as a piezoelectric transducer sees no DC).
+    harmonics : int, optional
+        Highest harmonic M of F_T to resolve, default 5.
+    settle_tolerance : float, optional
+        tol of the settledness test (module docstring), default 0.01 [-].
+    label : str, optional
+        How errors name the record (default: its file, else ``<ROLE record>``).
+
+    Returns
+    -------
+    RecordAnalysis
+
+    Raises
+    ------
+    InputError
+        Naming the file: a record under one cycle, too few samples per cycle for M harmonics,
+        x not sinusoidal (sine-fit residual over ``SINE_RESIDUAL_LIMIT``), or a fitted frequency
+        more than ``FREQUENCY_TOLERANCE`` from the metadata frequency.
+    """
+    label = label or th.path or f"<{role} record>"
+    t, x, F = _check_arrays(th, label)
+    f_meta = th.frequency_hz
+    dt = float(np.median(np.diff(t)))
+    span = t[-1] - t[0] + dt
+    _check_cycles(span * f_meta, f_meta, "metadata", label)
+    first_fit = fit_sine(t, x, f_meta)
+    _check_cycles(span * first_fit.frequency_hz, first_fit.frequency_hz, "fitted", label)
+    period = 1.0 / first_fit.frequency_hz
+    if period / dt < 2 * harmonics + 2:
+        raise InputError(
+            f"{period / dt:.1f} samples per cycle cannot resolve {harmonics} harmonics "
+            f"(needs more than {2 * harmonics + 2})",
+            file=label,
+        )
+    n_whole = math.floor(span / period + 1e-9)
+    t_end = t[-1] + dt / 2.0
+    bounds = t_end - period * np.arange(n_whole, -1, -1)
+    masks = [(t >= lo) & (t < hi) for lo, hi in itertools.pairwise(bounds)]
+    vectors = [_cycle_vectors(t[m], x[m], F[m], first_fit, harmonics, keep_mean) for m in masks]
+    first, changes = _settled_from(vectors, int(masks[-1].sum()), harmonics, settle_tolerance)
+    win = (t >= bounds[first]) & (t < t_end)
+    sine = fit_sine(t[win], x[win], first_fit.frequency_hz)
+    if sine.relative_residual > SINE_RESIDUAL_LIMIT:
+        raise InputError(
+            f"column 'x': x is not sinusoidal: the sine fit leaves "
+            f"{100 * sine.relative_residual:.1f} % rms residual (limit "
+            f"{100 * SINE_RESIDUAL_LIMIT:.0f} % of X/√2)",
+            file=label,
+        )
+    if abs(sine.frequency_hz - f_meta) > FREQUENCY_TOLERANCE * f_meta:
+        raise InputError(
+            f"x oscillates at {sine.frequency_hz:.6g} Hz but the metadata says "
+            f"{f_meta:.6g} Hz ({100 * (sine.frequency_hz / f_meta - 1):+.1f} %, limit "
+            f"±{100 * FREQUENCY_TOLERANCE:.0f} %)",
+            file=label,
+        )
+    tw, xw, Fw = t[win], x[win], F[win]
+    mean = fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s).mean
+    if not keep_mean:
+        Fw = Fw - mean
+    p1 = th.p1
+    return RecordAnalysis(
+        role=role,
+        label=label,
+        history=th,
+        sine=sine,
+        t=tw,
+        x=xw,
+        F_T=Fw,
+        p1=None if p1 is None else np.asarray(p1, dtype=float)[win],
+        F_T_mean_n=float(mean),
+        window_s=(float(bounds[first]), float(t_end)),
+        cycles_in_record=float(span * sine.frequency_hz),
+        cycles_used=n_whole - first,
+        cycle_changes=changes,
+        harmonics=fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s),
+        keep_mean=keep_mean,
+    )
