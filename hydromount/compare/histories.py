@@ -250,9 +250,10 @@ def compare_timehistory(
     params_name = None
     if _is_params(predicted):
         from ..datasets.paramfile import load_params
-        from ..simulate import steady_state
 
         params = load_params(predicted)
+        from ..simulate import steady_state  # the simulator sits below compare
+
         params_name = params.name or str(predicted)
         sim = steady_state(params, meas.sine.frequency_hz, meas.sine.amplitude_m)
         pred_th = sim.to_timehistory()
