@@ -56,6 +56,13 @@ def align_prediction(pred: RecordAnalysis, meas: RecordAnalysis) -> dict[str, np
 
 
 def loop_polyline(rec: RecordAnalysis, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """A record's loop (x about its centre, y) as one closed path in order of the phase of x."""
-    order = np.argsort(np.mod(rec.sine.phase_at(rec.t), _TWO_PI), kind="stable")
-    return rec.x[order] - rec.sine.offset_m, y[order]
+    """A record's loop (x about its centre, y) over its last settled cycle, as one closed path.
+
+    The samples are put in order of the phase of x, so the path closes on itself wherever the
+    cycle started.  One cycle, not all: folded cycles would lay near-coincident vertices side
+    by side, a zigzag where the prediction is noisy.
+    """
+    last = rec.t >= rec.window_s[1] - 1.0 / rec.sine.frequency_hz
+    t, x, y = rec.t[last], rec.x[last], y[last]
+    order = np.argsort(np.mod(rec.sine.phase_at(t), _TWO_PI), kind="stable")
+    return x[order] - rec.sine.offset_m, y[order]

@@ -139,7 +139,12 @@ def compare_analyses(
     half_range = 0.5 * float(np.max(meas.F_T) - np.min(meas.F_T))
     x_loop, f_loop = loop_polyline(pred, pred.F_T)
     shape = loop_shape_distance(
-        meas.x - meas.sine.offset_m, meas.F_T, x_loop, f_loop, meas.sine.amplitude_m, half_range
+        meas.x - meas.sine.offset_m,
+        meas.F_T,
+        x_loop,
+        f_loop,
+        meas.sine.amplitude_m,
+        half_range,
     )
     ratios = {}
     for m in RATIO_HARMONICS:

@@ -127,6 +127,7 @@ def loop_shape_distance(
     F_pred_loop: np.ndarray,
     x_scale_m: float,
     F_scale_n: float,
+    neighbours: int = 16,
 ) -> float:
     """Mean distance of the measured loop's points to the predicted loop, scaled [-].
 
@@ -140,6 +141,8 @@ def loop_shape_distance(
         The measured amplitude X [m].
     F_scale_n : float
         The measured half range (max F − min F)/2 [N].
+    neighbours : int, optional
+        Passed to :func:`polyline_distance` (a speed setting; the result is exact).
 
     Returns
     -------
@@ -150,4 +153,4 @@ def loop_shape_distance(
     """
     pts = np.column_stack([x_meas / x_scale_m, F_meas / F_scale_n])
     poly = np.column_stack([x_pred_loop / x_scale_m, F_pred_loop / F_scale_n])
-    return float(np.mean(polyline_distance(pts, poly)))
+    return float(np.mean(polyline_distance(pts, poly, neighbours)))

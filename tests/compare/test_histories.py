@@ -1,5 +1,7 @@
 """The time-history comparator against analytic truth (synthetic records, no simulator)."""
 
+import io
+
 import numpy as np
 import pytest
 from compare_synth import F_HZ, HARMONICS, X_M, force, record
@@ -201,10 +203,18 @@ def test_mean_of_F_T_is_removed_unless_kept():
 
 
 def test_p1_is_null_when_one_side_lacks_it():
-    d = compare_histories(record(cycles=3), record(cycles=3, with_p1=False)).to_dict()
+    res = compare_histories(record(cycles=3), record(cycles=3, with_p1=False))
+    d = res.to_dict()
     assert d["p1"] is None
     assert d["p1_min_error_kPa"] is None
     assert d["predicted"]["p1_min_kPa"] is None
+    assert "p1 min [kPa]" in res.summary()
+    # the figure has the F_T row only (time history + loop), and saves to a file-like object
+    buf = io.BytesIO()
+    fig = res.plot(buf)
+    assert buf.getvalue()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len([ax for ax in fig.axes if ax.get_ylabel() == "F_T [N]"]) == 2
+    assert not [ax for ax in fig.axes if ax.get_ylabel() == "p1 [kPa]"]
 
 
 def test_under_one_cycle_is_an_error():
