@@ -215,13 +215,22 @@ def compare_histories(
 
 
 def _is_params(obj: Any) -> bool:
-    from ..datasets.paramfile import BUILTIN_SETS
-
+    """A parameter set, a built-in name, or a file that is not a hydromount CSV."""
     if isinstance(obj, MountParams):
         return True
-    return isinstance(obj, (str, Path)) and (
-        str(obj) in BUILTIN_SETS or Path(obj).suffix.lower() == ".toml"
-    )
+    if not isinstance(obj, (str, Path)):
+        return False
+    p = Path(obj)
+    if p.suffix.lower() == ".csv":
+        return False
+    if p.suffix.lower() == ".toml" or not p.is_file():
+        return True  # a built-in name, or load_params says the file is missing
+    try:
+        with p.open(encoding="utf-8", errors="replace") as fh:
+            first = next((line for line in fh if line.strip()), "")
+    except OSError:
+        return True
+    return not first.lstrip("# \t").startswith("hydromount:")
 
 
 def compare_timehistory(

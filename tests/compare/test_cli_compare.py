@@ -128,3 +128,15 @@ def test_missing_column_and_file_exit_2(tmp_path, capsys):
     # a measured sweep wants a predicted sweep: the time history is named as the wrong kind
     _expect_exit_2(["compare", str(sweep), good], capsys, "good.csv", "expected 'sweep'")
     _expect_exit_2(["compare", good, str(sweep)], capsys, "sweep.csv", "'sweep' file")
+
+
+def test_predicted_time_history_without_csv_suffix(tmp_path, capsys):
+    # a file that starts '# hydromount:' is read as a CSV whatever its name; anything else that
+    # is not .csv goes to the parameter-file reader
+    m = write_timehistory(tmp_path / "m.csv", record(cycles=3))
+    p = write_timehistory(tmp_path / "prediction.txt", record(cycles=4, source="predicted"))
+    assert main(["compare", str(m), str(p), "--json"]) == 0
+    assert_allclose(json.loads(capsys.readouterr().out)["K_error_percent"], 0.0, atol=1e-6)
+    junk = tmp_path / "mount.params"
+    junk.write_text("this is not toml [")
+    _expect_exit_2(["compare", str(m), str(junk)], capsys, "mount.params", "TOML")
