@@ -172,7 +172,7 @@ def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, 
         raise InputError("t, x and F_T must be 1-D arrays of one length", file=label)
     for name, v in (("t", t), ("x", x), ("F_T", F)):
         if not np.all(np.isfinite(v)):
-            raise InputError(f"column '{name}' has non-finite values", file=label, column=name)
+            raise InputError("has non-finite values", file=label, column=name)
     if len(t) < 4 or np.any(np.diff(t) <= 0):
         raise InputError("needs at least 4 samples at increasing times", file=label, column="t")
     return t, x, F
@@ -247,12 +247,12 @@ def analyse_record(
     first, changes = _settled_from(vectors, int(masks[-1].sum()), harmonics, settle_tolerance)
     win = (t >= bounds[first]) & (t < t_end)
     sine = fit_sine(t[win], x[win], first_fit.frequency_hz)
-    if sine.relative_residual > SINE_RESIDUAL_LIMIT:
+    if not sine.relative_residual <= SINE_RESIDUAL_LIMIT:  # also catches a flat x (inf)
         raise InputError(
-            f"column 'x': x is not sinusoidal: the sine fit leaves "
-            f"{100 * sine.relative_residual:.1f} % rms residual (limit "
-            f"{100 * SINE_RESIDUAL_LIMIT:.0f} % of X/√2)",
+            f"x is not sinusoidal: the sine fit leaves {100 * sine.relative_residual:.1f} % "
+            f"rms residual (limit {100 * SINE_RESIDUAL_LIMIT:.0f} % of X/√2)",
             file=label,
+            column="x",
         )
     if abs(sine.frequency_hz - f_meta) > FREQUENCY_TOLERANCE * f_meta:
         raise InputError(

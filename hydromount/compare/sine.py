@@ -49,7 +49,9 @@ class SineFit:
 
     @property
     def relative_residual(self) -> float:
-        """rms(x − fit) / rms(fitted sine) = rms residual / (X/√2) [-]."""
+        """rms(x − fit) / rms(fitted sine) = rms residual / (X/√2) [-] (inf for X = 0)."""
+        if not self.amplitude_m > 0:
+            return float("inf")
         return self.residual_rms_m / (self.amplitude_m / np.sqrt(2.0))
 
     @property

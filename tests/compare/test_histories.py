@@ -254,3 +254,14 @@ def test_long_record_off_its_metadata_by_1_5_percent_is_still_fitted():
 def test_too_few_samples_per_cycle_is_an_error():
     with pytest.raises(InputError, match="samples per cycle cannot resolve 5 harmonics"):
         compare_histories(record(cycles=4, samples_per_cycle=10), record(cycles=3))
+
+
+def test_flat_x_and_non_finite_values_are_errors():
+    flat = record(cycles=3)
+    flat.x = np.zeros_like(flat.t)
+    with pytest.raises(InputError, match=r"column 'x': x is not sinusoidal: .* inf %"):
+        compare_histories(flat, record(cycles=3))
+    bad = record(cycles=3)
+    bad.F_T[10] = np.nan
+    with pytest.raises(InputError, match="column 'F_T': has non-finite values"):
+        compare_histories(bad, record(cycles=3))
