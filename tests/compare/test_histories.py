@@ -265,3 +265,31 @@ def test_flat_x_and_non_finite_values_are_errors():
     bad.F_T[10] = np.nan
     with pytest.raises(InputError, match="column 'F_T': has non-finite values"):
         compare_histories(bad, record(cycles=3))
+
+
+def test_a_record_with_everything_a_rig_does():
+    # 15 Hz at 2048 samples/s with ±0.1-sample jitter, 7.7 cycles starting at t = 0.3 s in a
+    # transient (60 N free oscillation at 1.2 f, τ = 1.5 cycles), an LVDT offset of 2 mm with
+    # 0.3 % noise, F_T with a −1200 N preload and 2 N noise, metadata 15.1 Hz (0.7 % off),
+    # against a prediction at 256 samples/cycle starting at another phase.  What is left: the
+    # transient's tail in the cycles the 1 % settledness test accepts (≤ 1 % of the harmonics,
+    # averaged over the cycles used) plus noise: K to 0.5 %, φ_K to 0.3°, fit above 98 %.
+    rng = np.random.default_rng(7)
+    f = 15.0
+    n = round(7.7 * 2048 / f)
+    t = 0.3 + (np.arange(n) + rng.uniform(-0.1, 0.1, n)) / 2048
+    psi = 2 * np.pi * f * t + 0.4
+    th = record(cycles=3, frequency_hz=f, metadata_hz=15.1)
+    th.t = t
+    th.x = 2e-3 + X_M * np.sin(psi) + 0.003 * X_M * rng.standard_normal(n)
+    free = 60 * np.exp(-(t - 0.3) * f / 1.5) * np.sin(1.2 * 2 * np.pi * f * t)
+    th.F_T = -1200 + force(psi) + free + 2 * rng.standard_normal(n)
+    th.signals = {}
+    pred = record(cycles=5, frequency_hz=f, samples_per_cycle=256, start_phase=2.0)
+    d = compare_histories(th, pred).to_dict()
+    assert abs(d["K_error_percent"]) < 0.5
+    assert abs(d["phi_error_deg"]) < 0.3
+    assert d["F_T"]["fit_percent"] > 98.0
+    assert d["measured"]["cycles_used"] < 7  # the start was left out
+    assert_allclose(d["measured"]["F_T_mean_N"], -1200.0, atol=1.0)
+    assert_allclose(d["measured"]["frequency_hz"], f, rtol=1e-4)
