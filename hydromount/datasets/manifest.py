@@ -1,0 +1,165 @@
+"""The validation-report manifest (TOML): a title, default thresholds and the cases.
+
+Example::
+
+    title = "Mount N — validation against the rig, December 2026"
+
+    [thresholds]                       # defaults for every case
+    min_F_T_fit_percent = 70.0
+    max_abs_K_error_percent = 10.0
+    max_abs_phi_error_deg = 5.0
+
+    [[cases]]
+    name = "N, 15 Hz, 0.5 mm"
+    measured = "measured/N_15Hz_0.5mm.csv"   # a timehistory or a sweep CSV
+    params = "mount.toml"                    # a parameter file or a built-in name
+    [cases.thresholds]                       # optional, overrides the defaults
+    max_abs_K_error_percent = 5.0
+
+Paths are relative to the manifest's folder.  A threshold key is ``min_SCORE``, ``max_SCORE``
+or ``max_abs_SCORE`` where SCORE is a score name of ``compare --json`` with its dots written as
+underscores (``F_T.fit_percent`` → ``F_T_fit_percent``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+from .paramfile import BUILTIN_SETS, read_toml
+
+__all__ = ["Case", "Manifest", "Threshold", "parse_thresholds", "read_manifest"]
+
+_PREFIXES = ("max_abs_", "min_", "max_")
+
+
+@dataclass(frozen=True)
+class Threshold:
+    """One pass/fail criterion on a score: ``kind`` is ``min``, ``max`` or ``max_abs``."""
+
+    key: str
+    score: str
+    kind: str
+    limit: float
+
+    def check(self, value: float | None) -> str | None:
+        """None if the value passes, else the reason it fails (a missing score fails)."""
+        if value is None:
+            return f"{self.score} is not available"
+        if self.kind == "min" and not value >= self.limit:
+            return f"{self.score} = {value:.4g} < {self.limit:.4g}"
+        if self.kind == "max" and not value <= self.limit:
+            return f"{self.score} = {value:.4g} > {self.limit:.4g}"
+        if self.kind == "max_abs" and not abs(value) <= self.limit:
+            return f"|{self.score}| = {abs(value):.4g} > {self.limit:.4g}"
+        return None
+
+    def badness(self, value: float | None) -> float:
+        """How far the value is from failing: ≤ 1 passes, > 1 fails (for ordering rows)."""
+        if value is None:
+            return float("inf")
+        if self.kind == "min":
+            # distance below the limit, relative to the room between the limit and 100 %
+            return (self.limit - value) / max(abs(self.limit), 1e-12) + 1.0
+        if self.kind == "max_abs":
+            value = abs(value)
+        return value / self.limit if self.limit else float("inf")
+
+
+def parse_thresholds(data: Any, file: str, key: str) -> dict[str, Threshold]:
+    """Read a thresholds table; every key must be ``min_``/``max_``/``max_abs_`` + a score."""
+    if not isinstance(data, Mapping):
+        raise InputError("expected a table of thresholds", file=file, key=key)
+    out = {}
+    for name, value in data.items():
+        prefix = next((p for p in _PREFIXES if name.startswith(p)), None)
+        if prefix is None or len(name) == len(prefix):
+            raise InputError(
+                "a threshold key is min_SCORE, max_SCORE or max_abs_SCORE "
+                "(e.g. max_abs_K_error_percent)",
+                file=file,
+                key=f"{key}.{name}",
+            )
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise InputError(f"expected a number, got {value!r}", file=file, key=f"{key}.{name}")
+        out[name] = Threshold(name, name[len(prefix) :], prefix.rstrip("_"), float(value))
+    return out
+
+
+@dataclass(frozen=True)
+class Case:
+    """One validation case: a measured file against a parameter set."""
+
+    name: str
+    measured: Path
+    params: str
+    thresholds: dict[str, Threshold] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """A parsed manifest; ``cases[i].thresholds`` already merge the defaults."""
+
+    title: str
+    cases: tuple[Case, ...]
+    thresholds: dict[str, Threshold]
+    path: Path
+
+
+def read_manifest(path: str | Path) -> Manifest:
+    """Read and validate a report manifest; errors name the file and the key.
+
+    Raises
+    ------
+    InputError
+        For a missing title or case list, a case without ``measured`` or ``params``, a duplicate
+        case name, an unknown key or a bad threshold key.  A measured or parameter file that
+        does not exist is not an error here: that case is reported as errored and the others run.
+    """
+    p = Path(path)
+    file = str(path)
+    data = read_toml(p)
+    base = p.parent
+    known = {"title", "thresholds", "cases"}
+    for k in data:
+        if k not in known:
+            raise InputError(f"unknown key; expected {', '.join(sorted(known))}", file=file, key=k)
+    title = data.get("title")
+    if not isinstance(title, str) or not title.strip():
+        raise InputError("missing (required): a non-empty string", file=file, key="title")
+    defaults = parse_thresholds(data.get("thresholds", {}), file, "thresholds")
+    raw_cases = data.get("cases")
+    if not isinstance(raw_cases, list) or not raw_cases:
+        raise InputError("expected at least one [[cases]] entry", file=file, key="cases")
+    cases = []
+    seen = set()
+    for i, c in enumerate(raw_cases):
+        key = f"cases.{i}"
+        if not isinstance(c, Mapping):
+            raise InputError("expected a table", file=file, key=key)
+        for k in c:
+            if k not in ("name", "measured", "params", "thresholds"):
+                raise InputError(
+                    "unknown key; expected name, measured, params, thresholds",
+                    file=file,
+                    key=f"{key}.{k}",
+                )
+        for k in ("measured", "params"):
+            if not isinstance(c.get(k), str):
+                raise InputError("missing (required): a path string", file=file, key=f"{key}.{k}")
+        measured = (base / c["measured"]).resolve()
+        params = c["params"]
+        if params not in BUILTIN_SETS:
+            params = str((base / params).resolve())
+        name = c.get("name", Path(c["measured"]).stem)
+        if not isinstance(name, str) or not name:
+            raise InputError("expected a non-empty string", file=file, key=f"{key}.name")
+        if name in seen:
+            raise InputError(f"case name '{name}' is used twice", file=file, key=f"{key}.name")
+        seen.add(name)
+        own = parse_thresholds(c.get("thresholds", {}), file, f"{key}.thresholds")
+        cases.append(Case(name, measured, params, {**defaults, **own}))
+    return Manifest(title.strip(), tuple(cases), defaults, p)

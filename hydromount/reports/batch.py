@@ -1,0 +1,264 @@
+"""The batch validation report: run every case of a manifest, score it, write HTML, CSV and PDF.
+
+``run_report(manifest_path, out_dir, jobs=1)`` runs the cases (in parallel processes when
+``jobs > 1``), checks each against its thresholds and writes ``DIR/index.html`` (one
+self-contained file), ``DIR/scores.csv`` (one row per case, the scores of ``compare --json``
+flattened) and ``DIR/report.pdf`` (the same figures).  A case that errors is reported with its
+message and the other cases still run.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import platform
+import traceback
+from collections.abc import Callable, Mapping
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+from ..datasets.manifest import Case, Manifest, read_manifest
+from ..datasets.provenance import sha256
+from ..errors import InputError
+from .render import write_html, write_pdf
+
+__all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
+
+PASS, FAIL, ERROR = "pass", "fail", "error"
+_STATE_ORDER = {ERROR: 0, FAIL: 1, PASS: 2}
+_PACKAGES = ("hydromount", "numpy", "scipy", "pandas", "lmfit", "matplotlib", "pint", "tomli-w")
+
+
+def flatten_scores(scores: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
+    """``{"F_T": {"nrmse": 0.1}}`` → ``{"F_T_nrmse": 0.1}``: numeric (or None) leaves only."""
+    out: dict[str, Any] = {}
+    for k, v in scores.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out.update(flatten_scores(v, name + "_"))
+        elif v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)):
+            out[name] = None if v is None or not math.isfinite(float(v)) else float(v)
+        elif isinstance(v, bool):
+            out[name] = v
+    return out
+
+
+@dataclass
+class CaseOutcome:
+    """What one case gave: state, scores, the reasons it failed, figures, what it used."""
+
+    name: str
+    state: str
+    measured: str
+    params: str
+    kind: str | None = None
+    scores: dict[str, Any] = field(default_factory=dict)
+    failures: list[str] = field(default_factory=list)
+    message: str | None = None
+    summary: str | None = None
+    figures: list[tuple[str, bytes]] = field(default_factory=list)
+    inputs: dict[str, str] = field(default_factory=dict)
+    params_info: dict[str, Any] = field(default_factory=dict)
+    badness: float = 0.0
+
+
+def _params_info(params: Any) -> dict[str, Any]:
+    """Name, provenance and the uncertainties recorded in a parameter set, for the report."""
+    info: dict[str, Any] = {"name": params.name, "provenance": dict(params.provenance)}
+    unc = {}
+    for side in ("upper_chamber", "lower_chamber"):
+        ch = getattr(params, side)
+        if ch.stderr_kPa is not None:
+            unc[f"{side}.coefficients_kPa"] = {
+                "value": list(ch.coefficients_kPa),
+                "stderr": list(ch.stderr_kPa),
+            }
+    for i, path in enumerate(params.track):
+        if path.k_stderr_kPa_per_lpm2 is not None:
+            unc[f"track.paths.{i}.k_kPa_per_lpm2"] = {
+                "value": path.k_kPa_per_lpm2,
+                "stderr": path.k_stderr_kPa_per_lpm2,
+            }
+    info["uncertainties"] = unc
+    return info
+
+
+def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
+    """Run the comparison a case asks for; returns (kind, result with to_dict/summary/plot)."""
+    from ..compare import compare_spectra, compare_timehistory
+    from ..datasets.sweepfile import read_sweep
+    from ..datasets.table import read_table
+    from ..simulate import sweep
+
+    kind = read_table(measured, ("timehistory", "sweep")).kind
+    if kind == "timehistory":
+        return kind, compare_timehistory(measured, params)
+    meas = read_sweep(measured)
+    freqs = sorted(set(meas.values["frequency"].tolist()))
+    amps = sorted(set(meas.values["amplitude"].tolist()))
+    predicted = sweep(params, freqs, amps)
+    return kind, compare_spectra(meas, predicted.to_sweepdata())
+
+
+def evaluate_case(case: Case) -> CaseOutcome:
+    """Run one case; never raises (an error becomes the ``error`` state with its message)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ..datasets import load_params
+
+    out = CaseOutcome(case.name, ERROR, str(case.measured), case.params)
+    try:
+        if case.measured.exists():
+            out.inputs[str(case.measured)] = sha256(case.measured)
+        params = load_params(case.params)
+        if Path(case.params).exists():
+            out.inputs[case.params] = sha256(case.params)
+        out.params_info = _params_info(params)
+        out.kind, result = _compare_case(case.measured, params)
+        out.scores = flatten_scores(result.to_dict())
+        out.summary = result.summary()
+        buf = io.BytesIO()
+        result.plot(buf)
+        out.figures.append((f"{case.name}: measured and predicted", buf.getvalue()))
+        unknown = [t.key for t in case.thresholds.values() if t.score not in out.scores]
+        if unknown:
+            raise InputError(
+                f"threshold {', '.join(unknown)} names no score of this case; its scores are: "
+                + ", ".join(out.scores)
+            )
+        out.failures = [
+            why for t in case.thresholds.values() if (why := t.check(out.scores.get(t.score)))
+        ]
+        out.badness = max(
+            (t.badness(out.scores.get(t.score)) for t in case.thresholds.values()), default=0.0
+        )
+        out.state = FAIL if out.failures else PASS
+    except Exception as exc:  # the report's boundary: any failure of a case is shown, not raised
+        out.state = ERROR
+        out.message = str(exc) if isinstance(exc, InputError) else f"{type(exc).__name__}: {exc}"
+        if not isinstance(exc, InputError):
+            out.message += "\n" + "".join(traceback.format_tb(exc.__traceback__)[-2:])
+        out.badness = math.inf
+    return out
+
+
+@dataclass
+class ReportResult:
+    """The written report: its files and the outcomes, worst first."""
+
+    manifest: Manifest
+    outcomes: list[CaseOutcome]
+    html_path: Path
+    csv_path: Path
+    pdf_path: Path
+
+    @property
+    def any_failed(self) -> bool:
+        return any(o.state != PASS for o in self.outcomes)
+
+    def counts(self) -> dict[str, int]:
+        return {s: sum(o.state == s for o in self.outcomes) for s in (PASS, FAIL, ERROR)}
+
+    def summary(self) -> str:
+        c = self.counts()
+        lines = [
+            f"{self.manifest.title}: {len(self.outcomes)} cases — "
+            f"{c[PASS]} passed, {c[FAIL]} failed, {c[ERROR]} errored",
+        ]
+        width = max(len(o.name) for o in self.outcomes)
+        for o in self.outcomes:
+            why = "; ".join(o.failures) if o.failures else (o.message or "").splitlines()[0:1]
+            why = why if isinstance(why, str) else "".join(why)
+            lines.append(f"  {o.state.upper():5s}  {o.name:<{width}}  {why}")
+        lines.append(f"report: {self.html_path}")
+        return "\n".join(lines)
+
+
+def _versions() -> dict[str, str]:
+    out = {"python": platform.python_version()}
+    for pkg in _PACKAGES:
+        try:
+            out[pkg] = metadata.version(pkg)
+        except metadata.PackageNotFoundError:
+            out[pkg] = "not installed"
+    return out
+
+
+def _order(outcomes: list[CaseOutcome]) -> list[CaseOutcome]:
+    return sorted(outcomes, key=lambda o: (_STATE_ORDER[o.state], -o.badness, o.name))
+
+
+def run_report(
+    manifest_path: str | Path,
+    out_dir: str | Path,
+    jobs: int = 1,
+    progress: Callable[[int], Any] | None = None,
+) -> ReportResult:
+    """Run every case of a manifest and write ``index.html``, ``scores.csv``, ``report.pdf``.
+
+    Parameters
+    ----------
+    manifest_path : path
+        The manifest TOML (see :mod:`hydromount.datasets.manifest`).
+    out_dir : path
+        Folder to write into (made if missing).
+    jobs : int, optional
+        Parallel worker processes, default 1 (in this process).
+    progress : callable, optional
+        Called with 1 each time a case finishes (e.g. ``tqdm.update``).
+
+    Raises
+    ------
+    InputError
+        For a bad manifest (the cases' own errors are reported in the page instead).
+    """
+    manifest = read_manifest(manifest_path)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    outcomes: list[CaseOutcome] = []
+    if jobs <= 1 or len(manifest.cases) == 1:
+        for case in manifest.cases:
+            outcomes.append(evaluate_case(case))
+            if progress:
+                progress(1)
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            futures = [pool.submit(evaluate_case, case) for case in manifest.cases]
+            for fut in as_completed(futures):
+                outcomes.append(fut.result())
+                if progress:
+                    progress(1)
+    outcomes = _order(outcomes)
+    versions = _versions()
+    html_path = write_html(out / "index.html", manifest, outcomes, versions)
+    csv_path = _write_scores_csv(out / "scores.csv", outcomes)
+    pdf_path = write_pdf(out / "report.pdf", manifest, outcomes)
+    return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path)
+
+
+def _score_names(outcomes: list[CaseOutcome]) -> list[str]:
+    names: list[str] = []
+    for o in outcomes:
+        for k in o.scores:
+            if k not in names:
+                names.append(k)
+    return names
+
+
+def _write_scores_csv(path: Path, outcomes: list[CaseOutcome]) -> Path:
+    names = _score_names(outcomes)
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh, lineterminator="\n")
+        w.writerow(["case", "state", "kind", "measured", "params", *names, "failures", "message"])
+        for o in outcomes:
+            w.writerow(
+                [o.name, o.state, o.kind or "", o.measured, o.params]
+                + ["" if o.scores.get(n) is None else repr(o.scores[n]) for n in names]
+                + ["; ".join(o.failures), (o.message or "").replace("\n", " ")]
+            )
+    return path
