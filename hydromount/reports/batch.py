@@ -90,7 +90,7 @@ def _params_info(params: Any) -> dict[str, Any]:
 def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
     """Run the comparison a case asks for; returns (kind, result with to_dict/summary/plot)."""
     from ..compare import compare_spectra, compare_timehistory
-    from ..datasets.sweepfile import read_sweep
+    from ..datasets.sweepfile import SweepData, read_sweep
     from ..datasets.table import read_table
     from ..simulate import sweep
 
@@ -101,7 +101,7 @@ def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
     freqs = sorted(set(meas.values["frequency"].tolist()))
     amps = sorted(set(meas.values["amplitude"].tolist()))
     predicted = sweep(params, freqs, amps)
-    return kind, compare_spectra(meas, predicted.to_sweepdata())
+    return kind, compare_spectra(meas, SweepData(dict(predicted.values)))
 
 
 def evaluate_case(case: Case) -> CaseOutcome:
@@ -156,6 +156,29 @@ class ReportResult:
     html_path: Path
     csv_path: Path
     pdf_path: Path
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``report --json`` object: counts, files and one entry per case (worst first)."""
+        return {
+            "title": self.manifest.title,
+            "counts": self.counts(),
+            "index_html": str(self.html_path),
+            "scores_csv": str(self.csv_path),
+            "report_pdf": str(self.pdf_path),
+            "cases": [
+                {
+                    "name": o.name,
+                    "state": o.state,
+                    "kind": o.kind,
+                    "measured": o.measured,
+                    "params": o.params,
+                    "scores": o.scores,
+                    "failures": o.failures,
+                    "message": o.message,
+                }
+                for o in self.outcomes
+            ],
+        }
 
     @property
     def any_failed(self) -> bool:
