@@ -61,18 +61,29 @@ def true_mount():
     return p.with_values({"upper_chamber.trapped_air_cc": TRUE_AIR_CC})
 
 
-def main() -> list[Path]:
+def write_bench_samples(folder: Path = SAMPLES) -> list[Path]:
+    """The bench files: compliance (both chambers), track (Table 1's four paths), rubber."""
+    return [
+        # the upper test up to 240 kPa (7.2 cc): the range the simulated rig tests reach
+        write_compliance_csv(folder / "compliance-upper.csv", "upper", seed=1501, p_max_kPa=240.0)[
+            0
+        ],
+        write_compliance_csv(folder / "compliance-lower.csv", "lower", seed=1601)[0],
+        *write_paper_track_samples(folder),
+        write_rubber_csv(folder / "rubber.csv", RUBBER_FREQUENCIES_HZ, noise_rel=0.01, seed=7),
+    ]
+
+
+def write_rig_samples(folder: Path = SAMPLES, tests=RIG_TESTS, spectrum: bool = True):
+    """The synthetic rig measurements of the true mount: time histories and a spectrum."""
     from hydromount.simulate import steady_state, sweep
 
-    written = [
-        write_compliance_csv(SAMPLES / "compliance-upper.csv", "upper", seed=1501)[0],
-        write_compliance_csv(SAMPLES / "compliance-lower.csv", "lower", seed=1601)[0],
-        *write_paper_track_samples(SAMPLES),
-        write_rubber_csv(SAMPLES / "rubber.csv", RUBBER_FREQUENCIES_HZ, noise_rel=0.01, seed=7),
-    ]
+    written = []
     mount = true_mount()
     note = f"code N, trapped air {TRUE_AIR_CC} cc, rubber of rubber.csv"
-    for i, (f, x_mm) in enumerate(RIG_TESTS):
+    for i, (f, x_mm) in enumerate(RIG_TESTS):  # seeds and phases follow the full list
+        if (f, x_mm) not in tests:
+            continue
         clean = steady_state(mount, f, x_mm * 1e-3).to_timehistory()
         rec = as_measured(
             clean,
@@ -82,7 +93,9 @@ def main() -> list[Path]:
             seed=100 + i,
             note=note,
         )
-        written.append(write_timehistory(SAMPLES / "measured" / f"N_{f:g}Hz_{x_mm:g}mm.csv", rec))
+        written.append(write_timehistory(folder / "measured" / f"N_{f:g}Hz_{x_mm:g}mm.csv", rec))
+    if not spectrum:
+        return written
     spec = sweep(mount, SPECTRUM_FREQUENCIES_HZ, [SPECTRUM_AMPLITUDE_MM * 1e-3])
     rng = np.random.default_rng(2024)
     n = len(spec.values["frequency"])
@@ -100,10 +113,10 @@ def main() -> list[Path]:
         "noise": "K 1 %, phi_K 0.3 deg (1 sigma)",
     }
     name = f"N_spectrum_{SPECTRUM_AMPLITUDE_MM:g}mm.csv"
-    written.append(write_sweep(SAMPLES / "measured" / name, values, meta))
+    written.append(write_sweep(folder / "measured" / name, values, meta))
     return written
 
 
 if __name__ == "__main__":
-    for path in main():
+    for path in write_bench_samples() + write_rig_samples():
         print(path.relative_to(ROOT))

@@ -16,9 +16,10 @@ Example::
     [cases.thresholds]                       # optional, overrides the defaults
     max_abs_K_error_percent = 5.0
 
-Paths are relative to the manifest's folder.  A threshold key is ``min_SCORE``, ``max_SCORE``
-or ``max_abs_SCORE`` where SCORE is a score name of ``compare --json`` with its dots written as
-underscores (``F_T.fit_percent`` → ``F_T_fit_percent``).
+Paths are relative to the manifest's folder.  A default threshold applies to each case that
+has its score; a case's own thresholds must name scores of that case.  A threshold key is
+``min_SCORE``, ``max_SCORE`` or ``max_abs_SCORE`` where SCORE is a score name of
+``compare --json`` with its dots written as underscores (``F_T.fit_percent`` → ``F_T_fit_percent``).
 """
 
 from __future__ import annotations
@@ -97,6 +98,17 @@ class Case:
     measured: Path
     params: str
     thresholds: dict[str, Threshold] = field(default_factory=dict)
+    own_thresholds: frozenset[str] = frozenset()
+
+    def applicable(self, scores: dict) -> tuple[list[Threshold], list[str]]:
+        """The thresholds that apply to these scores, and the case's own that name none.
+
+        A default threshold applies to the cases that have its score (a spectrum has no
+        F_T fit, for instance); a case's own threshold must name one of its scores.
+        """
+        use = [t for t in self.thresholds.values() if t.score in scores]
+        bad = [k for k in self.own_thresholds if self.thresholds[k].score not in scores]
+        return use, sorted(bad)
 
 
 @dataclass(frozen=True)
@@ -161,5 +173,5 @@ def read_manifest(path: str | Path) -> Manifest:
             raise InputError(f"case name '{name}' is used twice", file=file, key=f"{key}.name")
         seen.add(name)
         own = parse_thresholds(c.get("thresholds", {}), file, f"{key}.thresholds")
-        cases.append(Case(name, measured, params, {**defaults, **own}))
+        cases.append(Case(name, measured, params, {**defaults, **own}, frozenset(own)))
     return Manifest(title.strip(), tuple(cases), defaults, p)

@@ -125,18 +125,14 @@ def evaluate_case(case: Case) -> CaseOutcome:
         buf = io.BytesIO()
         result.plot(buf)
         out.figures.append((f"{case.name}: measured and predicted", buf.getvalue()))
-        unknown = [t.key for t in case.thresholds.values() if t.score not in out.scores]
+        use, unknown = case.applicable(out.scores)
         if unknown:
             raise InputError(
                 f"threshold {', '.join(unknown)} names no score of this case; its scores are: "
                 + ", ".join(out.scores)
             )
-        out.failures = [
-            why for t in case.thresholds.values() if (why := t.check(out.scores.get(t.score)))
-        ]
-        out.badness = max(
-            (t.badness(out.scores.get(t.score)) for t in case.thresholds.values()), default=0.0
-        )
+        out.failures = [why for t in use if (why := t.check(out.scores.get(t.score)))]
+        out.badness = max((t.badness(out.scores.get(t.score)) for t in use), default=0.0)
         out.state = FAIL if out.failures else PASS
     except Exception as exc:  # the report's boundary: any failure of a case is shown, not raised
         out.state = ERROR
@@ -273,6 +269,15 @@ def _score_names(outcomes: list[CaseOutcome]) -> list[str]:
     return names
 
 
+def _cell(value: Any) -> str:
+    """A scores.csv cell: empty for a missing score, true/false, or the float's repr."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return repr(value)
+
+
 def _write_scores_csv(path: Path, outcomes: list[CaseOutcome]) -> Path:
     names = _score_names(outcomes)
     with path.open("w", newline="", encoding="utf-8") as fh:
@@ -281,7 +286,7 @@ def _write_scores_csv(path: Path, outcomes: list[CaseOutcome]) -> Path:
         for o in outcomes:
             w.writerow(
                 [o.name, o.state, o.kind or "", o.measured, o.params]
-                + ["" if o.scores.get(n) is None else repr(o.scores[n]) for n in names]
+                + [_cell(o.scores.get(n)) for n in names]
                 + ["; ".join(o.failures), (o.message or "").replace("\n", " ")]
             )
     return path

@@ -33,9 +33,9 @@ DEMO_AMPLITUDES_M = np.array([0.1e-3, 0.5e-3, 1.0e-3])
 
 #: Report thresholds of the demo (a lab sets its own in its manifest).
 DEMO_THRESHOLDS = {
-    "max_abs_K_error_percent": 10.0,
-    "max_abs_phi_error_deg": 5.0,
-    "min_F_T_fit_percent": 80.0,
+    "max_abs_K_error_percent": 5.0,
+    "max_abs_phi_error_deg": 2.0,
+    "min_F_T_fit_percent": 90.0,
 }
 
 

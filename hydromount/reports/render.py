@@ -74,7 +74,8 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
         if o.scores:
             page.heading("Scores", level=3)
             page.table(["score", "value"], [[k, v] for k, v in o.scores.items()])
-        case_thresholds = next((c.thresholds for c in manifest.cases if c.name == o.name), {})
+        case = next(c for c in manifest.cases if c.name == o.name)
+        case_thresholds = {k: t for k, t in case.thresholds.items() if t.score in o.scores}
         if case_thresholds:
             page.table(
                 ["threshold", "limit", "value", "result"],

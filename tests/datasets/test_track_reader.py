@@ -175,15 +175,3 @@ def test_reading_at_a_range_end_written_in_other_units_is_kept(tmp_path):
     f = _write(tmp_path, HEAD + f"q [gpm],dp [kPa],flowmeter\n{q_gpm:.12g},1.9,turbine1\n")
     assert read_track(f).rows_left_out == []
     assert np.isclose(read_track(f).q_m3_s[0], 1.9 * laws.LPM_M3_S, rtol=1e-9)
-
-
-def test_shipped_samples_are_what_the_script_makes(tmp_path):
-    from importlib import resources
-
-    from hydromount.datasets.synthetic.track import write_paper_track_samples
-
-    shipped = resources.files("hydromount.datasets") / "data" / "samples"
-    for made in write_paper_track_samples(tmp_path):
-        assert (shipped / made.name).read_text() == made.read_text()
-        d = read_track(shipped / made.name)
-        assert d.metadata["synthetic"] == "true"

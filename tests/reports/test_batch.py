@@ -1,0 +1,108 @@
+"""The batch report: a passing, a failing and an erroring case; HTML, CSV, PDF, exit codes."""
+
+import json
+
+import pytest
+from numpy.testing import assert_allclose
+from report_checks import check_self_contained, read_scores
+
+from hydromount.cli import main
+from hydromount.datasets import builtin_params
+from hydromount.datasets.synthetic.timehistory import as_measured
+from hydromount.datasets.timehistory import write_timehistory
+from hydromount.reports.batch import flatten_scores
+from hydromount.simulate import steady_state
+
+
+@pytest.fixture(scope="module")
+def manifest(tmp_path_factory):
+    """Three cases against the built-in code N set.
+
+    - ``same model``: measured from the same parameters (sensor noise only): passes.
+    - ``more air``: measured from a mount with 0.08 cc of trapped air (the set has 0.025 cc):
+      its F_T fit falls below the 95 % threshold of the case.
+    - ``missing file``: the measured file does not exist: errors, and the others still run.
+    """
+    d = tmp_path_factory.mktemp("report")
+    params = builtin_params("kim-singh-1993-N")
+    other = params.with_values({"upper_chamber.trapped_air_cc": 0.08})
+    for name, p in (("same", params), ("air", other)):
+        clean = steady_state(p, 12.0, 0.5e-3).to_timehistory()
+        rec = as_measured(clean, cycles=4.5, sample_rate_hz=1500.0, seed=3, start_phase_rad=1.0)
+        write_timehistory(d / f"{name}.csv", rec)
+    (d / "manifest.toml").write_text(
+        """
+title = "Three cases"
+[thresholds]
+max_abs_K_error_percent = 5.0
+max_abs_phi_error_deg = 3.0
+[[cases]]
+name = "same model"
+measured = "same.csv"
+params = "kim-singh-1993-N"
+[[cases]]
+name = "more air"
+measured = "air.csv"
+params = "kim-singh-1993-N"
+[cases.thresholds]
+min_F_T_fit_percent = 95.0
+[[cases]]
+name = "missing file"
+measured = "nowhere.csv"
+params = "kim-singh-1993-N"
+"""
+    )
+    return d
+
+
+@pytest.fixture(scope="module")
+def report(manifest):
+    out = manifest / "out"
+    code = main(["report", str(manifest / "manifest.toml"), "-o", str(out), "--jobs", "2"])
+    return code, out
+
+
+def test_exit_code_and_states(report):
+    code, out = report
+    assert code == 1  # a case failed its thresholds
+    rows = read_scores(out / "scores.csv")
+    assert {k: v["state"] for k, v in rows.items()} == {
+        "same model": "pass",
+        "more air": "fail",
+        "missing file": "error",
+    }
+    assert "no such file" in rows["missing file"]["message"]
+    assert "F_T_fit_percent" in rows["more air"]["failures"]
+
+
+def test_worst_first_and_self_contained(report):
+    _code, out = report
+    html = (out / "index.html").read_text()
+    # the summary lists errored, then failed, then passed cases
+    assert html.index("missing file") < html.index("more air") < html.index("same model")
+    assert check_self_contained(out / "index.html") >= 2  # one figure per case that ran
+    assert (out / "report.pdf").read_bytes().startswith(b"%PDF")
+    assert "numpy" in html
+    assert "sha256" in html
+
+
+def test_scores_csv_matches_compare_json(report, manifest, capsys):
+    _code, out = report
+    rows = read_scores(out / "scores.csv")
+    assert main(["compare", str(manifest / "same.csv"), "kim-singh-1993-N", "--json"]) == 0
+    expected = flatten_scores(json.loads(capsys.readouterr().out))
+    for key, value in expected.items():
+        if value is None:
+            assert rows["same model"][key] == ""
+        elif isinstance(value, bool):
+            assert rows["same model"][key] == str(value).lower()
+        else:
+            # the same computation in another process: equal to rounding
+            assert_allclose(float(rows["same model"][key]), value, rtol=1e-9, atol=1e-12)
+
+
+def test_bad_manifest_exit_2(tmp_path, capsys):
+    bad = tmp_path / "m.toml"
+    bad.write_text('title = "x"\n')
+    assert main(["report", str(bad), "-o", str(tmp_path / "o")]) == 2
+    assert "key 'cases'" in capsys.readouterr().err

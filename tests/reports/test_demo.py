@@ -1,0 +1,36 @@
+"""The demo: the whole line on the shipped data, its report checked like any other."""
+
+import pytest
+from report_checks import check_self_contained, read_scores
+
+from hydromount.cli import main
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo")
+    return main(["demo", "-o", str(out), "--jobs", "2"]), out
+
+
+def test_demo_writes_the_report(demo, capsys):
+    code, out = demo
+    assert code == 0
+    for name in ("index.html", "scores.csv", "report.pdf", "mount.toml", "sweep.csv"):
+        assert (out / name).is_file(), name
+    rows = read_scores(out / "scores.csv")
+    assert len(rows) == 6  # five rig time histories and one spectrum ship
+    assert all(r["state"] in ("pass", "fail") for r in rows.values())  # none errors
+    assert check_self_contained(out / "index.html") == 6
+
+
+def test_demo_fits_the_shipped_truth(demo):
+    """The demo mount is fitted to bench files made with the paper's laws (Eqs. 15-16,
+    Table 1): its fitted constants land near them (tolerances: the fit tests' 4 sigma)."""
+    from hydromount.datasets import load_params
+
+    _code, out = demo
+    p = load_params(out / "mount.toml")
+    assert p.upper_chamber.exponents == (1.0, 7.0 / 6.0)
+    k = {t.name: t.k_kPa_per_lpm2 for t in p.track}
+    assert abs(k["N1"] - 0.529) < 4 * 0.0066 * 0.529
+    assert abs(k["N2"] - 0.958) < 4 * 0.0066 * 0.958
