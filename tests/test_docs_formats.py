@@ -9,7 +9,7 @@ import pytest
 from hydromount.datasets.rubber import read_rubber
 from hydromount.datasets.timehistory import read_timehistory
 from hydromount.datasets.track import read_track
-from hydromount.params import MountParams, TrackPath
+from hydromount.params import Chamber, MountParams, TrackPath
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -20,7 +20,10 @@ DOC = Path(__file__).resolve().parents[1] / "docs" / "formats.md"
 
 
 def _blocks(lang: str = "") -> list[str]:
-    return re.findall(rf"```{lang}\n(.*?)```", DOC.read_text(encoding="utf-8"), flags=re.S)
+    """The fenced code blocks of the doc with this language tag ("" for plain blocks)."""
+    text = DOC.read_text(encoding="utf-8")
+    pairs = re.findall(r"^```(\w*)\n(.*?)^```[ \t]*$", text, flags=re.M | re.S)
+    return [body for tag, body in pairs if tag == lang]
 
 
 def _csv(kind: str) -> str:
@@ -45,6 +48,9 @@ def test_rubber_and_timehistory_examples(tmp_path, kind, reader):
 
 def test_parameter_file_and_fragment_examples():
     tomls = [tomllib.loads(b) for b in _blocks("toml")]
-    full = MountParams.from_dict(tomls[0])
+    full = MountParams.from_dict(next(t for t in tomls if {"fluid", "upper_chamber"} <= set(t)))
     assert [p.name for p in full.track] == ["N1", "N2"]
-    assert TrackPath.from_dict(tomls[1]["track"]["paths"][0]).law == "quadratic"
+    track = next(t for t in tomls if "track" in t and "upper_chamber" not in t)
+    assert TrackPath.from_dict(track["track"]["paths"][0]).law == "quadratic"
+    chamber = next(t for t in tomls if "upper_chamber" in t and "fluid" not in t)
+    assert Chamber.from_dict(chamber["upper_chamber"]).exponents == (1.0, 7.0 / 6.0)

@@ -177,11 +177,13 @@ def test_missing_file_exits_2(tmp_path, capsys):
 
 
 def test_examples_in_the_format_docs_read(tmp_path):
-    """The two example files of docs/formats-compliance.md read as documented."""
+    """The two example files of the compliance section of docs/formats.md read as documented."""
+    import re
     from pathlib import Path
 
-    doc = (Path(__file__).parents[2] / "docs" / "formats-compliance.md").read_text()
-    blocks = [b.split("```", 1)[0] for b in doc.split("```\n")[1::2]]
+    doc = (Path(__file__).parents[2] / "docs" / "formats.md").read_text(encoding="utf-8")
+    pairs = re.findall(r"^```(\w*)\n(.*?)^```[ \t]*$", doc, flags=re.M | re.S)
+    blocks = [body for tag, body in pairs if tag == ""]
     examples = [b for b in blocks if b.startswith("# hydromount: compliance")]
     assert len(examples) == 2
     first = read_compliance(_write(tmp_path, examples[0], "a.csv"))
