@@ -54,3 +54,14 @@ def test_parameter_file_and_fragment_examples():
     assert TrackPath.from_dict(track["track"]["paths"][0]).law == "quadratic"
     chamber = next(t for t in tomls if "upper_chamber" in t and "fluid" not in t)
     assert Chamber.from_dict(chamber["upper_chamber"]).exponents == (1.0, 7.0 / 6.0)
+
+
+def test_manifest_example(tmp_path):
+    from hydromount.datasets.manifest import read_manifest
+
+    block = next(b for b in _blocks("toml") if b.startswith("title ="))
+    (tmp_path / "m.toml").write_text(block)
+    m = read_manifest(tmp_path / "m.toml")
+    assert [c.name for c in m.cases] == ["N, 15 Hz, 0.5 mm", "N spectrum, 1 mm"]
+    assert m.cases[1].thresholds["max_abs_K_error_percent"].limit == 10.0
+    assert m.cases[1].own_thresholds == frozenset({"max_abs_K_error_percent"})
