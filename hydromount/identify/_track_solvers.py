@@ -1,7 +1,8 @@
 """The solvers behind :func:`hydromount.identify.track.fit_track`, in lpm and kPa.
 
-Each returns ``(keys, coefficients, covariance, solver result)``: linear laws by scaled-column
-QR least squares (optionally reweighted for relative residuals), the power law by lmfit.
+Each returns ``(keys, coefficients, covariance, solver result)``: linear laws by the
+scaled-column QR least squares of :mod:`hydromount.identify.regression` (optionally reweighted
+for relative residuals), the power law by lmfit.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import InputError
-from ._linear import linear_lstsq
+from .regression import linear_least_squares
 
 __all__ = ["confidence_intervals", "fit_linear", "fit_power", "model"]
 
@@ -29,13 +30,14 @@ def fit_linear(law: str, q: np.ndarray, dp: np.ndarray, weights: str):
     cols = [q * np.abs(q)] if law == "quadratic" else [q, q * np.abs(q)]
     a = np.column_stack(cols)
     keys = ["k_kPa_per_lpm2"] if law == "quadratic" else ["linear_kPa_per_lpm", "k_kPa_per_lpm2"]
-    fit = linear_lstsq(a, dp)
+    fit = linear_least_squares(a, dp, keys, solver="qr")
     if weights == "relative":
         # w = 1/|Δp̂|: for Δp = k q|q| that is 1/(k q²) and k cancels (one pass is exact);
         # for a q + b q|q| it is refined from the previous pass (iteratively reweighted).
         for _ in range(1 if law == "quadratic" else 6):
             pred = np.abs(a @ fit.coefficients) if law != "quadratic" else q * q
-            fit = linear_lstsq(a, dp, 1.0 / np.maximum(pred, 1e-300))
+            w = 1.0 / np.maximum(pred, 1e-300)
+            fit = linear_least_squares(a, dp, keys, solver="qr", weights=w)
     return keys, fit.coefficients, fit.covariance, fit
 
 

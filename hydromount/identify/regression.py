@@ -140,6 +140,7 @@ def linear_least_squares(
     names: Sequence[str] | None = None,
     solver: str = "lmfit",
     refine_steps: int = 3,
+    weights: ArrayLike | None = None,
 ) -> LinearFit:
     """Ordinary least squares y ≈ A b by scaled Householder QR with iterative refinement.
 
@@ -156,6 +157,9 @@ def linear_least_squares(
         same.
     refine_steps : int
         Steps of iterative refinement of the augmented system.
+    weights : array_like, shape (n,), optional
+        Residual weights w: minimizes ‖w (y − A b)‖² (rows of A and y scaled by w).  ``rss``
+        and the covariance are then those of the weighted problem; ``residuals`` stay y − A b.
 
     Returns
     -------
@@ -172,6 +176,13 @@ def linear_least_squares(
     yv = np.asarray(y, dtype=float)
     if a.ndim != 2 or yv.shape != (a.shape[0],):
         raise ValueError(f"design {a.shape} and y {yv.shape} do not fit together")
+    if weights is not None:
+        w = np.asarray(weights, dtype=float)
+        if w.shape != yv.shape or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError("weights must be positive and finite, one per observation")
+        fit = linear_least_squares(a * w[:, None], yv * w, names, solver, refine_steps)
+        fit.residuals = yv - a @ fit.coefficients
+        return fit
     n, p = a.shape
     if n <= p:
         raise ValueError(f"{n} observations for {p} coefficients: need more than {p}")

@@ -89,7 +89,7 @@ class TrackFit:
     sources : list of str
         The files.
     result : object
-        The solver's result: :class:`~hydromount.identify._linear.LinearFit` for the linear
+        The solver's result: :class:`~hydromount.identify.regression.LinearFit` for the linear
         laws, lmfit's ``MinimizerResult`` for the power law.
     confidence : dict or None
         ``{"level": c, key: [low, high], ...}`` when asked for (t-distribution, n − p dof).
