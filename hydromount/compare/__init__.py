@@ -31,6 +31,7 @@ __all__ = [
     "compare_spectra",
     "compare_timehistory",
     "fit_sine",
+    "predict_sweep",
 ]
 
 
@@ -46,7 +47,8 @@ def compare(
     predicted : str, path, TimeHistory, SweepData or MountParams
         For a time history: a predicted ``timehistory`` CSV or record, a parameter file or
         built-in name (then simulated, see :func:`compare_timehistory`).  For a sweep: a
-        predicted ``sweep`` CSV or SweepData.
+        predicted ``sweep`` CSV or SweepData, or a parameter set (then simulated at every
+        measured frequency and amplitude, :func:`predict_sweep`).
     keep_mean, harmonics
         As for :func:`compare_histories` (time histories only).
 
@@ -56,7 +58,6 @@ def compare(
     """
     from ..datasets.sweepfile import SweepData, read_sweep
     from ..datasets.table import read_table
-    from ..errors import InputError
 
     if isinstance(measured, (str, Path)):
         kind = read_table(measured, ("timehistory", "sweep")).kind
@@ -69,8 +70,20 @@ def compare(
         return compare_spectra(meas, predicted)
     if isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv":
         return compare_spectra(meas, read_sweep(predicted))
-    raise InputError(
-        "a measured sweep is compared with a predicted sweep CSV "
-        "(make one with 'hydromount sweep PARAMS ... -o SWEEP.csv')",
-        file=str(predicted),
-    )
+    return compare_spectra(meas, predict_sweep(meas, predicted))
+
+
+def predict_sweep(measured: Any, params: Any) -> Any:
+    """Simulate a parameter set (file, built-in name or MountParams) on a measured sweep's grid.
+
+    Every (frequency, amplitude) of the measured sweep is simulated; returns ``SweepData``.
+    """
+    from ..datasets import load_params
+    from ..datasets.sweepfile import SweepData
+    from ..simulate import sweep
+
+    p = load_params(params)
+    freqs = sorted(set(measured.values["frequency"].tolist()))
+    amps = sorted(set(measured.values["amplitude"].tolist()))
+    name = p.name or str(params)
+    return SweepData(dict(sweep(p, freqs, amps).values), {"params": name}, f"{name} (simulated)")

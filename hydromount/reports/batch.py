@@ -89,19 +89,11 @@ def _params_info(params: Any) -> dict[str, Any]:
 
 def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
     """Run the comparison a case asks for; returns (kind, result with to_dict/summary/plot)."""
-    from ..compare import compare_spectra, compare_timehistory
-    from ..datasets.sweepfile import SweepData, read_sweep
+    from ..compare import compare
     from ..datasets.table import read_table
-    from ..simulate import sweep
 
     kind = read_table(measured, ("timehistory", "sweep")).kind
-    if kind == "timehistory":
-        return kind, compare_timehistory(measured, params)
-    meas = read_sweep(measured)
-    freqs = sorted(set(meas.values["frequency"].tolist()))
-    amps = sorted(set(meas.values["amplitude"].tolist()))
-    predicted = sweep(params, freqs, amps)
-    return kind, compare_spectra(meas, SweepData(dict(predicted.values)))
+    return kind, compare(measured, params)
 
 
 def evaluate_case(case: Case) -> CaseOutcome:

@@ -97,3 +97,21 @@ def test_cli_unknown_params_exit_2(tmp_path, capsys):
     meas = write_timehistory(tmp_path / "m.csv", record(cycles=4.3))
     assert main(["compare", str(meas), str(tmp_path / "missing.toml")]) == 2
     assert "missing.toml" in capsys.readouterr().err
+
+
+def test_measured_sweep_against_params(tmp_path, capsys):
+    """A measured spectrum against a parameter set: simulated on the measured grid.  A
+    'measurement' made by the same simulator scores zero error (to the solver's tolerance,
+    1e-6 relative in K at rtol 1e-8 — far below the 1e-4 asserted)."""
+    from hydromount.datasets.sweepfile import write_sweep
+    from hydromount.simulate import sweep
+
+    # up to 15 Hz: at 20 Hz, 1 mm path A1 leaves its 23 lpm flow range (a RangeWarning)
+    res = sweep(builtin_params("kim-singh-1993-A"), [4.0, 10.0, 15.0], [0.5e-3, 1e-3])
+    meas = write_sweep(
+        tmp_path / "m.csv", {k: res.values[k] for k in ("frequency", "amplitude", "K", "phi_K")}
+    )
+    assert main(["compare", str(meas), "kim-singh-1993-A", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert abs(out["K_error_percent"]) < 1e-2
+    assert abs(out["phi_error_deg"]) < 1e-3
