@@ -159,10 +159,7 @@ def _run_fit_compliance(args: argparse.Namespace) -> int:
     if args.plot:
         from .reports.compliance_plot import plot_compliance
 
-        try:
-            plot_compliance(fits, args.plot)
-        except (OSError, ValueError) as exc:
-            raise InputError(f"cannot write the plot: {exc}", file=args.plot) from None
+        plot_compliance(fits, args.plot)
         _note(f"wrote {args.plot}")
     text = "\n\n".join(fit.summary() for fit in fits)
     payload = fits[0].to_dict() if len(fits) == 1 else [fit.to_dict() for fit in fits]
@@ -564,12 +561,7 @@ def _run_compare(args: argparse.Namespace) -> int:
 
     result = compare(args.measured, args.predicted, keep_mean=args.keep_mean)
     if args.plot:
-        try:
-            result.plot(args.plot)
-        except OSError as exc:
-            raise InputError(
-                f"cannot write the figure: {exc.strerror or exc}", file=args.plot
-            ) from None
+        result.plot(args.plot)
         _note(f"figure written to {args.plot}")
     _emit(args, result.summary(), result.to_dict())
     return EXIT_OK

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..datasets.figures import save_figure
 from .align import loop_polyline
 
 if TYPE_CHECKING:
@@ -31,11 +32,7 @@ _X = {"color": "tab:blue", "lw": 0.8, "ls": ":"}
 def _save(fig: Figure, path: Any) -> Figure:
     if path is None:
         return fig
-    if isinstance(path, (str, Path)):
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=120)
-    else:  # a file-like object
-        fig.savefig(path, format="png", dpi=120)
+    save_figure(fig, path)
     return fig
 
 

@@ -8,6 +8,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..datasets.figures import save_figure
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..identify.compliance import ComplianceFit
 
@@ -61,5 +63,5 @@ def plot_compliance(fits: Sequence[ComplianceFit], path: str | Path | None = Non
         bottom.set_title(f"rms residual {fit.rms_residual_kPa:.3g} kPa", fontsize=8)
         bottom.grid(alpha=0.3)
     if path is not None:
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path)
     return fig

@@ -50,7 +50,7 @@ def figure_png(fig: Any, dpi: int = 110) -> bytes:
     import matplotlib.pyplot as plt
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")  # tight: page-sized
     plt.close(fig)
     return buf.getvalue()
 

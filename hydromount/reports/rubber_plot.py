@@ -7,6 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..datasets.figures import save_figure
+
 if TYPE_CHECKING:
     from ..identify.rubber import RubberFit
 
@@ -35,8 +37,7 @@ def plot_rubber_fit(fit: RubberFit, path: str | Path, dpi: int = 120) -> Path:
         a.grid(alpha=0.3)
     a1.set_title(f"rubber: {Path(fit.source).name}")
     fig.tight_layout()
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    try:
+        return save_figure(fig, path, dpi)
+    finally:
+        plt.close(fig)

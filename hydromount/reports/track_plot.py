@@ -12,6 +12,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..datasets.figures import save_figure
+
 if TYPE_CHECKING:  # only for the type; reports sits above identify in the data flow
     from ..identify.track import TrackFit
 
@@ -62,11 +64,10 @@ def plot_track_fits(fits: Sequence[TrackFit], path: str | Path, dpi: int = 120) 
         bottom.set_ylabel("residual [kPa]")
         bottom.grid(alpha=0.3)
     fig.tight_layout()
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
-    plt.close(fig)
-    return out
+    try:
+        return save_figure(fig, path, dpi)
+    finally:
+        plt.close(fig)
 
 
 def _label(fit: TrackFit) -> str:

@@ -5,9 +5,9 @@ matplotlib is imported here only, with the Agg backend (files, no display).
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
+
+from ..datasets.figures import save_figure
 
 __all__ = ["plot_steady_state", "plot_sweep_results"]
 
@@ -23,9 +23,7 @@ def _pyplot():
 
 def _save(fig, path):
     if path is not None:
-        p = Path(path)
-        p.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(p, dpi=120)
+        p = save_figure(fig, path)
         _pyplot().close(fig)
         return p
     return fig

@@ -1,0 +1,37 @@
+"""Writing figures: the one place a matplotlib figure becomes a file.
+
+Every ``plot(path)`` and ``--plot FILE`` goes through :func:`save_figure`, so folders are made,
+the format follows the file's suffix (PNG for a file-like object) and a file that cannot be
+written is an :class:`~hydromount.errors.InputError` naming it — not a traceback.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+
+__all__ = ["save_figure"]
+
+
+def save_figure(fig: Any, path: Any, dpi: int = 120) -> Any:
+    """Save a matplotlib figure to a path or a binary file-like object; returns ``path``.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be written or its suffix names no format matplotlib writes.
+    """
+    if isinstance(path, (str, Path)):
+        p = Path(path)
+        try:
+            p.parent.mkdir(parents=True, exist_ok=True)
+            fig.savefig(p, dpi=dpi)
+        except OSError as exc:
+            raise InputError(f"cannot write the figure: {exc.strerror or exc}", file=p) from None
+        except ValueError as exc:  # an unknown format such as FILE.xyz
+            raise InputError(f"cannot write the figure: {exc}", file=p) from None
+        return p
+    fig.savefig(path, format="png", dpi=dpi)
+    return path
