@@ -24,11 +24,10 @@ from typing import Any
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
-from .render import write_html, write_pdf
+from .render import ERROR, FAIL, PASS, write_html, write_pdf
 
 __all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
 
-PASS, FAIL, ERROR = "pass", "fail", "error"
 _STATE_ORDER = {ERROR: 0, FAIL: 1, PASS: 2}
 _PACKAGES = ("hydromount", "numpy", "scipy", "pandas", "lmfit", "matplotlib", "pint", "tomli-w")
 

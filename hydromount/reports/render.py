@@ -14,6 +14,7 @@ from .html import Page
 
 __all__ = ["write_html", "write_pdf"]
 
+#: The states of a case: passed its thresholds, failed one, or could not be run.
 PASS, FAIL, ERROR = "pass", "fail", "error"
 
 
