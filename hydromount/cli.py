@@ -339,6 +339,77 @@ def _cdu(value: float | None) -> str:
     return "not given" if value is None else f"{value:.3f}"
 
 
+# ---- fit dynamic (identify-dynamic; see hydromount/identify/dynamic)
+_FIT_DYNAMIC_EPILOG = """\
+NAME is a dotted path to a numeric entry of the parameter file, e.g.
+upper_chamber.trapped_air_cc, rubber.damping_N_s_m, rubber.stiffness_N_m,
+track.paths.0.length_cm; an unknown NAME is an error that lists the valid ones.
+
+The residuals are the comparator's ('hydromount compare'): F_T without its mean and p1 at the
+measured samples' phase of x, K (relative) and phi_K per measured spectrum point. Each signal
+of each test is weighted by its measured range (K by 1 %, phi_K by 0.5 deg) or by --noise, then
+re-weighted by the noise its residuals show. Standard errors use the given noise where given,
+else that residual noise (see docs/dynamic-identification.md). --confidence adds 1 and 2 sigma
+intervals by lmfit.conf_interval (profile of chi-square, F-test; slow).
+
+Exit codes: 0 success, 2 bad input or usage."""
+
+
+@fit_command
+def _add_fit_dynamic(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "dynamic",
+            help="fit parameters (V̄_air, b_r, k_r, ...) to measured time histories and spectra",
+            description=(
+                "Fit free entries of a parameter set to measured timehistory CSVs (F_T, p1) "
+                "and measured sweep CSVs (K, phi_K), mixed freely, by weighted least squares "
+                "(lmfit); print values with standard errors, correlations and the comparator's "
+                "scores before and after; write the fitted parameter file with its provenance."
+            ),
+            epilog=_FIT_DYNAMIC_EPILOG,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+    )
+    p.add_argument("params", metavar="PARAMS", help="parameter file or built-in set name")
+    p.add_argument("measured", nargs="+", metavar="MEASURED", help="timehistory / sweep CSVs")
+    p.add_argument("--free", required=True, metavar="NAME[,NAME...]", help="entries to fit")
+    p.add_argument(
+        "--bounds", action="append", metavar="NAME=LO:HI", help="bounds (repeatable; LO or HI "
+        "may be empty)"
+    )  # fmt: skip
+    p.add_argument("--noise", metavar="F_T=N,p1=KPA", help="sensor noise (also K=%%, phi_K=deg)")
+    p.add_argument("--confidence", action="store_true", help="also lmfit.conf_interval (slow)")
+    p.add_argument("-o", "--output", metavar="FITTED.toml", help="write the fitted parameters")
+    p.add_argument("--plot", metavar="FILE.png", help="measured, initial, fitted F_T-x loops")
+    p.set_defaults(handler=_run_fit_dynamic)
+
+
+def _run_fit_dynamic(args: argparse.Namespace) -> int:
+    from .datasets.paramfile import save_params
+    from .identify.dynamic import fit_dynamic, parse_bounds, parse_noise
+
+    def progress(n: int, cost: float) -> None:
+        print(f"\r  evaluation {n}, weighted cost {cost:.6g}   ", end="", file=sys.stderr)
+
+    tty = sys.stderr.isatty() and not args.json
+    fit = fit_dynamic(
+        _params(args.params), args.measured, args.free.split(","), parse_bounds(args.bounds),
+        parse_noise(args.noise), args.confidence, progress if tty else None,
+    )  # fmt: skip
+    if tty:
+        print(file=sys.stderr)
+    data = fit.to_dict()
+    if args.output:
+        data["output"] = str(save_params(fit.to_params(), args.output))
+        _note(f"wrote {data['output']}")
+    if args.plot:
+        data["plot"] = str(fit.plot(args.plot))
+        _note(f"wrote {data['plot']}")
+    _emit(args, fit.summary(), data)
+    return EXIT_OK
+
+
 # --------------------------------------------------------------------------- simulate
 # (owned by the simulate work: equilibrium, simulate, sweep)
 def _params(source: str):

@@ -1,0 +1,137 @@
+"""Error bars of a dynamic fit: the Jacobian, the noise per block, the covariance, warnings.
+
+See :mod:`.fit` for the covariance used (a sandwich with the noise given or estimated per block).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from ...errors import IdentifiabilityWarning
+from .evaluate import Block
+from .names import lmfit_name
+
+__all__ = ["CORRELATION_LIMIT", "confidence", "covariance", "jacobian", "noise_estimates",
+           "warn_identifiability"]  # fmt: skip
+
+#: |correlation| above which two parameters are reported as not separately identifiable.
+CORRELATION_LIMIT = 0.95
+#: Relative finite-difference step of the Jacobian (and of the optimizer, on scaled values).
+DIFF_STEP = 1e-3
+#: A value within this fraction of its scale from a finite bound is "at the bound".
+AT_BOUND = 1e-4
+
+ADVICE = (
+    "add tests at other frequencies or amplitudes (e.g. below and above the track resonance, "
+    "small and large X), or fix one of them"
+)
+
+
+def jacobian(problem, x: np.ndarray, e0: np.ndarray) -> np.ndarray:
+    """Central differences of the raw residuals (one-sided next to a bound) [unit/param].
+
+    ``problem`` is the fit's residual function (``.names``, ``.scales``, ``.bounds``, ``.raw``).
+    """
+    cols = []
+    for j, n in enumerate(problem.names):
+        h = DIFF_STEP * max(abs(x[j]), problem.scales[j])
+        lo, hi = problem.bounds[n]
+        up, down = (
+            dict(zip(problem.names, x, strict=True)),
+            dict(zip(problem.names, x, strict=True)),
+        )
+        up[n], down[n] = x[j] + h, x[j] - h
+        e_up = problem.raw(up) if x[j] + h <= hi else None
+        e_dn = problem.raw(down) if x[j] - h >= lo else None
+        if e_up is not None and e_dn is not None and len(e_up) == len(e_dn) == len(e0):
+            cols.append((e_up - e_dn) / (2 * h))
+        elif e_up is not None and len(e_up) == len(e0):
+            cols.append((e_up - e0) / h)
+        elif e_dn is not None and len(e_dn) == len(e0):
+            cols.append((e0 - e_dn) / h)
+        else:
+            cols.append(np.full(len(e0), np.nan))
+    return np.column_stack(cols)
+
+
+def noise_estimates(blocks: list[Block], p: int) -> np.ndarray:
+    """σ̂_b per block: rms residual with the p degrees of freedom shared out by block size."""
+    n = sum(len(b.values) for b in blocks)
+    out = []
+    for b in blocks:
+        dof = max(len(b.values) * (1.0 - p / n), 1.0)
+        out.append(math.sqrt(float(b.values @ b.values) / dof))
+    return np.array(out)
+
+
+def covariance(J, w_elem, s_elem):
+    """Sandwich covariance (module docstring); None where J is singular or not finite."""
+    if not np.all(np.isfinite(J)):
+        return None
+    a = 1.0 / w_elem**2
+    H = J.T @ (J * a[:, None])
+    M = J.T @ (J * (a**2 * s_elem**2)[:, None])
+    d = np.sqrt(np.diag(H))
+    if not np.all(d > 0):
+        return None
+    Hn = H / np.outer(d, d)
+    if np.linalg.cond(Hn) > 1e14:
+        return None
+    Hi = np.linalg.inv(Hn) / np.outer(d, d)
+    return Hi @ M @ Hi
+
+
+def warn_identifiability(names, values, stderr, corr, bounds, scales) -> list[str]:
+    msgs = []
+    for j, n in enumerate(names):
+        lo, hi = bounds[n]
+        tol = AT_BOUND * scales[j]
+        if (math.isfinite(lo) and values[j] - lo <= tol) or (
+            math.isfinite(hi) and hi - values[j] <= tol
+        ):
+            msgs.append(
+                f"{n} = {values[j]:.6g} ended at its bound [{lo:g}, {hi:g}]: the data pull it "
+                f"beyond, or cannot determine it; {ADVICE}"
+            )
+        if stderr[j] is None:
+            msgs.append(f"{n}: no error bar (the data do not determine it); {ADVICE}")
+    if corr is not None:
+        for i in range(len(names)):
+            for j in range(i + 1, len(names)):
+                if abs(corr[i, j]) > CORRELATION_LIMIT:
+                    msgs.append(
+                        f"{names[i]} and {names[j]} are correlated {corr[i, j]:+.3f} "
+                        f"(|r| > {CORRELATION_LIMIT}): the data determine a combination, not "
+                        f"each; {ADVICE}"
+                    )
+    for m in msgs:
+        warnings.warn(m, IdentifiabilityWarning, stacklevel=3)
+    return msgs
+
+
+def confidence(mini, res, names, scales, stderr) -> dict[str, dict[str, float]] | None:
+    """1σ and 2σ intervals by lmfit.conf_interval, in the parameters' units."""
+    import lmfit
+
+    for n, s, se in zip(names, scales, stderr, strict=True):
+        res.params[lmfit_name(n)].stderr = se / s
+    try:
+        ci = lmfit.conf_interval(mini, res, sigmas=[1, 2])
+    except (ValueError, RuntimeError, lmfit.minimizer.MinimizerException) as exc:
+        warnings.warn(
+            f"confidence intervals failed ({exc}); the standard errors stand",
+            IdentifiabilityWarning,
+            stacklevel=3,
+        )
+        return None
+    out = {}
+    for n, s in zip(names, scales, strict=True):
+        vals = [float(v) * s for _p, v in ci[lmfit_name(n)]]  # lower 2σ, 1σ, best, upper 1σ, 2σ
+        out[n] = {
+            "1sigma": [vals[1], vals[3]],
+            "2sigma": [vals[0], vals[4]],
+        }
+    return out

@@ -1,0 +1,188 @@
+"""One model evaluation of a dynamic fit: simulate every test, line it up, take the residuals.
+
+A time history is simulated at the measured (fitted) frequency and amplitude, reduced and
+aligned exactly as ``hydromount compare`` does it (:func:`~hydromount.compare.analyse_record`,
+:func:`~hydromount.compare.align.align_prediction`): F_T without its mean on both sides, p1
+absolute, at the measured samples' phase of x.  A spectrum is swept at its measured
+frequencies, amplitude by amplitude, and matched point by point by
+:func:`~hydromount.compare.compare_spectra`.  So the residuals here and the scores of a later
+``compare`` are computed by the same functions.
+
+Residual blocks (raw, before weighting): per time history ``F_T`` [N] and, where measured,
+``p1`` [Pa]: predicted − measured at each settled sample; per spectrum ``K`` (relative,
+(K_pred − K_meas)/K_meas [-]) and ``phi_K`` (φ_pred − φ_meas [rad]) per point.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ...compare import (
+    CompareResult,
+    RecordAnalysis,
+    SineFit,
+    SpectraResult,
+    compare_analyses,
+    compare_spectra,
+)
+from ...compare.align import align_prediction
+from ...datasets.sweepfile import SweepData
+from ...errors import RangeWarning
+from ...params import MountParams
+from ...simulate import SteadyState, equilibrium, fourier_filter, steady_state, sweep
+from ...simulate.steady import DEFAULT_SAMPLES
+from .targets import HistoryTarget, SpectrumTarget
+
+__all__ = [
+    "FIT_SAMPLES",
+    "Block",
+    "Prediction",
+    "blocks_of",
+    "predict",
+    "reduce_prediction",
+    "scores_of",
+]
+
+#: Samples per predicted cycle in the fit's residuals: the comparator's 512, so that the fit
+#: minimizes exactly what ``compare`` scores (see :func:`predict` for what that costs near
+#: vacuum; more samples cost time roughly in proportion).
+FIT_SAMPLES = DEFAULT_SAMPLES
+
+#: Compact score keys kept per time history (DESIGN's ``compare --json`` keys).
+HISTORY_SCORE_KEYS = ("F_T", "p1", "K_error_percent", "phi_error_deg",
+                      "loop_area_error_percent", "loop_shape_distance")  # fmt: skip
+SPECTRUM_SCORE_KEYS = ("K_error_percent", "phi_error_deg", "K_error_rms_percent",
+                       "phi_error_rms_deg", "points_compared")  # fmt: skip
+
+
+@dataclass
+class Prediction:
+    """The simulated counterpart of one target."""
+
+    target: HistoryTarget | SpectrumTarget
+    analysis: RecordAnalysis | None = None  # time history: the reduced prediction
+    aligned: dict[str, np.ndarray] | None = None  # ... on the measured samples
+    spectra: SpectraResult | None = None  # spectrum: the point-by-point comparison
+
+
+@dataclass(frozen=True)
+class Block:
+    """One block of residuals: which test, which signal, its raw values and their unit."""
+
+    label: str
+    signal: str  # F_T, p1, K, phi_K
+    unit: str  # N, Pa, -, rad
+    values: np.ndarray
+
+
+def reduce_prediction(ss: SteadyState, label: str, harmonics: int = 5) -> RecordAnalysis:
+    """The steady cycle of the simulator as :func:`~hydromount.compare.analyse_record` reduces
+    ``ss.to_timehistory()``, without its sine fit of x: the simulator's x is X sin ωt exactly.
+
+    The window is the one whole cycle analyse_record keeps (samples 1..n of the n + 1 stored),
+    F_T loses its mean; the result agrees with analyse_record to rounding (a test checks it).
+    """
+    th = ss.to_timehistory()
+    sine = SineFit(ss.frequency_hz, ss.amplitude_m, 0.0, 0.0, 0.0)
+    t, x, F = th.t[1:], th.x[1:], th.F_T[1:]
+    mean = fourier_filter(t, F, sine.frequency_hz, harmonics, sine.t0_s).mean
+    Fw = F - mean
+    dt = float(t[1] - t[0])
+    return RecordAnalysis(
+        role="predicted",
+        label=label,
+        history=th,
+        sine=sine,
+        t=t,
+        x=x,
+        F_T=Fw,
+        p1=th.p1[1:] if th.p1 is not None else None,
+        F_T_mean_n=float(mean),
+        window_s=(float(t[0] - dt / 2), float(t[-1] + dt / 2)),
+        cycles_in_record=1.0,
+        cycles_used=1,
+        cycle_changes=np.zeros(1),
+        harmonics=fourier_filter(t, Fw, sine.frequency_hz, harmonics, sine.t0_s),
+        keep_mean=False,
+    )
+
+
+def _predict_history(params: MountParams, eq, t: HistoryTarget, samples: int) -> Prediction:
+    ss = steady_state(params, t.frequency_hz, t.amplitude_m, eq=eq, samples_per_cycle=samples)
+    pred = reduce_prediction(ss, f"<simulated from {params.name or 'params'}>")
+    return Prediction(t, analysis=pred, aligned=align_prediction(pred, t.analysis))
+
+
+def _predict_spectrum(params: MountParams, t: SpectrumTarget) -> Prediction:
+    cols: dict[str, list[np.ndarray]] = {"frequency": [], "amplitude": [], "K": [], "phi_K": []}
+    for amp, freqs in t.groups:
+        v = sweep(params, freqs, [amp]).values
+        for k in cols:
+            cols[k].append(v[k])
+    data = SweepData({k: np.concatenate(v) for k, v in cols.items()}, path="<predicted>")
+    return Prediction(t, spectra=compare_spectra(t.data, data))
+
+
+def predict(
+    params: MountParams,
+    targets: list[HistoryTarget | SpectrumTarget],
+    quiet: bool = True,
+    samples_per_cycle: int = DEFAULT_SAMPLES,
+) -> list[Prediction]:
+    """Simulate every target with ``params`` (RangeWarnings silenced when ``quiet``).
+
+    ``samples_per_cycle``: of the predicted cycle, default the comparator's 512.  The comparator
+    lines a prediction up by linear interpolation in phase (error ~h²/8·|F''|); on the
+    trapped-air edges of F_T and p1, where p1 falls to a few kPa absolute, 512 samples leave
+    errors of several N and kPa — more than a rig's noise — which bias V̄_air; more samples
+    cost time roughly in proportion (the integrator stops at every sample).
+    """
+    with warnings.catch_warnings():
+        if quiet:
+            warnings.simplefilter("ignore", RangeWarning)
+        eq = equilibrium(params)
+        return [
+            _predict_history(params, eq, t, samples_per_cycle)
+            if isinstance(t, HistoryTarget)
+            else _predict_spectrum(params, t)
+            for t in targets
+        ]
+
+
+def blocks_of(preds: list[Prediction]) -> list[Block]:
+    """The raw residual blocks of a list of predictions (module docstring)."""
+    out: list[Block] = []
+    for p in preds:
+        t = p.target
+        if isinstance(t, HistoryTarget):
+            meas = t.analysis
+            out.append(Block(t.label, "F_T", "N", p.aligned["F_T"] - meas.F_T))
+            if "p1" in p.aligned:
+                out.append(Block(t.label, "p1", "Pa", p.aligned["p1"] - meas.p1))
+        else:
+            pts = p.spectra.points
+            k = np.array([q["K_error_percent"] for q in pts]) / 100.0
+            phi = np.radians([q["phi_error_deg"] for q in pts])
+            out.append(Block(t.label, "K", "-", k))
+            out.append(Block(t.label, "phi_K", "rad", phi))
+    return out
+
+
+def _compact(d: dict[str, Any], keys) -> dict[str, Any]:
+    return {k: d[k] for k in keys if k in d}
+
+
+def scores_of(preds: list[Prediction]) -> dict[str, dict[str, Any]]:
+    """The comparator's scores per test (file label → DESIGN's compare keys)."""
+    out: dict[str, dict[str, Any]] = {}
+    for p in preds:
+        if p.analysis is not None:
+            res: CompareResult = compare_analyses(p.target.analysis, p.analysis)
+            out[p.target.label] = _compact(res.to_dict(), HISTORY_SCORE_KEYS)
+        else:
+            out[p.target.label] = _compact(p.spectra.to_dict(), SPECTRUM_SCORE_KEYS)
+    return out
