@@ -557,6 +557,7 @@ def _add_sweep(sub):
         help="also run the paper's channel codes N and A (built-in sets) for overlay",
     )
     _method_option(p)
+    _uncertainty_options(p)
     p.set_defaults(handler=_run_sweep)  # fmt: skip
 
 
@@ -573,6 +574,8 @@ def _run_sweep(args) -> int:
     if args.compare_codes:
         sources += [name for name in BUILTIN_SETS if name not in sources]
     sets = [_params(src) for src in sources]
+    if args.uncertainty:
+        return _run_sweep_uncertainty(args, sets, freqs, amps)
     progress = sys.stderr.isatty() and not args.json
     results = [
         sweep(params, freqs, amps, progress=progress, equilibrium_method=args.method)
@@ -597,6 +600,43 @@ def _run_sweep(args) -> int:
         _note(f"wrote {data['plot']}")
     _emit(args, "\n".join(r.summary() for r in results), data)
     return EXIT_OK if all(r.converged.all() for r in results) else EXIT_FAILED
+
+
+def _uncertainty_options(p: argparse.ArgumentParser) -> None:
+    """``sweep --uncertainty [--samples N] [--seed S]`` (identify-dynamic)."""
+    p.add_argument(
+        "--uncertainty",
+        action="store_true",
+        help="propagate the covariance recorded in the parameter file (dynamic fit, bench "
+        "fits) into 1-sigma bands of K and phi_K (columns K_std, phi_K_std; one PARAMS)",
+    )
+    p.add_argument(
+        "--samples", type=int, default=0, metavar="N",
+        help="with --uncertainty: also a Monte-Carlo check of N draws (K_std_mc, phi_K_std_mc)",
+    )  # fmt: skip
+    p.add_argument("--seed", type=int, default=0, help="seed of the Monte-Carlo draws (0)")
+
+
+def _run_sweep_uncertainty(args, sets, freqs, amps) -> int:
+    from .simulate.uncertainty import sweep_uncertainty
+
+    if len(sets) != 1:
+        raise InputError("--uncertainty takes one parameter set (no --compare-codes)")
+    if args.samples < 0:
+        raise InputError(f"--samples must be 0 or more, got {args.samples}")
+    band = sweep_uncertainty(
+        sets[0], freqs, amps, samples=args.samples, seed=args.seed,
+        equilibrium_method=args.method,
+    )  # fmt: skip
+    data = {"sweeps": [band.nominal.to_dict()], "uncertainty": band.to_dict()}
+    if args.output:
+        data["outputs"] = [str(band.to_csv(args.output))]
+        _note(f"wrote {data['outputs'][0]}")
+    if args.plot:
+        data["plot"] = str(band.plot(args.plot))
+        _note(f"wrote {data['plot']}")
+    _emit(args, band.nominal.summary() + "\n" + band.summary(), data)
+    return EXIT_OK if band.nominal.converged.all() else EXIT_FAILED
 
 
 # --------------------------------------------------------------------------- compare, report, demo

@@ -8,7 +8,7 @@ Q_i1, Q_i2 = |q̂_i| / |ẋ̂| [m^2] (Eqs. 35–36), p1_min, p1_max absolute [Pa
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -64,13 +64,24 @@ def read_sweep(path: str | Path) -> SweepData:
 
 
 def write_sweep(
-    path: str | Path, values: Mapping[str, np.ndarray], metadata: Mapping[str, str] | None = None
+    path: str | Path,
+    values: Mapping[str, np.ndarray],
+    metadata: Mapping[str, str] | None = None,
+    extra: Sequence[tuple[str, str, float, np.ndarray]] = (),
 ) -> Path:
-    """Write SI sweep values (names of ``SWEEP_COLUMNS``; missing ones are left out) as CSV."""
+    """Write SI sweep values (names of ``SWEEP_COLUMNS``; missing ones are left out) as CSV.
+
+    ``extra`` appends more columns after DESIGN's, each ``(name, unit, SI → unit scale,
+    SI values)``, e.g. the uncertainty band ``K_std [N/mm]``; read_sweep ignores them.
+    """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     cols = [(n, u, s) for n, u, _q, s in SWEEP_COLUMNS if n in values]
-    data = np.column_stack([np.asarray(values[n], dtype=float) * s for n, _u, s in cols])
+    arrays = [np.asarray(values[n], dtype=float) * s for n, _u, s in cols]
+    for name, unit, scale, v in extra:
+        cols.append((name, unit, scale))
+        arrays.append(np.asarray(v, dtype=float) * scale)
+    data = np.column_stack(arrays)
     with p.open("w", encoding="utf-8", newline="\n") as fh:
         fh.write("# hydromount: sweep\n")
         for k, v in (metadata or {}).items():
