@@ -1,13 +1,15 @@
 """Uncertainty of K(ω, X) and φ_K(ω, X) from the covariance of the parameters (a band per sweep).
 
-Linearized propagation: the sensitivities S = ∂(K, φ_K)/∂θ of every sweep point are central
-differences of two sweeps per parameter, stepped by one standard deviation σ_j (so the
-linearization is taken over the range the uncertainty spans, and the steps stand well above the
-simulator's tolerance); var K = diag(S_K Σ S_Kᵀ), the same for φ_K.  A Monte-Carlo check draws
-θ ~ N(θ̂, Σ) (``samples`` sweeps, seeded) and takes the sample standard deviations; draws that
-leave the parameter file's valid range (a negative volume, ...) are counted and left out.
-The covariance is read from the parameter file (:func:`hydromount.covariance.recorded_covariance`)
-unless given.
+Linearized propagation: Σ = R Rᵀ with R's columns r_k the principal 1σ directions of the
+covariance; the sweep is repeated at θ̂ ± r_k (two sweeps per direction) and the central
+differences d_k = (K(θ̂ + r_k) − K(θ̂ − r_k))/2 give var K = Σ_k d_k² (the same for φ_K),
+which is diag(S Σ Sᵀ) for S = ∂K/∂θ.  Stepping along principal directions, not entry by entry,
+keeps strongly correlated coefficients (a chamber law's) on laws the bench data allow; a 1σ
+step spans the range the uncertainty does and stands well above the simulator's tolerance.
+A Monte-Carlo check draws θ ~ N(θ̂, Σ) (``samples`` sweeps, seeded) and takes the sample
+standard deviations; draws that leave the parameter file's valid range (a negative volume, ...)
+are counted and left out.  The covariance is read from the parameter file
+(:func:`hydromount.covariance.recorded_covariance`) unless given.
 """
 
 from __future__ import annotations
@@ -51,7 +53,8 @@ class SweepBand:
     K_std, phi_std : numpy.ndarray
         Linearized standard deviations of K [N/m] and φ_K [rad].
     dK, dphi : numpy.ndarray, shape (nf, na, p)
-        Sensitivities ∂K/∂θ_j [N/m per unit], ∂φ_K/∂θ_j [rad per unit].
+        Sensitivities ∂K/∂θ_j [N/m per unit], ∂φ_K/∂θ_j [rad per unit] (from the directional
+        differences; exact for a full-rank covariance).
     K_std_mc, phi_std_mc : numpy.ndarray or None
         Monte-Carlo standard deviations (None without samples).
     samples_used, samples_left_out : int
@@ -206,51 +209,64 @@ def sweep_uncertainty(
     nominal = sweep(params, frequencies_hz, amplitudes_m, **sweep_kw)
     f, X = nominal.frequencies_hz, nominal.amplitudes_m
     theta = np.array([params.get(n) for n in rec.names])
-    sd = rec.stderr
-    p = len(rec.names)
-    dK = np.zeros((*nominal.K.shape, p))
-    dphi = np.zeros_like(dK)
-    for j, n in enumerate(rec.names):
-        h = sd[j]
+    root = _root(rec.matrix)
+    q = root.shape[1]
+    dK_dir = np.zeros((*nominal.K.shape, q))
+    dphi_dir = np.zeros_like(dK_dir)
+    for k in range(q):
         got = []
         for sign in (1.0, -1.0):
+            step = dict(zip(rec.names, theta + sign * root[:, k], strict=True))
             try:
-                got.append((sign, _sweep_at(params, {n: theta[j] + sign * h}, f, X, sweep_kw)))
+                got.append((sign, _sweep_at(params, step, f, X, sweep_kw)))
             except (InputError, DomainError):
                 got.append((sign, None))
         (_, up), (_, dn) = got
         if up is not None and dn is not None:
-            dK[..., j] = (up.K - dn.K) / (2 * h)
-            dphi[..., j] = (up.phi_K - dn.phi_K) / (2 * h)
+            dK_dir[..., k] = (up.K - dn.K) / 2
+            dphi_dir[..., k] = (up.phi_K - dn.phi_K) / 2
         elif up is not None or dn is not None:
             s, r = next((s, r) for s, r in got if r is not None)
-            dK[..., j] = s * (r.K - nominal.K) / h
-            dphi[..., j] = s * (r.phi_K - nominal.phi_K) / h
+            dK_dir[..., k] = s * (r.K - nominal.K)
+            dphi_dir[..., k] = s * (r.phi_K - nominal.phi_K)
         else:
             raise InputError(
-                f"cannot vary {n} by its standard deviation {h:g}: both steps leave the model",
-                key=n,
+                "cannot step the parameters by one standard deviation along principal "
+                f"direction {k + 1}: both steps leave the model's valid range"
             )
-    C = rec.matrix
-    K_std = np.sqrt(np.einsum("...i,ij,...j->...", dK, C, dK))
-    phi_std = np.sqrt(np.einsum("...i,ij,...j->...", dphi, C, dphi))
-    band = SweepBand(nominal, rec.names, C, rec.sources, K_std, phi_std, dK, dphi)
+    K_std = np.sqrt(np.sum(dK_dir**2, axis=-1))
+    phi_std = np.sqrt(np.sum(dphi_dir**2, axis=-1))
+    pinv = np.linalg.pinv(root)  # (q, p): per-entry sensitivities from the directional ones
+    dK, dphi = dK_dir @ pinv, dphi_dir @ pinv
+    band = SweepBand(nominal, rec.names, rec.matrix, rec.sources, K_std, phi_std, dK, dphi)
     if samples > 0:
         _monte_carlo(band, params, theta, samples, seed, sweep_kw)
     band.seconds = time.perf_counter() - t0
     return band
 
 
+def _root(cov: np.ndarray) -> np.ndarray:
+    """R with R Rᵀ = Σ, columns the principal 1σ directions (zero ones dropped).
+
+    Eigenvectors of the correlation matrix, scaled back by σ: entries of very different
+    magnitude (1e-9 kPa/cc^6.5 beside 150 N s/m) do not spoil the decomposition.
+    """
+    sd = np.sqrt(np.diag(cov))
+    corr = cov / np.outer(sd, sd)
+    w, v = np.linalg.eigh(corr)
+    keep = w > 1e-12 * max(float(w.max()), 1e-300)
+    return (sd[:, None] * v[:, keep]) * np.sqrt(w[keep])
+
+
 def _monte_carlo(band: SweepBand, params, theta, samples: int, seed: int, sweep_kw) -> None:
     """Fill the Monte-Carlo standard deviations of ``band`` from ``samples`` draws."""
     rng = np.random.default_rng(seed)
-    w, v = np.linalg.eigh(band.covariance)
-    root = v * np.sqrt(np.clip(w, 0.0, None))  # Σ = root rootᵀ, also for a singular Σ
+    root = _root(band.covariance)
     f, X = band.nominal.frequencies_hz, band.nominal.amplitudes_m
     Ks, phis = [], []
     left = 0
     for _ in range(samples):
-        draw = theta + root @ rng.standard_normal(len(theta))
+        draw = theta + root @ rng.standard_normal(root.shape[1])
         try:
             r = _sweep_at(params, dict(zip(band.names, draw, strict=True)), f, X, sweep_kw)
         except (InputError, DomainError):

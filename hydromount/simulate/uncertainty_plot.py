@@ -1,4 +1,4 @@
-"""The figure of an uncertainty band: K(f) and φ_K(f) per amplitude with ±1σ and ±2σ bands."""
+"""The figure of an uncertainty band: K(f), φ_K(f) with their ±1σ/±2σ bands, and the band widths."""
 
 from __future__ import annotations
 
@@ -8,41 +8,50 @@ from .plots import _pyplot, _save
 
 __all__ = ["plot_band"]
 
+_DEG = 180.0 / np.pi
+
 
 def plot_band(band, path=None):
-    """K and φ_K against frequency, one colour per amplitude; shaded ±1σ (dark) and ±2σ
-    (light) from the linearized propagation; Monte-Carlo ±1σ as dotted lines when computed."""
+    """Left: K and φ_K against frequency per amplitude, shaded ±1σ (dark) and ±2σ (light) from
+    the linearized propagation.  Right: the 1σ widths themselves, σ_K/K [%] and σ_φ [deg]
+    (solid linearized, dotted Monte-Carlo when computed) — bands of a percent are invisible at
+    the scale of K."""
     plt = _pyplot()
     r = band.nominal
-    fig, (ak, ap) = plt.subplots(2, 1, figsize=(8, 8), sharex=True)
+    f = r.frequencies_hz
+    fig, ax = plt.subplots(2, 2, figsize=(12, 8), sharex=True)
     cmap = plt.get_cmap("viridis")
     na = len(r.amplitudes_m)
     for j, x in enumerate(r.amplitudes_m):
         c = cmap(j / max(na - 1, 1))
-        for ax, y, s, smc, k in (
-            (ak, r.K[:, j], band.K_std[:, j], None if band.K_std_mc is None else
-             band.K_std_mc[:, j], 1e-3),
-            (ap, r.phi_K[:, j], band.phi_std[:, j], None if band.phi_std_mc is None else
-             band.phi_std_mc[:, j], 180 / np.pi),
-        ):  # fmt: skip
-            f = r.frequencies_hz
-            ax.plot(f, y * k, color=c, label=f"X = {x * 1e3:g} mm" if ax is ak else None)
-            ax.fill_between(f, (y - 2 * s) * k, (y + 2 * s) * k, color=c, alpha=0.12, lw=0)
-            ax.fill_between(f, (y - s) * k, (y + s) * k, color=c, alpha=0.3, lw=0)
+        lab = f"X = {x * 1e3:g} mm"
+        for row, y, s, smc, k in (
+            (0, r.K[:, j], band.K_std[:, j], band.K_std_mc, 1e-3),
+            (1, r.phi_K[:, j], band.phi_std[:, j], band.phi_std_mc, _DEG),
+        ):
+            a = ax[row, 0]
+            a.plot(f, y * k, color=c, label=lab)
+            a.fill_between(f, (y - 2 * s) * k, (y + 2 * s) * k, color=c, alpha=0.12, lw=0)
+            a.fill_between(f, (y - s) * k, (y + s) * k, color=c, alpha=0.3, lw=0)
+            w = 100 * s / y if row == 0 else s * _DEG
+            ax[row, 1].plot(f, w, color=c, label=f"{lab}, linearized")
             if smc is not None:
-                ax.plot(f, (y + smc) * k, ":", color=c, lw=0.8)
-                ax.plot(f, (y - smc) * k, ":", color=c, lw=0.8)
-    ak.set_ylabel("K [N/mm]")
-    ap.set_ylabel("φ_K [deg]")
-    ap.set_xlabel("f [Hz]")
-    ak.set_title(
-        f"{r.params_name or 'mount'}: ±1σ, ±2σ from {len(band.names)} uncertain entries"
-        + (f" (dotted: Monte-Carlo ±1σ, {band.samples_used} draws)" if band.K_std_mc is not None
-           else ""),
-        fontsize=9,
-    )  # fmt: skip
-    for a in (ak, ap):
+                wm = 100 * smc[:, j] / y if row == 0 else smc[:, j] * _DEG
+                ax[row, 1].plot(f, wm, ":", color=c, label=f"{lab}, Monte-Carlo")
+    ax[0, 0].set_ylabel("K [N/mm]")
+    ax[1, 0].set_ylabel("φ_K [deg]")
+    ax[0, 1].set_ylabel("σ_K / K [%]")
+    ax[1, 1].set_ylabel("σ_φ [deg]")
+    for a in ax[1]:
+        a.set_xlabel("f [Hz]")
+    for a in ax.ravel():
         a.grid(alpha=0.3)
-    ak.legend(fontsize=7)
+    ax[0, 0].legend(fontsize=7)
+    ax[0, 1].legend(fontsize=7)
+    mc = f", Monte-Carlo {band.samples_used} draws" if band.K_std_mc is not None else ""
+    fig.suptitle(
+        f"{r.params_name or 'mount'}: 1σ bands from {len(band.names)} uncertain entries{mc}",
+        fontsize=10,
+    )
     fig.tight_layout()
     return _save(fig, path)
