@@ -138,3 +138,14 @@ def test_bad_input():
     assert parse_noise("F_T=2,p1=0.2,K=1,phi_K=0.5") == pytest.approx(
         {"F_T": 2.0, "p1": 200.0, "K": 0.01, "phi_K": np.radians(0.5)}
     )
+
+
+def test_confidence_intervals_match_the_standard_error(measured_histories):
+    fit = fit_dynamic(START, measured_histories[1:2], ["rubber.damping_N_s_m"], confidence=True)
+    lo, hi = fit.confidence_intervals["rubber.damping_N_s_m"]["1sigma"]
+    v, se = fit.values[0], fit.stderr[0]
+    assert lo < v < hi
+    # the χ² profile of a well-determined parameter is nearly parabolic: the 1σ half-widths
+    # equal the standard error to within the profile's asymmetry (20 %)
+    assert_allclose([v - lo, hi - v], [se, se], rtol=0.2)
+    assert "1sigma" in fit.to_dict()["parameters"]["rubber.damping_N_s_m"]["confidence"]

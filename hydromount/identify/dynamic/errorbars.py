@@ -14,7 +14,7 @@ from ...errors import IdentifiabilityWarning
 from .evaluate import Block
 from .names import lmfit_name
 
-__all__ = ["CORRELATION_LIMIT", "confidence", "covariance", "jacobian", "noise_estimates",
+__all__ = ["CORRELATION_LIMIT", "confidence_intervals", "covariance", "jacobian", "noise_estimates",
            "warn_identifiability"]  # fmt: skip
 
 #: |correlation| above which two parameters are reported as not separately identifiable.
@@ -112,9 +112,68 @@ def warn_identifiability(names, values, stderr, corr, bounds, scales) -> list[st
     return msgs
 
 
-def confidence(mini, res, names, scales, stderr) -> dict[str, dict[str, float]] | None:
-    """1σ and 2σ intervals by lmfit.conf_interval, in the parameters' units."""
+def _one_parameter(problem, name: str, x: float, se: float) -> dict[str, list[float]] | None:
+    """1σ, 2σ intervals of a single free parameter by the same F-test as lmfit.conf_interval
+    (which needs two or more): the χ² profile is χ² itself; roots by brentq.  An interval
+    that reaches a bound of the parameter ends at the bound."""
+    from scipy.optimize import brentq
+    from scipy.special import erf
+    from scipy.stats import f as f_dist
+
+    def chi2(v):
+        e = problem.raw({name: v})
+        return math.inf if e is None else float(np.sum((e / problem.weights) ** 2))
+
+    best = chi2(x)
+    n = len(problem.weights)
+    lo_b, hi_b = problem.bounds[name]
+    out = {}
+    for s in (1, 2):
+        prob = float(erf(s / math.sqrt(2.0)))
+
+        def g(v, prob=prob):
+            c = chi2(v)
+            return (f_dist.cdf((c / best - 1.0) * (n - 1), 1, n - 1) if math.isfinite(c)
+                    else 1.0) - prob  # fmt: skip
+
+        ends = []
+        for sign in (-1.0, 1.0):
+            step, end = se, None
+            for _ in range(8):
+                v = x + sign * 2 * s * step
+                v = min(max(v, lo_b), hi_b)
+                if g(v) > 0:
+                    end = brentq(g, min(x, v), max(x, v), xtol=1e-4 * se)
+                    break
+                if v in (lo_b, hi_b):  # the interval reaches the bound: it ends there
+                    end = v
+                    break
+                step *= 2
+            if end is None:
+                return None
+            ends.append(float(end))
+        out[f"{s}sigma"] = ends
+    return out
+
+
+def confidence_intervals(
+    mini, res, names, scales, stderr, problem=None
+) -> dict[str, dict[str, list[float]]] | None:
+    """1σ and 2σ intervals by lmfit.conf_interval (by the same F-test on χ² itself for a
+    single free parameter), in the parameters' units."""
     import lmfit
+
+    if len(names) == 1 and problem is not None:
+        x = res.params[lmfit_name(names[0])].value * scales[0]
+        one = _one_parameter(problem, names[0], x, stderr[0])
+        if one is None:
+            warnings.warn(
+                f"confidence interval of {names[0]} not found within 2^8 standard errors",
+                IdentifiabilityWarning,
+                stacklevel=3,
+            )
+            return None
+        return {names[0]: one}
 
     for n, s, se in zip(names, scales, stderr, strict=True):
         res.params[lmfit_name(n)].stderr = se / s

@@ -52,6 +52,13 @@ __all__ = [
 #: vacuum; more samples cost time roughly in proportion).
 FIT_SAMPLES = DEFAULT_SAMPLES
 
+#: Simulator tolerances in the fit's residuals.  At the defaults (tol 1e-7, rtol 1e-8) the
+#: sampled cycle jumps by ~1e-5 of F_T where the adaptive step grid changes on a trapped-air
+#: edge: χ² then scatters by ~0.1 between parameter values 1e-7 apart, as much as the χ²
+#: rise 0.4 σ from the minimum, and the optimizer stops there.  At these the scatter is
+#: ~1e-4, for ~1.3 times the cost.
+FIT_SOLVER = {"tol": 1e-9, "rtol": 1e-10}
+
 #: Compact score keys kept per time history (DESIGN's ``compare --json`` keys).
 HISTORY_SCORE_KEYS = ("F_T", "p1", "K_error_percent", "phi_error_deg",
                       "loop_area_error_percent", "loop_shape_distance")  # fmt: skip
@@ -111,16 +118,17 @@ def reduce_prediction(ss: SteadyState, label: str, harmonics: int = 5) -> Record
     )
 
 
-def _predict_history(params: MountParams, eq, t: HistoryTarget, samples: int) -> Prediction:
-    ss = steady_state(params, t.frequency_hz, t.amplitude_m, eq=eq, samples_per_cycle=samples)
+def _predict_history(params: MountParams, eq, t: HistoryTarget, samples: int, kw) -> Prediction:
+    ss = steady_state(params, t.frequency_hz, t.amplitude_m, eq=eq, samples_per_cycle=samples,
+                      **kw)  # fmt: skip
     pred = reduce_prediction(ss, f"<simulated from {params.name or 'params'}>")
     return Prediction(t, analysis=pred, aligned=align_prediction(pred, t.analysis))
 
 
-def _predict_spectrum(params: MountParams, t: SpectrumTarget) -> Prediction:
+def _predict_spectrum(params: MountParams, t: SpectrumTarget, kw) -> Prediction:
     cols: dict[str, list[np.ndarray]] = {"frequency": [], "amplitude": [], "K": [], "phi_K": []}
     for amp, freqs in t.groups:
-        v = sweep(params, freqs, [amp]).values
+        v = sweep(params, freqs, [amp], **kw).values
         for k in cols:
             cols[k].append(v[k])
     data = SweepData({k: np.concatenate(v) for k, v in cols.items()}, path="<predicted>")
@@ -132,6 +140,7 @@ def predict(
     targets: list[HistoryTarget | SpectrumTarget],
     quiet: bool = True,
     samples_per_cycle: int = DEFAULT_SAMPLES,
+    **solver: float,
 ) -> list[Prediction]:
     """Simulate every target with ``params`` (RangeWarnings silenced when ``quiet``).
 
@@ -139,16 +148,17 @@ def predict(
     lines a prediction up by linear interpolation in phase (error ~h²/8·|F''|); on the
     trapped-air edges of F_T and p1, where p1 falls to a few kPa absolute, 512 samples leave
     errors of several N and kPa — more than a rig's noise — which bias V̄_air; more samples
-    cost time roughly in proportion (the integrator stops at every sample).
+    cost time roughly in proportion (the integrator stops at every sample).  ``solver``:
+    ``tol``, ``rtol`` of the simulator (default its own, as the comparator uses).
     """
     with warnings.catch_warnings():
         if quiet:
             warnings.simplefilter("ignore", RangeWarning)
         eq = equilibrium(params)
         return [
-            _predict_history(params, eq, t, samples_per_cycle)
+            _predict_history(params, eq, t, samples_per_cycle, solver)
             if isinstance(t, HistoryTarget)
-            else _predict_spectrum(params, t)
+            else _predict_spectrum(params, t, solver)
             for t in targets
         ]
 

@@ -39,12 +39,13 @@ from ...params import MountParams
 from .errorbars import (
     CORRELATION_LIMIT,
     DIFF_STEP,
+    confidence_intervals,
     covariance,
     jacobian,
     noise_estimates,
     warn_identifiability,
 )
-from .evaluate import FIT_SAMPLES, Block, blocks_of, predict, scores_of
+from .evaluate import FIT_SAMPLES, FIT_SOLVER, Block, blocks_of, predict, scores_of
 from .names import check_noise, default_bounds, lmfit_name, scale_of, validate_free
 from .result import DynamicFit
 from .targets import HistoryTarget, SpectrumTarget, load_targets
@@ -87,7 +88,7 @@ class _Problem:
         self.evaluations += 1
         try:
             p = self.params.with_values(values)
-            return blocks_of(predict(p, self.targets, samples_per_cycle=self.samples))
+            return blocks_of(predict(p, self.targets, samples_per_cycle=self.samples, **FIT_SOLVER))
         except (DomainError, InputError):
             return None
 
@@ -254,7 +255,7 @@ def fit_dynamic(
         cov = None
     ci = None
     if confidence and cov is not None:
-        ci = confidence(mini, res, names, scales, stderr)
+        ci = confidence_intervals(mini, res, names, scales, stderr, problem)
     msgs = warn_identifiability(names, x, stderr, corr, bnds, scales)
     return DynamicFit(
         start=base,
