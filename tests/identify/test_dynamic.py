@@ -110,7 +110,7 @@ def test_plot(history_fit, tmp_path):
 def test_inertance_length_and_area_are_not_separable(measured_histories):
     """Only l/A enters the model (the inertance, Eq. 21): their correlation is ±1."""
     free = ["track.paths.0.length_cm", "track.paths.0.area_cm2"]
-    with pytest.warns(IdentifiabilityWarning, match="correlated|no error bar"):
+    with pytest.warns(IdentifiabilityWarning, match="correlated|error bar"):
         fit_dynamic(START, measured_histories[:1], free)
 
 
@@ -149,3 +149,10 @@ def test_confidence_intervals_match_the_standard_error(measured_histories):
     # equal the standard error to within the profile's asymmetry (20 %)
     assert_allclose([v - lo, hi - v], [se, se], rtol=0.2)
     assert "1sigma" in fit.to_dict()["parameters"]["rubber.damping_N_s_m"]["confidence"]
+
+
+def test_trapped_air_is_not_determined_by_a_gentle_test(measured_histories):
+    """At 7 Hz, 0.5 mm p1 stays near 80 kPa: the trapped air (Eq. 26b) hardly acts, so a fit of
+    V̄_air to that record alone must say it cannot determine it."""
+    with pytest.warns(IdentifiabilityWarning, match=r"trapped_air_cc .*(bound|error bar)"):
+        fit_dynamic(START, measured_histories[:1], ["upper_chamber.trapped_air_cc"])

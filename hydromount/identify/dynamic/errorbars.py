@@ -98,6 +98,11 @@ def warn_identifiability(names, values, stderr, corr, bounds, scales) -> list[st
             )
         if stderr[j] is None:
             msgs.append(f"{n}: no error bar (the data do not determine it); {ADVICE}")
+        elif values[j] != 0 and stderr[j] > abs(values[j]):
+            msgs.append(
+                f"{n} = {values[j]:.6g} ± {stderr[j]:.3g}: the error bar exceeds the value "
+                f"(the data hardly determine it); {ADVICE}"
+            )
     if corr is not None:
         for i in range(len(names)):
             for j in range(i + 1, len(names)):
