@@ -3,7 +3,7 @@
 Run: ``python benchmarks/fit_dynamic.py``.  The truth is the paper's code N set with
 V̄_air = 0.034 cc, b_r = 120 N s/m, k_r = 2.15e5 N/m; the fit starts from the built-in set
 (0.025 cc, 0, 2e5).  The records are made as ``scripts/make_sample_data.py`` makes the shipped
-ones (F_T 2 N and p1 200 Pa noise, no DC in F_T; x noise 0.2 µm, see tests/identify/conftest.py).
+ones (x 2 µm, F_T 2 N and p1 200 Pa noise, no DC in F_T).
 Prints the median wall time of 3 fits, the model evaluations, the recovered values against the
 truth, and two baselines timed in the same process: one model evaluation (simulating and
 aligning all six tests) and one ``hydromount compare`` of one record against a parameter set.
@@ -45,7 +45,7 @@ def records(truth):
         clean = steady_state(truth, f, x_mm * 1e-3).to_timehistory()
         rec = as_measured(
             clean, cycles=6.4, sample_rate_hz=2048.0, start_phase_rad=0.3 + 0.8 * i,
-            seed=900 + i, x_noise_m=2e-7,
+            seed=900 + i,
         )  # fmt: skip
         out.append(rec)
     return out

@@ -2,7 +2,7 @@
 
 The truth is the paper's code N set with other trapped air, rubber damping and stiffness than
 the built-in start (0.025 cc, 0 N s/m, 2e5 N/m); the records carry the rig's sensor noise
-(x 0.2 µm, F_T 2 N, p1 200 Pa, 1 σ) and F_T has no DC, as a piezoelectric transducer gives it.
+(x 2 µm, F_T 2 N, p1 200 Pa, 1 σ) and F_T has no DC, as a piezoelectric transducer gives it.
 """
 
 from __future__ import annotations
@@ -44,12 +44,8 @@ def true_mount():
 @pytest.fixture(scope="session")
 def measured_histories(true_mount):
     """Four rig records, 3.3 cycles each at 2048 Hz, made as scripts/make_sample_data.py makes
-    the shipped ones (clean cycles of the simulator's 512 samples, resampled in phase).
-
-    x carries 0.2 µm noise (a 16-bit LVDT on ±2.5 mm resolves 0.08 µm), not the 2 µm of the
-    shipped records: x noise makes the sine fit's X and phase of each record uncertain by
-    ~σ_x √(2/N), an errors-in-variables term the fit's error bars leave out (at 2 µm it biases
-    V̄_air by ~5 of those error bars; docs/dynamic-identification.md)."""
+    the shipped ones (clean cycles of the simulator's 512 samples, resampled in phase), with
+    the shipped records' sensor noise."""
     from hydromount.simulate import steady_state
 
     out = []
@@ -62,7 +58,6 @@ def measured_histories(true_mount):
                 sample_rate_hz=2048.0,
                 start_phase_rad=0.4 + 1.1 * i,
                 seed=500 + i,
-                x_noise_m=2e-7,
             )
         )
     return out

@@ -33,7 +33,8 @@ def test_recovers_truth_from_time_histories(history_fit, truth):
     for name, v, se in zip(fit.names, fit.values, fit.stderr, strict=True):
         true = truth[name]
         # 3 standard errors: the noise is white and the model is the truth's, so the estimate
-        # is unbiased with the error bars we report
+        # is unbiased with the error bars we report (sensor noise on F_T and p1, and the x
+        # noise's share through each record's sine fit)
         assert abs(v - true) <= 3 * se, (name, v, se, true)
         # 5 %: the accuracy target (actual: ~0.1 % for V̄_air, ~1 % for b_r)
         assert abs(v / true - 1) < 0.05, (name, v, true)

@@ -14,7 +14,8 @@ from ...errors import IdentifiabilityWarning
 from .evaluate import Block
 from .names import lmfit_name
 
-__all__ = ["CORRELATION_LIMIT", "confidence_intervals", "covariance", "jacobian", "noise_estimates",
+__all__ = ["CORRELATION_LIMIT", "confidence_intervals", "covariance", "excitation_term",
+           "jacobian", "noise_estimates",
            "warn_identifiability"]  # fmt: skip
 
 #: |correlation| above which two parameters are reported as not separately identifiable.
@@ -67,13 +68,45 @@ def noise_estimates(blocks: list[Block], p: int) -> np.ndarray:
     return np.array(out)
 
 
-def covariance(J, w_elem, s_elem):
-    """Sandwich covariance (module docstring); None where J is singular or not finite."""
+def excitation_term(params, targets, blocks: list[Block], samples: int, solver) -> list:
+    """The errors-in-variables term of each time history: its rows, the derivatives G of the
+    predictions with respect to the sine fit's X, ψ, ω, and their variances (see
+    :func:`.evaluate.excitation_derivatives`); an error there moves a whole record coherently."""
+    from .evaluate import excitation_derivatives
+    from .targets import HistoryTarget
+
+    offsets, k = {}, 0
+    for b in blocks:
+        offsets[(b.label, b.signal)] = (k, k + len(b.values))
+        k += len(b.values)
+    out = []
+    for t in targets:
+        if not isinstance(t, HistoryTarget) or t.analysis.sine.residual_rms_m <= 0:
+            continue
+        cols, var = excitation_derivatives(params, t, samples, **solver)
+        for q, v in var.items():
+            g = np.zeros(k)
+            for sig in ("F_T", "p1"):
+                if f"{sig}:{q}" in cols and (t.label, sig) in offsets:
+                    lo, hi = offsets[(t.label, sig)]
+                    g[lo:hi] = cols[f"{sig}:{q}"]
+            out.append((g, v))
+    return out
+
+
+def covariance(J, w_elem, s_elem, extra=()):
+    """Sandwich covariance (module docstring); None where J is singular or not finite.
+
+    ``extra``: (g, v) pairs of coherent error terms (residual change g per unit of a nuisance
+    quantity of variance v, uncorrelated with the sample noise): M += Jᵀ A g v gᵀ A J."""
     if not np.all(np.isfinite(J)):
         return None
     a = 1.0 / w_elem**2
     H = J.T @ (J * a[:, None])
     M = J.T @ (J * (a**2 * s_elem**2)[:, None])
+    for g, v in extra:
+        u = J.T @ (a * g)
+        M = M + v * np.outer(u, u)
     d = np.sqrt(np.diag(H))
     if not np.all(d > 0):
         return None

@@ -29,7 +29,7 @@ from ...compare import (
     compare_analyses,
     compare_spectra,
 )
-from ...compare.align import align_prediction
+from ...compare.align import align_prediction, on_phase
 from ...datasets.sweepfile import SweepData
 from ...errors import RangeWarning
 from ...params import MountParams
@@ -123,6 +123,51 @@ def _predict_history(params: MountParams, eq, t: HistoryTarget, samples: int, kw
                       **kw)  # fmt: skip
     pred = reduce_prediction(ss, f"<simulated from {params.name or 'params'}>")
     return Prediction(t, analysis=pred, aligned=align_prediction(pred, t.analysis))
+
+
+def excitation_derivatives(
+    params: MountParams,
+    t: HistoryTarget,
+    samples: int = FIT_SAMPLES,
+    rel_step: float = 1e-3,
+    **solver: float,
+) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+    """How the aligned prediction of a record moves with the record's own sine fit of x.
+
+    Returns ``(columns, variances)``: ``columns[f"{signal}:{q}"]`` the derivative of the
+    predicted ``F_T`` / ``p1`` at the measured samples with respect to q in (``X`` [m], ``psi``
+    [rad], phase of x at the record's centre, ``omega`` [rad/s]); ``variances[q]`` their
+    variances from the sine fit's residual σ_x over N samples of span T (whole cycles, x's
+    Cramér–Rao bounds): var X = 2σ²/N, var ψ = 2σ²/(X² N), var ω = 24σ²/(X² N T²).
+    """
+    eq = equilibrium(params)
+    meas = t.analysis
+    sine = meas.sine
+    h = rel_step * t.amplitude_m
+    pred = {}
+    for sign in (1.0, -1.0):
+        ss = steady_state(params, t.frequency_hz, t.amplitude_m + sign * h, eq=eq,
+                          samples_per_cycle=samples, **solver)  # fmt: skip
+        pred[sign] = align_prediction(reduce_prediction(ss, "dX"), meas)
+    base = _predict_history(params, eq, t, samples, solver).analysis
+    psi = sine.phase_at(meas.t)
+    t_mid = 0.5 * (meas.t[0] + meas.t[-1])
+    dpsi = 1e-4
+    cols = {}
+    for sig in ("F_T", "p1"):
+        if sig not in pred[1.0]:
+            continue
+        y = base.F_T if sig == "F_T" else base.p1
+        d_psi = (on_phase(base, y, psi + dpsi) - on_phase(base, y, psi - dpsi)) / (2 * dpsi)
+        cols[f"{sig}:X"] = (pred[1.0][sig] - pred[-1.0][sig]) / (2 * h)
+        cols[f"{sig}:psi"] = d_psi
+        cols[f"{sig}:omega"] = d_psi * (meas.t - t_mid)
+    n = len(meas.t)
+    span = meas.t[-1] - meas.t[0]
+    s2 = sine.residual_rms_m**2
+    X = sine.amplitude_m
+    var = {"X": 2 * s2 / n, "psi": 2 * s2 / (X**2 * n), "omega": 24 * s2 / (X**2 * n * span**2)}
+    return cols, var
 
 
 def _predict_spectrum(params: MountParams, t: SpectrumTarget, kw) -> Prediction:

@@ -21,7 +21,9 @@ The fit
    reduced χ², is not used: it is right only when every block has one common unknown σ.
    The residuals are assumed independent from sample to sample (white sensor noise); a
    systematic model error (correlated residuals) makes the error bars too small — compare
-   the after-fit scores with the noise floor (``docs/scores.md``).
+   the after-fit scores with the noise floor (``docs/scores.md``).  The x sensor's noise adds
+   a coherent term per record (:func:`.errorbars.excitation_term`): the sine fit's X, phase and
+   frequency, at their Cramér–Rao variances, move that record's whole prediction.
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ from .errorbars import (
     DIFF_STEP,
     confidence_intervals,
     covariance,
+    excitation_term,
     jacobian,
     noise_estimates,
     warn_identifiability,
@@ -178,7 +181,8 @@ def fit_dynamic(
         ``phi_K`` [rad].  Default: estimated from the residuals (module docstring).
     confidence : bool, optional
         Also compute 1σ and 2σ confidence intervals by ``lmfit.conf_interval`` (profile of
-        χ² with the other parameters re-fitted, F-test); costs many evaluations.
+        χ² with the other parameters re-fitted, F-test); costs many evaluations.  The profile
+        counts the sample noise only, not the x-noise term of the standard errors.
     progress : callable, optional
         Called after each model evaluation with (evaluations, best weighted cost).
     max_evaluations : int, optional
@@ -244,7 +248,8 @@ def fit_dynamic(
     J = jacobian(problem, x, e0)
     sig1 = noise_estimates(blocks1, len(names))
     s_block = np.where(given, w_block, sig1)
-    cov = covariance(J, problem.weights, np.repeat(s_block, sizes))
+    extra = excitation_term(final, targets, blocks1, problem.samples, FIT_SOLVER)
+    cov = covariance(J, problem.weights, np.repeat(s_block, sizes), extra)
     stderr: list[float | None] = [None] * len(names)
     corr = None
     if cov is not None and np.all(np.diag(cov) > 0):
