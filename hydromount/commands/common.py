@@ -1,0 +1,63 @@
+"""What every command shares: exit codes, printing a table or JSON, the command registries."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from typing import Any
+
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def _emit(args: argparse.Namespace, text: str, data: Any) -> None:
+    """Print the table, or the JSON when ``--json`` was given."""
+    if getattr(args, "json", False):
+        print(json.dumps(data, indent=2, allow_nan=False, default=_json_default))
+    else:
+        print(text)
+
+
+def _json_default(obj: Any) -> Any:
+    import numpy as np
+
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"not JSON serializable: {type(obj).__name__}")
+
+
+def _note(message: str) -> None:
+    """A side note for the person at the terminal (stderr, so that --json stays clean)."""
+    print(message, file=sys.stderr)
+
+
+def _common(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
+    p.add_argument("--json", action="store_true", help="print machine-readable JSON, not a table")
+    return p
+
+
+Registrar = Callable[[argparse._SubParsersAction], None]
+_COMMANDS: list[Registrar] = []
+_FIT_COMMANDS: list[Registrar] = []
+
+
+def command(fn: Registrar) -> Registrar:
+    """Register a function that adds a top-level sub-command."""
+    _COMMANDS.append(fn)
+    return fn
+
+
+def fit_command(fn: Registrar) -> Registrar:
+    """Register a function that adds a ``fit`` sub-command."""
+    _FIT_COMMANDS.append(fn)
+    return fn
+
+
+def _params(source: str):
+    """A parameter set from a file or a built-in name (hydromount.datasets.load_params)."""
+    from ..datasets import load_params
+
+    return load_params(source)

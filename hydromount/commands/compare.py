@@ -1,0 +1,129 @@
+"""Commands of the compare and report work: compare, report, demo."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..errors import InputError
+from .common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    _common,
+    _emit,
+    _note,
+    command,
+)
+
+
+# --------------------------------------------------------------------------- compare, report, demo
+# (owned by the compare/report work)
+@command
+def _add_compare(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "compare",
+            help="score a prediction against a measured time history or spectrum",
+            description=(
+                "Score a predicted time history (a timehistory CSV, or a parameter file or "
+                "built-in set, simulated at the measured frequency and amplitude) against a "
+                "measured one: nrmse and fit of F_T and p1, K and phi_K errors, loop area and "
+                "shape. Two sweep CSVs compare K and phi_K per point. See docs/scores.md."
+            ),
+        )
+    )
+    p.add_argument("measured", metavar="MEASURED.csv", help="measured timehistory or sweep CSV")
+    p.add_argument(
+        "predicted",
+        metavar="PREDICTED.csv|PARAMS",
+        help="predicted timehistory (or sweep) CSV, or a parameter file or built-in name",
+    )
+    p.add_argument(
+        "--keep-mean",
+        action="store_true",
+        help="keep the means of F_T (default: remove them; a piezo transducer sees no DC)",
+    )
+    p.add_argument("--plot", metavar="FILE.png", help="draw the measured and predicted signals")
+    p.set_defaults(handler=_run_compare)
+
+
+def _run_compare(args: argparse.Namespace) -> int:
+    from ..compare import compare
+
+    result = compare(args.measured, args.predicted, keep_mean=args.keep_mean)
+    if args.plot:
+        result.plot(args.plot)
+        _note(f"figure written to {args.plot}")
+    _emit(args, result.summary(), result.to_dict())
+    return EXIT_OK
+
+
+@command
+def _add_report(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "report",
+            help="run a batch validation and write the HTML/PDF report",
+            description=(
+                "Run every case of a manifest (a measured time history or sweep against a "
+                "parameter file or built-in set, with pass/fail thresholds), and write "
+                "DIR/index.html (one self-contained page), DIR/scores.csv and DIR/report.pdf. "
+                "Exit code 1 when any case fails its thresholds or errors. The manifest format "
+                "is in docs/formats.md."
+            ),
+        )
+    )
+    p.add_argument("manifest", metavar="MANIFEST.toml", help="the report manifest")
+    p.add_argument("-o", "--output", metavar="DIR", required=True, help="folder to write into")
+    p.add_argument(
+        "--jobs", type=int, default=1, metavar="N", help="parallel worker processes (default 1)"
+    )
+    p.set_defaults(handler=_run_report)
+
+
+def _progress_bar(total: int, desc: str):
+    """A tqdm bar on a terminal, none when stderr is piped."""
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="case", disable=not sys.stderr.isatty())
+
+
+def _run_report(args: argparse.Namespace) -> int:
+    from ..datasets.manifest import read_manifest
+    from ..reports.batch import run_report
+
+    if args.jobs < 1:
+        raise InputError(f"--jobs must be at least 1, got {args.jobs}")
+    manifest = read_manifest(args.manifest)
+    with _progress_bar(len(manifest.cases), "cases") as bar:
+        result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update)
+    _emit(args, result.summary(), result.to_dict())
+    return EXIT_FAILED if result.any_failed else EXIT_OK
+
+
+@command
+def _add_demo(sub: argparse._SubParsersAction) -> None:
+    p = _common(
+        sub.add_parser(
+            "demo",
+            help="run the whole line on the shipped synthetic data and write a report",
+            description=(
+                "Fit the shipped synthetic bench CSVs (chamber compliance, track, rubber), build "
+                "the mount, sweep it, compare it with the shipped synthetic measured time "
+                "histories and write the validation report. Prints where the report is."
+            ),
+        )
+    )
+    p.add_argument(
+        "-o", "--output", metavar="DIR", default="reports/demo", help="default reports/demo"
+    )
+    p.add_argument("--jobs", type=int, default=2, metavar="N", help="parallel processes (2)")
+    p.set_defaults(handler=_run_demo)
+
+
+def _run_demo(args: argparse.Namespace) -> int:
+    from ..reports.demo import run_demo
+
+    result = run_demo(args.output, jobs=max(1, args.jobs), progress=_note)
+    _emit(args, result.summary(), result.to_dict())
+    return EXIT_OK

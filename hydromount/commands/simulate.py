@@ -1,0 +1,239 @@
+"""Commands of the simulate work: equilibrium, simulate, sweep."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..errors import InputError
+from .common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    _common,
+    _emit,
+    _note,
+    _params,
+    command,
+)
+
+
+# --------------------------------------------------------------------------- simulate
+# (owned by the simulate work: equilibrium, simulate, sweep)
+def _positive(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise InputError(f"{what}: expected a number, got {text!r}") from None
+    if not value > 0 or value != value or value == float("inf"):
+        raise InputError(f"{what}: expected a positive number, got {text!r}")
+    return value
+
+
+def _range(text: str, what: str) -> list[float]:
+    """``LO:HI:N`` (N values from LO to HI), a comma list, or one value."""
+    import numpy as np
+
+    if ":" in text:
+        parts = text.split(":")
+        if len(parts) != 3:
+            raise InputError(f"{what}: expected LO:HI:N, got {text!r}")
+        lo, hi = _positive(parts[0], what), _positive(parts[1], what)
+        try:
+            n = int(parts[2])
+        except ValueError:
+            raise InputError(
+                f"{what}: N in LO:HI:N must be a whole number, got {parts[2]!r}"
+            ) from None
+        if n < 1 or (n > 1 and not hi > lo):
+            raise InputError(f"{what}: expected LO < HI and N ≥ 1 in LO:HI:N, got {text!r}")
+        return [float(v) for v in np.linspace(lo, hi, n)]
+    return [_positive(v, what) for v in text.split(",") if v.strip()] or [_positive("", what)]
+
+
+def _method_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--method",
+        choices=("paper", "exact"),
+        default="paper",
+        help="static equilibrium: 'paper' (Eq. 18 with V1 + V2 ≈ V2, default) or 'exact'",
+    )
+
+
+@command
+def _add_equilibrium(sub):
+    p = _common(
+        sub.add_parser(
+            "equilibrium",
+            help="static equilibrium V1, V2, p under the preload (section 4.1)",
+            description="Solve Eq. (18) for V2, p from Eq. (16), V1 from Eq. (15); an "
+            "[equilibrium] section of the parameter file overrides. --json keys: V1_cc, V2_cc, "
+            "p_kPa (absolute).",
+        )
+    )
+    p.add_argument("params", metavar="PARAMS", help="parameter file or built-in set name")
+    _method_option(p)
+    p.set_defaults(handler=_run_equilibrium)
+
+
+def _run_equilibrium(args) -> int:
+    from ..simulate import equilibrium
+
+    eq = equilibrium(_params(args.params), args.method)
+    _emit(args, eq.summary(), eq.to_dict())
+    return EXIT_OK
+
+
+@command
+def _add_simulate(sub):
+    p = _common(
+        sub.add_parser(
+            "simulate",
+            help="periodic steady state at one frequency and amplitude",
+            description="Simulate the test rig: x = X sin(2π f t) about the static equilibrium; "
+            "print the harmonics of F_T, K, phi_K, Q_i1, Q_i2, p1 min/max and convergence; "
+            "write the steady cycle(s) as a timehistory CSV (source: predicted).",
+        )
+    )
+    p.add_argument("params", metavar="PARAMS", help="parameter file or built-in set name")
+    p.add_argument("--frequency", required=True, metavar="HZ", help="excitation frequency [Hz]")
+    p.add_argument("--amplitude", required=True, metavar="MM", help="stroke amplitude X [mm]")
+    p.add_argument("-o", "--output", metavar="TIMEHISTORY.csv", help="write the time history")
+    p.add_argument("--plot", metavar="FILE.png", help="draw x/F_T, F_T-x, p1, p1-x (Figs. 6, 8)")
+    p.add_argument("--cycles", type=int, default=1, help="steady cycles to write (default 1)")
+    p.add_argument("--samples", type=int, default=512, help="samples per cycle (default 512)")
+    p.add_argument("--harmonics", type=int, default=5, help="harmonics M (default 5)")
+    _method_option(p)
+    p.set_defaults(handler=_run_simulate)
+
+
+def _run_simulate(args) -> int:
+    from ..datasets.timehistory import write_timehistory
+    from ..simulate import steady_state
+
+    f = _positive(args.frequency, "--frequency")
+    x_mm = _positive(args.amplitude, "--amplitude")
+    if args.cycles < 1 or args.samples < 16 or not 1 <= args.harmonics <= 50:
+        raise InputError("--cycles ≥ 1, --samples ≥ 16 and 1 ≤ --harmonics ≤ 50 are required")
+    params = _params(args.params)
+    ss = steady_state(
+        params, f, x_mm * 1e-3, harmonics=args.harmonics, samples_per_cycle=args.samples,
+        equilibrium_method=args.method,
+    )  # fmt: skip
+    data = ss.to_dict()
+    if args.output:
+        th = ss.to_timehistory(cycles=args.cycles)
+        data["output"] = str(write_timehistory(args.output, th))
+        _note(f"wrote {data['output']}")
+    if args.plot:
+        data["plot"] = str(ss.plot(args.plot))
+        _note(f"wrote {data['plot']}")
+    _emit(args, ss.summary(), data)
+    return EXIT_OK if ss.converged else EXIT_FAILED
+
+
+@command
+def _add_sweep(sub):
+    p = _common(
+        sub.add_parser(
+            "sweep",
+            help="K and phi_K over a frequency-amplitude map (Figs. 9-10)",
+            description="Steady states over frequencies x amplitudes; write the sweep CSV and "
+            "plot K(f), phi_K(f) per amplitude. Several PARAMS, or --compare-codes, overlay "
+            "parameter sets (channel codes) on one figure.",
+        )
+    )
+    p.add_argument("params", nargs="+", metavar="PARAMS", help="parameter files or built-in names")
+    p.add_argument("--frequency", required=True, metavar="LO:HI:N", help="frequencies [Hz]")
+    p.add_argument("--amplitude", required=True, metavar="LO:HI:N", help="amplitudes X [mm]")
+    p.add_argument(
+        "-o",
+        "--output",
+        metavar="SWEEP.csv",
+        help="write the sweep CSV (several sets: one file each, NAME appended)",
+    )
+    p.add_argument("--plot", metavar="FILE.png", help="draw K(f) and phi_K(f)")
+    p.add_argument(
+        "--compare-codes",
+        action="store_true",
+        help="also run the paper's channel codes N and A (built-in sets) for overlay",
+    )
+    _method_option(p)
+    _uncertainty_options(p)
+    p.set_defaults(handler=_run_sweep)  # fmt: skip
+
+
+def _run_sweep(args) -> int:
+    from pathlib import Path
+
+    from ..datasets import BUILTIN_SETS
+    from ..simulate import plot_sweeps, sweep
+
+    freqs = _range(args.frequency, "--frequency")
+    amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
+    sources = list(args.params)
+    if args.compare_codes:
+        sources += [name for name in BUILTIN_SETS if name not in sources]
+    sets = [_params(src) for src in sources]
+    if args.uncertainty:
+        return _run_sweep_uncertainty(args, sets, freqs, amps)
+    progress = sys.stderr.isatty() and not args.json
+    results = [
+        sweep(params, freqs, amps, progress=progress, equilibrium_method=args.method)
+        for params in sets
+    ]
+    data = {"sweeps": [r.to_dict() for r in results]}
+    if args.output:
+        out = Path(args.output)
+        paths = []
+        for src, r in zip(sources, results, strict=True):
+            if len(results) == 1:
+                target = out
+            else:
+                stem = r.params_name or Path(src).stem
+                target = out.with_name(f"{out.stem}-{stem}{out.suffix or '.csv'}")
+            paths.append(str(r.to_csv(target)))
+            _note(f"wrote {paths[-1]}")
+        data["outputs"] = paths
+    if args.plot:
+        labels = [r.params_name or Path(s).stem for s, r in zip(sources, results, strict=True)]
+        data["plot"] = str(plot_sweeps(results, args.plot, labels=labels))
+        _note(f"wrote {data['plot']}")
+    _emit(args, "\n".join(r.summary() for r in results), data)
+    return EXIT_OK if all(r.converged.all() for r in results) else EXIT_FAILED
+
+
+def _uncertainty_options(p: argparse.ArgumentParser) -> None:
+    """``sweep --uncertainty [--samples N] [--seed S]`` (identify-dynamic)."""
+    p.add_argument(
+        "--uncertainty",
+        action="store_true",
+        help="propagate the covariance recorded in the parameter file (dynamic fit, bench "
+        "fits) into 1-sigma bands of K and phi_K (columns K_std, phi_K_std; one PARAMS)",
+    )
+    p.add_argument(
+        "--samples", type=int, default=0, metavar="N",
+        help="with --uncertainty: also a Monte-Carlo check of N draws (K_std_mc, phi_K_std_mc)",
+    )  # fmt: skip
+    p.add_argument("--seed", type=int, default=0, help="seed of the Monte-Carlo draws (0)")
+
+
+def _run_sweep_uncertainty(args, sets, freqs, amps) -> int:
+    from ..simulate.uncertainty import sweep_uncertainty
+
+    if len(sets) != 1:
+        raise InputError("--uncertainty takes one parameter set (no --compare-codes)")
+    if args.samples < 0:
+        raise InputError(f"--samples must be 0 or more, got {args.samples}")
+    band = sweep_uncertainty(
+        sets[0], freqs, amps, samples=args.samples, seed=args.seed,
+        equilibrium_method=args.method,
+    )  # fmt: skip
+    data = {"sweeps": [band.nominal.to_dict()], "uncertainty": band.to_dict()}
+    if args.output:
+        data["outputs"] = [str(band.to_csv(args.output))]
+        _note(f"wrote {data['outputs'][0]}")
+    if args.plot:
+        data["plot"] = str(band.plot(args.plot))
+        _note(f"wrote {data['plot']}")
+    _emit(args, band.nominal.summary() + "\n" + band.summary(), data)
+    return EXIT_OK if band.nominal.converged.all() else EXIT_FAILED
