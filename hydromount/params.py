@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import copy
 import itertools
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -21,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import laws
+from ._tables import Section, drop_none, listify
 from .errors import InputError
 
 __all__ = [
@@ -37,101 +37,6 @@ __all__ = [
 SCHEMA = "hydromount/1"
 
 
-# --------------------------------------------------------------------------- validation helpers
-class _Section:
-    """Reads keys of one section, naming the dotted key and the file in every error."""
-
-    def __init__(self, data: Any, prefix: str, file: str | None) -> None:
-        if not isinstance(data, Mapping):
-            raise InputError("expected a table (section)", file=file, key=prefix)
-        self.data = dict(data)
-        self.prefix = prefix
-        self.file = file
-        self.used: set[str] = set()
-
-    def key(self, name: str) -> str:
-        return f"{self.prefix}.{name}" if self.prefix else name
-
-    def error(self, name: str, message: str) -> InputError:
-        return InputError(message, file=self.file, key=self.key(name))
-
-    def has(self, name: str) -> bool:
-        return name in self.data
-
-    def raw(self, name: str, required: bool = True) -> Any:
-        if name not in self.data:
-            if required:
-                raise self.error(name, "missing (required)")
-            return None
-        self.used.add(name)
-        return self.data[name]
-
-    def number(
-        self,
-        name: str,
-        required: bool = True,
-        lo: float | None = None,
-        hi: float | None = None,
-        lo_open: bool = False,
-    ) -> float | None:
-        value = self.raw(name, required)
-        if value is None:
-            return None
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise self.error(name, f"expected a number, got {value!r}")
-        value = float(value)
-        if not math.isfinite(value):
-            raise self.error(name, f"expected a finite number, got {value!r}")
-        if lo is not None and (value <= lo if lo_open else value < lo):
-            raise self.error(
-                name, f"{value!r} is out of range: expected {'>' if lo_open else '≥'} {lo}"
-            )
-        if hi is not None and value > hi:
-            raise self.error(name, f"{value!r} is out of range: expected ≤ {hi}")
-        return value
-
-    def numbers(self, name: str, required: bool = True, length: int | None = None):
-        value = self.raw(name, required)
-        if value is None:
-            return None
-        if not isinstance(value, (list, tuple)) or not value:
-            raise self.error(name, f"expected a non-empty list of numbers, got {value!r}")
-        out = []
-        for i, v in enumerate(value):
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise self.error(name, f"item {i} is {v!r}: expected a finite number")
-            out.append(float(v))
-        if length is not None and len(out) != length:
-            raise self.error(name, f"expected {length} numbers, got {len(out)}")
-        return tuple(out)
-
-    def text(self, name: str, required: bool = True, choices: Sequence[str] | None = None):
-        value = self.raw(name, required)
-        if value is None:
-            return None
-        if not isinstance(value, str):
-            raise self.error(name, f"expected a string, got {value!r}")
-        if choices is not None and value not in choices:
-            raise self.error(name, f"{value!r} is not one of {', '.join(map(repr, choices))}")
-        return value
-
-    def done(self, allowed_extra: Sequence[str] = ()) -> None:
-        unknown = sorted(set(self.data) - self.used - set(allowed_extra))
-        if unknown:
-            known = sorted(self.used | set(allowed_extra))
-            raise self.error(
-                unknown[0], f"unknown key; the keys read here are: {', '.join(known) or '(none)'}"
-            )
-
-
-def _drop_none(d: dict) -> dict:
-    return {k: v for k, v in d.items() if v is not None}
-
-
-def _listify(v):
-    return list(v) if isinstance(v, tuple) else v
-
-
 # --------------------------------------------------------------------------- sections
 @dataclass(frozen=True)
 class Fluid:
@@ -141,7 +46,7 @@ class Fluid:
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "fluid") -> Fluid:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         out = cls(density_kg_m3=s.number("density_kg_m3", lo=0.0, lo_open=True))
         s.done()
         return out
@@ -179,7 +84,7 @@ class Chamber:
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "chamber") -> Chamber:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         exps = s.numbers("exponents")
         coefs = s.numbers("coefficients_kPa", length=len(exps))
         vr = s.numbers("volume_range_cc", length=2)
@@ -214,7 +119,7 @@ class Chamber:
             if self.covariance_kPa2 is None
             else [list(r) for r in self.covariance_kPa2],
         }
-        return _drop_none(d)
+        return drop_none(d)
 
     @property
     def volume_range_m3(self) -> tuple[float, float]:
@@ -295,7 +200,7 @@ class TrackPath:
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "track.paths.0") -> TrackPath:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         name = s.text("name")
         length = s.number("length_cm", lo=0.0, lo_open=True)
         area = s.number("area_cm2", lo=0.0, lo_open=True)
@@ -334,7 +239,7 @@ class TrackPath:
             "k_stderr_kPa_per_lpm2": self.k_stderr_kPa_per_lpm2,
             "flow_range_lpm": None if self.flow_range_lpm is None else list(self.flow_range_lpm),
         }
-        return _drop_none(d)
+        return drop_none(d)
 
     @property
     def length_m(self) -> float:
@@ -379,7 +284,7 @@ class Rubber:
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "rubber") -> Rubber:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         area = s.number("piston_area_m2", lo=0.0, lo_open=True)
         if s.has("frequency_Hz"):
             f = s.numbers("frequency_Hz")
@@ -397,12 +302,12 @@ class Rubber:
         return cls(area, k, b, None)
 
     def to_dict(self) -> dict:
-        return _drop_none(
+        return drop_none(
             {
                 "piston_area_m2": self.piston_area_m2,
-                "frequency_Hz": _listify(self.frequency_Hz),
-                "stiffness_N_m": _listify(self.stiffness_N_m),
-                "damping_N_s_m": _listify(self.damping_N_s_m),
+                "frequency_Hz": listify(self.frequency_Hz),
+                "stiffness_N_m": listify(self.stiffness_N_m),
+                "damping_N_s_m": listify(self.damping_N_s_m),
             }
         )
 
@@ -436,7 +341,7 @@ class Operating:
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "operating") -> Operating:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         out = cls(
             preload_N=s.number("preload_N"),
             p_atm_kPa=s.number("p_atm_kPa", lo=0.0, lo_open=True),
@@ -464,7 +369,7 @@ class EquilibriumOverride:
     def from_dict(
         cls, d: Any, file: str | None = None, prefix: str = "equilibrium"
     ) -> EquilibriumOverride:
-        s = _Section(d, prefix, file)
+        s = Section(d, prefix, file)
         out = cls(
             V1_cc=s.number("V1_cc", required=False),
             V2_cc=s.number("V2_cc", required=False, lo=0.0, lo_open=True),
@@ -474,7 +379,7 @@ class EquilibriumOverride:
         return out
 
     def to_dict(self) -> dict:
-        return _drop_none({"V1_cc": self.V1_cc, "V2_cc": self.V2_cc, "p_kPa": self.p_kPa})
+        return drop_none({"V1_cc": self.V1_cc, "V2_cc": self.V2_cc, "p_kPa": self.p_kPa})
 
     @property
     def is_empty(self) -> bool:
@@ -523,7 +428,7 @@ class MountParams:
         InputError
             Naming the dotted key (and the file) of the first missing, unknown or bad entry.
         """
-        s = _Section(d, "", file)
+        s = Section(d, "", file)
         schema = s.text("schema")
         if schema != SCHEMA:
             raise s.error("schema", f"{schema!r} is not supported: expected {SCHEMA!r}")
@@ -539,7 +444,7 @@ class MountParams:
                 file=file,
                 key="lower_chamber.trapped_air_cc",
             )
-        t = _Section(s.raw("track"), "track", file)
+        t = Section(s.raw("track"), "track", file)
         paths_raw = t.raw("paths")
         t.done()
         if not isinstance(paths_raw, list) or not paths_raw:
