@@ -275,17 +275,22 @@ class Rubber:
     Either constants or a table over frequency (linear interpolation, held constant beyond
     the ends).  ``stiffness_N_m`` k_r [N/m], ``damping_N_s_m`` b_r [N s/m],
     ``piston_area_m2`` A_p [m^2], ``frequency_Hz`` the table's frequencies [Hz].
+    ``static_stiffness_N_m`` (optional) is k̄_r of the static equilibrium (Eq. 9) [N/m]; without
+    it the constant k_r, or the table's lowest-frequency entry, serves.  Setting it keeps the
+    static state fixed while a dynamic fit moves k_r.
     """
 
     piston_area_m2: float
     stiffness_N_m: float | tuple[float, ...]
     damping_N_s_m: float | tuple[float, ...]
     frequency_Hz: tuple[float, ...] | None = None
+    static_stiffness_N_m: float | None = None
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "rubber") -> Rubber:
         s = Section(d, prefix, file)
         area = s.number("piston_area_m2", lo=0.0, lo_open=True)
+        static = s.number("static_stiffness_N_m", required=False, lo=0.0, lo_open=True)
         if s.has("frequency_Hz"):
             f = s.numbers("frequency_Hz")
             if any(b <= a for a, b in itertools.pairwise(f)):
@@ -295,11 +300,11 @@ class Rubber:
             if min(k) < 0 or min(b) < 0:
                 raise s.error("stiffness_N_m", "expected non-negative stiffness and damping")
             s.done()
-            return cls(area, k, b, f)
+            return cls(area, k, b, f, static)
         k = s.number("stiffness_N_m", lo=0.0)
         b = s.number("damping_N_s_m", lo=0.0)
         s.done()
-        return cls(area, k, b, None)
+        return cls(area, k, b, None, static)
 
     def to_dict(self) -> dict:
         return drop_none(
@@ -308,6 +313,7 @@ class Rubber:
                 "frequency_Hz": listify(self.frequency_Hz),
                 "stiffness_N_m": listify(self.stiffness_N_m),
                 "damping_N_s_m": listify(self.damping_N_s_m),
+                "static_stiffness_N_m": self.static_stiffness_N_m,
             }
         )
 
@@ -323,9 +329,11 @@ class Rubber:
             return np.full(np.shape(frequency_hz), float(self.damping_N_s_m))
         return np.interp(frequency_hz, self.frequency_Hz, self.damping_N_s_m)
 
-    @property
-    def static_stiffness_N_m(self) -> float:
-        """k̄_r used for the static equilibrium: the constant, or the table's lowest entry [N/m]."""
+    def static_stiffness(self) -> float:
+        """k̄_r of the static equilibrium: ``static_stiffness_N_m`` if given, else the constant
+        k_r or the table's lowest-frequency entry [N/m]."""
+        if self.static_stiffness_N_m is not None:
+            return float(self.static_stiffness_N_m)
         if self.frequency_Hz is None:
             return float(self.stiffness_N_m)
         return float(self.stiffness_N_m[0])

@@ -103,7 +103,7 @@ def _zero_crossing(chamber) -> float:
 def _solve_v2(params: MountParams, include_v1: bool) -> float:
     lower = params.lower_chamber
     a_p = params.rubber.piston_area_m2
-    k_r = params.rubber.static_stiffness_N_m
+    k_r = params.rubber.static_stiffness()
     load = -params.operating.preload_N  # −F̄ > 0 for a compressive preload
 
     def balance(v2: float) -> float:
@@ -176,5 +176,5 @@ def equilibrium(params: MountParams, method: str = "paper") -> Equilibrium:
     p = over.p_kPa * laws.KPA_PA if over.p_kPa is not None else p_atm + float(lower.gauge_pa(v2))
     v1 = over.V1_cc * laws.CC_M3 if over.V1_cc is not None else _upper_volume(params, p - p_atm)
     a_p = params.rubber.piston_area_m2
-    x = (params.operating.preload_N + a_p * (p - p_atm)) / params.rubber.static_stiffness_N_m
+    x = (params.operating.preload_N + a_p * (p - p_atm)) / params.rubber.static_stiffness()
     return Equilibrium(v1, v2, p, x, "override" if given else method, given)

@@ -4,9 +4,10 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 from hydromount import laws
-from hydromount.params import EquilibriumOverride
+from hydromount.params import EquilibriumOverride, MountParams
 from hydromount.simulate import equilibrium
 
 
@@ -38,11 +39,11 @@ def test_balance_of_eq18_holds(params_n):
         a_p = params_n.rubber.piston_area_m2
         gauge = eq.p_pa - params_n.operating.p_atm_pa
         moved = eq.V2_m3 + (eq.V1_m3 if method == "exact" else 0.0)
-        force = a_p * gauge + params_n.rubber.static_stiffness_N_m * moved / a_p
+        force = a_p * gauge + params_n.rubber.static_stiffness() * moved / a_p
         np.testing.assert_allclose(force, -params_n.operating.preload_N, rtol=1e-10)
         # Eq. (9): k x + A_p (p_atm - p) = F
         np.testing.assert_allclose(
-            params_n.rubber.static_stiffness_N_m * eq.x_m - a_p * gauge,
+            params_n.rubber.static_stiffness() * eq.x_m - a_p * gauge,
             params_n.operating.preload_N,
             rtol=1e-10,
         )
@@ -63,3 +64,18 @@ def test_file_override(params_n):
 def test_bad_method(params_n):
     with pytest.raises(ValueError, match="paper"):
         equilibrium(params_n, "approximate")
+
+
+def test_static_stiffness_key_sets_the_equilibrium_alone(params_n):
+    """rubber.static_stiffness_N_m is the k̄_r of Eq. (9): setting it to the dynamic k_r's value
+    changes nothing; changing k_r with it set leaves the equilibrium where it was."""
+    base = equilibrium(params_n)
+    d = params_n.to_dict()
+    d["rubber"]["static_stiffness_N_m"] = d["rubber"]["stiffness_N_m"]
+    held = MountParams.from_dict(d)
+    assert held.rubber.static_stiffness() == params_n.rubber.static_stiffness()
+    stiffer = held.with_values({"rubber.stiffness_N_m": 2.3e5})
+    eq = equilibrium(stiffer)
+    # the same equation with the same k̄_r: equal to the root finder's tolerance
+    assert_allclose([eq.V1_m3, eq.V2_m3, eq.p_pa], [base.V1_m3, base.V2_m3, base.p_pa], rtol=1e-12)
+    assert "rubber.static_stiffness_N_m" in held.numeric_paths()
