@@ -88,11 +88,10 @@ def _params_info(params: Any) -> dict[str, Any]:
 
 def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
     """Run the comparison a case asks for; returns (kind, result with to_dict/summary/plot)."""
-    from ..compare import compare
-    from ..datasets.table import read_table
+    from ..compare import SpectraResult, compare
 
-    kind = read_table(measured, ("timehistory", "sweep")).kind
-    return kind, compare(measured, params)
+    result = compare(measured, params)
+    return ("sweep" if isinstance(result, SpectraResult) else "timehistory"), result
 
 
 def evaluate_case(case: Case) -> CaseOutcome:
