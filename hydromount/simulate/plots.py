@@ -82,7 +82,10 @@ def plot_sweep_results(results, path=None, labels=None):
         for j, x in enumerate(r.amplitudes_m):
             color = cmap(j / max(na - 1, 1)) if len(results) == 1 else f"C{i}"
             alpha = 1.0 if len(results) == 1 else 0.35 + 0.65 * (j + 1) / na
-            name = f"{lab}, X = {x * 1e3:g} mm" if (na <= 4 or len(results) == 1) else None
+            if len(results) == 1:  # one set: its name goes in the title
+                name = f"X = {x * 1e3:g} mm"
+            else:
+                name = f"{lab}, X = {x * 1e3:g} mm" if na <= 4 else None
             if name is None and j == na - 1:
                 name = f"{lab} (X = {r.amplitudes_m[0] * 1e3:g}–{x * 1e3:g} mm)"
             kw = {"color": color, "ls": styles[i % len(styles)], "alpha": alpha, "label": name}
@@ -91,9 +94,10 @@ def plot_sweep_results(results, path=None, labels=None):
     ak.set_ylabel("K [N/mm]")
     ap.set_ylabel("φ_K [deg]")
     ap.set_xlabel("f [Hz]")
-    ak.set_title("dynamic stiffness (predicted)")
+    title = "dynamic stiffness (predicted)"
+    ak.set_title(f"{title}: {labels[0]}" if len(results) == 1 else title, fontsize=10)
     for a in (ak, ap):
         a.grid(alpha=0.3)
-    ak.legend(fontsize=7, ncol=2)
+    ak.legend(fontsize=7, ncol=1 if len(results) == 1 else 2, loc="upper left")  # K rises with f
     fig.tight_layout()
     return _save(fig, path)
