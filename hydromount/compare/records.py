@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -262,7 +262,8 @@ def analyse_record(
             file=label,
         )
     tw, xw, Fw = t[win], x[win], F[win]
-    mean = fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s).mean
+    full = fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s)
+    mean = full.mean
     if not keep_mean:
         Fw = Fw - mean
     p1 = th.p1
@@ -280,6 +281,7 @@ def analyse_record(
         cycles_in_record=float(span * sine.frequency_hz),
         cycles_used=n_whole - first,
         cycle_changes=changes,
-        harmonics=fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s),
+        # removing the mean changes only the constant term of the least-squares filter
+        harmonics=full if keep_mean else replace(full, mean=0.0),
         keep_mean=keep_mean,
     )

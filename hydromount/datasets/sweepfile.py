@@ -16,22 +16,26 @@ import numpy as np
 
 from ..errors import InputError, LeftOutRow
 from .table import read_table
+from .units import to_si
 
 __all__ = ["SWEEP_COLUMNS", "SweepData", "read_sweep", "write_sweep"]
 
 #: (name, unit written, quantity, scale from SI to the written unit), in the order of DESIGN.md.
-SWEEP_COLUMNS = (
-    ("frequency", "Hz", "frequency", 1.0),
-    ("amplitude", "mm", "length", 1e3),
-    ("K", "N/mm", "stiffness", 1e-3),
-    ("phi_K", "deg", "angle", 180.0 / np.pi),
-    ("F_T0", "N", "force", 1.0),
-    ("Q_i1", "cm^2", "area", 1e4),
-    ("phi_qi1", "deg", "angle", 180.0 / np.pi),
-    ("Q_i2", "cm^2", "area", 1e4),
-    ("phi_qi2", "deg", "angle", 180.0 / np.pi),
-    ("p1_min", "kPa", "pressure", 1e-3),
-    ("p1_max", "kPa", "pressure", 1e-3),
+SWEEP_COLUMNS = tuple(
+    (name, unit, quantity, 1.0 / to_si(1.0, unit, quantity))
+    for name, unit, quantity in (
+        ("frequency", "Hz", "frequency"),
+        ("amplitude", "mm", "length"),
+        ("K", "N/mm", "stiffness"),
+        ("phi_K", "deg", "angle"),
+        ("F_T0", "N", "force"),
+        ("Q_i1", "cm^2", "area"),
+        ("phi_qi1", "deg", "angle"),
+        ("Q_i2", "cm^2", "area"),
+        ("phi_qi2", "deg", "angle"),
+        ("p1_min", "kPa", "pressure"),
+        ("p1_max", "kPa", "pressure"),
+    )
 )
 _REQUIRED = ("frequency", "amplitude", "K", "phi_K")
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import InputError, LeftOutRow
 from .table import read_table
+from .units import to_si
 
 __all__ = ["SIGNALS", "TimeHistory", "read_timehistory", "write_timehistory"]
 
@@ -28,7 +29,6 @@ SIGNALS = {
     "V1": ("volume", "cc"),
     "V2": ("volume", "cc"),
 }
-_WRITE_SCALE = {"kPa": 1e-3, "lpm": 60_000.0, "cc": 1e6, "mm": 1e3, "s": 1.0, "N": 1.0}
 
 
 @dataclass
@@ -160,15 +160,19 @@ def write_timehistory(
         meta["source"] = history.source
     meta.update(history.metadata)
     meta.update(extra_metadata or {})
-    cols = [("t", "s", history.t), ("x", "mm", history.x), ("F_T", "N", history.F_T)]
-    for name, (_q, unit) in SIGNALS.items():
+    cols = [
+        ("t", "s", "time", history.t),
+        ("x", "mm", "length", history.x),
+        ("F_T", "N", "force", history.F_T),
+    ]
+    for name, (quantity, unit) in SIGNALS.items():
         if name in history.signals:
-            cols.append((name, unit, history.signals[name]))
-    data = np.column_stack([np.asarray(v, dtype=float) * _WRITE_SCALE[u] for _n, u, v in cols])
+            cols.append((name, unit, quantity, history.signals[name]))
+    data = np.column_stack([np.asarray(v, dtype=float) / to_si(1.0, u, q) for _n, u, q, v in cols])
     with p.open("w", encoding="utf-8", newline="\n") as fh:
         fh.write("# hydromount: timehistory\n")
         for k, v in meta.items():
             fh.write(f"# {k}: {v}\n")
-        fh.write(",".join(f"{n} [{u}]" for n, u, _v in cols) + "\n")
+        fh.write(",".join(f"{n} [{u}]" for n, u, _q, _v in cols) + "\n")
         np.savetxt(fh, data, delimiter=",", fmt="%.10g")
     return p

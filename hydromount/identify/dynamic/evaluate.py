@@ -16,7 +16,7 @@ Residual blocks (raw, before weighting): per time history ``F_T`` [N] and, where
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -96,7 +96,8 @@ def reduce_prediction(ss: SteadyState, label: str, harmonics: int = 5) -> Record
     th = ss.to_timehistory()
     sine = SineFit(ss.frequency_hz, ss.amplitude_m, 0.0, 0.0, 0.0)
     t, x, F = th.t[1:], th.x[1:], th.F_T[1:]
-    mean = fourier_filter(t, F, sine.frequency_hz, harmonics, sine.t0_s).mean
+    full = fourier_filter(t, F, sine.frequency_hz, harmonics, sine.t0_s)
+    mean = full.mean
     Fw = F - mean
     dt = float(t[1] - t[0])
     return RecordAnalysis(
@@ -113,7 +114,8 @@ def reduce_prediction(ss: SteadyState, label: str, harmonics: int = 5) -> Record
         cycles_in_record=1.0,
         cycles_used=1,
         cycle_changes=np.zeros(1),
-        harmonics=fourier_filter(t, Fw, sine.frequency_hz, harmonics, sine.t0_s),
+        # removing the mean changes only the constant term of the least-squares filter
+        harmonics=replace(full, mean=0.0),
         keep_mean=False,
     )
 
