@@ -67,7 +67,8 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
             description=(
                 "Run every case of a manifest (a measured time history or sweep against a "
                 "parameter file or built-in set, with pass/fail thresholds), and write "
-                "DIR/index.html (one self-contained page), DIR/scores.csv and DIR/report.pdf. "
+                "DIR/index.html (one self-contained page), DIR/scores.csv and DIR/report.pdf; "
+                "--junit FILE.xml also writes JUnit XML for a CI server (one testcase per case). "
                 "Exit code 1 when any case fails its thresholds or errors. The manifest format "
                 "is in docs/formats.md."
             ),
@@ -77,6 +78,12 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", metavar="DIR", required=True, help="folder to write into")
     p.add_argument(
         "--jobs", type=int, default=1, metavar="N", help="parallel worker processes (default 1)"
+    )
+    p.add_argument(
+        "--junit",
+        metavar="FILE.xml",
+        help="also write JUnit XML: one testcase per case, <failure> with the failed "
+        "thresholds, <error> for a case that could not run",
     )
     p.set_defaults(handler=_run_report)
 
@@ -95,9 +102,19 @@ def _run_report(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     manifest = read_manifest(args.manifest)
+    if args.junit:  # a JUnit path that cannot be written fails before the cases run
+        from ..reports.junit import check_junit_path
+
+        check_junit_path(args.junit)
     with _progress_bar(len(manifest.cases), "cases") as bar:
         result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update)
-    _emit(args, result.summary(), result.to_dict())
+    data, text = result.to_dict(), result.summary()
+    if args.junit:
+        from ..reports.junit import write_junit
+
+        data["junit_xml"] = str(write_junit(args.junit, result))
+        text += f"\nJUnit XML: {args.junit}"
+    _emit(args, text, data)
     return EXIT_FAILED if result.any_failed else EXIT_OK
 
 

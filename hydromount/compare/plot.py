@@ -26,7 +26,9 @@ __all__ = ["plot_histories", "plot_spectra"]
 _MAX_CYCLES_SHOWN = 3
 _MEAS = {"color": "k", "lw": 1.2}
 _PRED = {"color": "tab:red", "lw": 1.2, "ls": "--"}
-_X = {"color": "tab:blue", "lw": 0.8, "ls": ":"}
+_X = {"color": "tab:blue", "lw": 1.0, "ls": ":"}
+#: Figure width [in]: a print page's text width at 90 % scale, so 10 pt text stays ≥ 8 pt on paper.
+_WIDTH_IN = 9.0
 
 
 def _save(fig: Figure, path: Any) -> Figure:
@@ -36,21 +38,23 @@ def _save(fig: Figure, path: Any) -> Figure:
     return fig
 
 
-def _signal_row(ax_t, ax_loop, res: CompareResult, name: str, scale: float, unit: str) -> None:
-    """One row: the signal against time with x, and its loop against x."""
+def _signal_row(ax_t, ax_loop, res: CompareResult, name: str, scale: float, unit: str) -> list:
+    """One row: the signal against time with x, and its loop against x; returns the handles."""
     meas, pred = res.measured, res.predicted
     t0 = meas.window_s[1] - min(meas.cycles_used, _MAX_CYCLES_SHOWN) / meas.sine.frequency_hz
     shown = meas.t >= t0
     t_ms = (meas.t[shown] - t0) * 1e3
     y_meas = getattr(meas, name)
-    ax_t.plot(t_ms, y_meas[shown] * scale, label="measured", **_MEAS)
-    ax_t.plot(t_ms, res.aligned[name][shown] * scale, label="predicted", **_PRED)
+    (h_meas,) = ax_t.plot(t_ms, y_meas[shown] * scale, label="measured", **_MEAS)
+    (h_pred,) = ax_t.plot(t_ms, res.aligned[name][shown] * scale, label="predicted", **_PRED)
     ax_t.set_xlabel("t [ms]")
     ax_t.set_ylabel(f"{name} [{unit}]")
     ax_x = ax_t.twinx()
-    ax_x.plot(t_ms, meas.x[shown] * 1e3, label="x (measured)", **_X)
+    (h_x,) = ax_x.plot(t_ms, meas.x[shown] * 1e3, label="x(t) measured, right axis", **_X)
     ax_x.set_ylabel("x [mm]", color=_X["color"])
-    ax_t.legend(loc="upper right", fontsize="small")
+    ax_x.tick_params(axis="y", colors=_X["color"])
+    ax_t.set_zorder(ax_x.get_zorder() + 1)  # the signals over the x trace
+    ax_t.patch.set_visible(False)
     xm = meas.x - meas.sine.offset_m
     ax_loop.plot(xm * 1e3, y_meas * scale, label="measured", **_MEAS)
     xl, yl = loop_polyline(pred, getattr(pred, name))
@@ -59,11 +63,14 @@ def _signal_row(ax_t, ax_loop, res: CompareResult, name: str, scale: float, unit
     )
     ax_loop.set_xlabel("x [mm]")
     ax_loop.set_ylabel(f"{name} [{unit}]")
-    ax_loop.legend(loc="upper left", fontsize="small")
+    return [h_meas, h_pred, h_x]
 
 
 def plot_histories(res: CompareResult, path: Any = None) -> Figure:
     """F_T(t) with x(t) and the F_T–x loops; p1(t) and the p1–x loops where both have p1.
+
+    One legend for the figure, below the axes (never over a trace), names the measured,
+    predicted and x(t) lines.
 
     Parameters
     ----------
@@ -80,17 +87,18 @@ def plot_histories(res: CompareResult, path: Any = None) -> Figure:
 
     with_p1 = "p1" in res.aligned
     rows = 2 if with_p1 else 1
-    fig = Figure(figsize=(11, 4.2 * rows), layout="constrained")
+    fig = Figure(figsize=(_WIDTH_IN, 3.3 * rows + 0.8), layout="constrained")
     axes = fig.subplots(rows, 2, squeeze=False, width_ratios=[1.6, 1])
-    _signal_row(axes[0, 0], axes[0, 1], res, "F_T", 1.0, "N")
+    handles = _signal_row(axes[0, 0], axes[0, 1], res, "F_T", 1.0, "N")
     if with_p1:
         _signal_row(axes[1, 0], axes[1, 1], res, "p1", 1e-3, "kPa")
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, frameon=False)
     d = res.scores
     meas = res.measured
     fig.suptitle(
         f"{Path(meas.label).name}: {meas.sine.frequency_hz:.4g} Hz, "
-        f"X = {meas.sine.amplitude_m * 1e3:.3g} mm — K error "
-        f"{_num(d['K_error_percent'], '+.3g')} %, phi_K error "
+        f"X = {meas.sine.amplitude_m * 1e3:.3g} mm\nK error "
+        f"{_num(d['K_error_percent'], '+.3g')} %, φ_K error "
         f"{_num(d['phi_error_deg'], '+.3g')} deg, F_T fit {_num(d['F_T']['fit_percent'], '.3g')} %"
     )
     return _save(fig, path)
@@ -101,10 +109,14 @@ def _num(v: float | None, fmt: str) -> str:
 
 
 def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
-    """K and φ_K against frequency, measured (solid, markers) and predicted (dashed), per X."""
-    from matplotlib.figure import Figure
+    """K and φ_K against frequency, measured (solid, markers) and predicted (dashed), per X.
 
-    fig = Figure(figsize=(8, 7), layout="constrained")
+    The legend sits below the axes: one colour per amplitude, the line style for the side.
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    fig = Figure(figsize=(_WIDTH_IN, 6.8), layout="constrained")
     ax_k, ax_p = fig.subplots(2, 1, sharex=True)
     mv, pv = res.measured.values, res.predicted.values
     colors = ("k", "tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple")
@@ -119,12 +131,22 @@ def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
             ax_k.plot(f, vals["K"][sel][order] * 1e-3, style, color=c, ms=3, label=f"{lab} {what}")
             ax_p.plot(f, np.degrees(vals["phi_K"][sel][order]), style, color=c, ms=3)
     ax_k.set_ylabel("K [N/mm]")
-    ax_p.set_ylabel("phi_K [deg]")
+    ax_p.set_ylabel("φ_K [deg]")
     ax_p.set_xlabel("frequency [Hz]")
-    ax_k.legend(fontsize="small")
+    handles = [Line2D([], [], color="k", ls="-", marker="o", ms=3, label="measured")]
+    handles.append(Line2D([], [], color="k", ls="--", label="predicted"))
+    if len(amps) > 1:
+        handles += [
+            Line2D([], [], color=colors[i % len(colors)], lw=4, label=f"X = {a * 1e3:.3g} mm")
+            for i, a in enumerate(amps)
+        ]
+    fig.legend(
+        handles=handles, loc="outside lower center", ncols=min(len(handles), 5), frameon=False
+    )
     d = res.to_dict()
+    only = f", X = {amps[0] * 1e3:.3g} mm" if len(amps) == 1 else ""
     fig.suptitle(
-        f"dynamic stiffness: worst K error {_num(d['K_error_percent'], '+.3g')} %, "
-        f"worst phi_K error {_num(d['phi_error_deg'], '+.3g')} deg"
+        f"dynamic stiffness{only}: worst K error {_num(d['K_error_percent'], '+.3g')} %, "
+        f"worst φ_K error {_num(d['phi_error_deg'], '+.3g')} deg"
     )
     return _save(fig, path)

@@ -10,9 +10,9 @@ message and the other cases still run.
 from __future__ import annotations
 
 import csv
-import io
 import math
 import platform
+import time
 import traceback
 from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -24,7 +24,8 @@ from typing import Any
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
-from .render import ERROR, FAIL, PASS, write_html, write_pdf
+from .overview import case_points
+from .render import ERROR, FAIL, PASS, keep_figure, write_html, write_pdf
 
 __all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
 
@@ -60,6 +61,9 @@ class CaseOutcome:
     message: str | None = None
     summary: str | None = None
     figures: list[tuple[str, bytes]] = field(default_factory=list)
+    vector_figures: list[bytes] = field(default_factory=list)
+    points: list[dict[str, float | None]] = field(default_factory=list)
+    seconds: float = 0.0
     inputs: dict[str, str] = field(default_factory=dict)
     params_info: dict[str, Any] = field(default_factory=dict)
     badness: float = 0.0
@@ -102,6 +106,7 @@ def evaluate_case(case: Case) -> CaseOutcome:
     from ..datasets import load_params
 
     out = CaseOutcome(case.name, ERROR, str(case.measured), case.params)
+    start = time.perf_counter()
     try:
         if case.measured.exists():
             out.inputs[str(case.measured)] = sha256(case.measured)
@@ -110,11 +115,11 @@ def evaluate_case(case: Case) -> CaseOutcome:
             out.inputs[case.params] = sha256(case.params)
         out.params_info = _params_info(params)
         out.kind, result = _compare_case(case.measured, params)
-        out.scores = flatten_scores(result.to_dict())
+        scores = result.to_dict()
+        out.scores = flatten_scores(scores)
+        out.points = case_points(scores)
         out.summary = result.summary()
-        buf = io.BytesIO()
-        result.plot(buf)
-        out.figures.append((f"{case.name}: measured and predicted", buf.getvalue()))
+        keep_figure(out, f"{case.name}: measured and predicted", result.plot())
         use, unknown = case.applicable(out.scores)
         if unknown:
             raise InputError(
@@ -130,6 +135,7 @@ def evaluate_case(case: Case) -> CaseOutcome:
         if not isinstance(exc, InputError):
             out.message += "\n" + "".join(traceback.format_tb(exc.__traceback__)[-2:])
         out.badness = math.inf
+    out.seconds = time.perf_counter() - start
     return out
 
 

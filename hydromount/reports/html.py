@@ -1,5 +1,8 @@
 """A self-contained HTML page: inline style, figures embedded as base64 PNG, no external link.
 
+Figures are palette PNGs (:func:`figure_png`): line plots need few colours, and a 64-colour
+palette with no dithering keeps them sharp at a quarter of the bytes of a full-colour PNG.
+
 The page must open in a browser with no network, so nothing here references a URL: no script,
 no style sheet, no font.  Text is escaped with :func:`html.escape`.
 """
@@ -13,6 +16,10 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 __all__ = ["Page", "figure_png", "format_value"]
+
+#: Pixels per inch of the page's figures: 9 in wide figures become 864 px, 10 pt text 13 px.
+HTML_DPI = 96
+_PALETTE_COLOURS = 64
 
 _STYLE = """
 body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 2em auto;
@@ -28,6 +35,14 @@ td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .fail { background: #fde2e1; color: #8a1c1c; font-weight: bold; }
 .error { background: #fff1cc; color: #7a5500; font-weight: bold; }
 .note { color: #555; font-size: .9em; }
+.muted { color: #777; }
+td.pass, td.fail, td.error { text-align: center; }
+td.num.pass { font-weight: normal; }
+.meta code { font-size: 1em; }
+details { margin: .4em 0 1em 0; }
+summary { cursor: pointer; color: #345; }
+.meta td { border: none; padding: .1em .8em .1em 0; }
+.case { border-top: 1px solid #bbb; margin-top: 2em; }
 img { max-width: 100%; height: auto; border: 1px solid #ddd; margin: .3em 0; }
 pre { background: #f7f7f7; padding: .6em; overflow-x: auto; font-size: .85em; }
 code { font-size: .92em; }
@@ -45,14 +60,23 @@ def format_value(value: Any) -> str:
     return str(value)
 
 
-def figure_png(fig: Any, dpi: int = 110) -> bytes:
-    """Render a matplotlib figure to PNG bytes (and close it)."""
-    import matplotlib.pyplot as plt
+def figure_png(fig: Any, dpi: int = HTML_DPI) -> bytes:
+    """Render a matplotlib figure to compact PNG bytes: a 64-colour palette, no dithering.
+
+    On the demo's figures this is 3-4x smaller than matplotlib's RGBA PNG at the same size,
+    with the lines and text unchanged to the eye (anti-aliased edges use the palette's greys).
+    """
+    from PIL import Image
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")  # tight: page-sized
-    plt.close(fig)
-    return buf.getvalue()
+    fig.savefig(buf, format="png", dpi=dpi)
+    image = Image.open(io.BytesIO(buf.getvalue())).convert("RGB")
+    palette = image.quantize(
+        colors=_PALETTE_COLOURS, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
+    )
+    out = io.BytesIO()
+    palette.save(out, format="png", optimize=True)
+    return out.getvalue()
 
 
 class Page:
@@ -77,15 +101,23 @@ class Page:
     def preformatted(self, text: str) -> None:
         self.parts.append(f"<pre>{html.escape(text)}</pre>")
 
+    def open_details(self, summary: str) -> None:
+        """Start a collapsed section (closed by :meth:`close_details`)."""
+        self.parts.append(f"<details><summary>{html.escape(summary)}</summary>")
+
+    def close_details(self) -> None:
+        self.parts.append("</details>")
+
     def table(
         self,
         header: Sequence[str],
         rows: Iterable[Sequence[Any]],
         css: Mapping[int, Sequence[str | None]] | None = None,
         links: Mapping[tuple[int, int], str] | None = None,
+        table_class: str | None = None,
     ) -> None:
         """A table; ``css[row]`` gives per-cell classes, ``links[(row, col)]`` an anchor."""
-        out = ["<table><thead><tr>"]
+        out = [f'<table class="{table_class}"><thead><tr>' if table_class else "<table><thead><tr>"]
         out += [f"<th>{html.escape(h)}</th>" for h in header]
         out.append("</tr></thead><tbody>")
         for i, row in enumerate(rows):

@@ -1,106 +1,195 @@
-"""Rendering of the batch report: the self-contained HTML page and the PDF of its figures."""
+"""Rendering of the batch report: the self-contained HTML page (the PDF is in :mod:`.pdf`).
+
+The page reads top down as a reviewer signs off a campaign: the counts and what ran, the
+summary table (state, why, the thresholded scores beside their limits), the overview figure,
+then one section per case, worst first — its figure, the key scores with units and thresholds,
+and every other score in a collapsed ``<details>``.  Paths are relative to the manifest's folder,
+each file with a short sha256.
+"""
 
 from __future__ import annotations
 
-import io
+import html
+import os
+import pickle
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import tomli_w
 
+from .. import __version__
 from ..datasets.manifest import Manifest
-from ..datasets.provenance import now_iso
-from .html import Page
+from ..datasets.provenance import now_iso, sha256
+from .html import Page, figure_png, format_value
+from .scoretable import PathNames, flags, key_rows, score_label, short_hash, threshold_text
 
-__all__ = ["write_html", "write_pdf"]
+__all__ = ["keep_figure", "summary_columns", "write_html", "write_pdf", "written"]
 
 #: The states of a case: passed its thresholds, failed one, or could not be run.
 PASS, FAIL, ERROR = "pass", "fail", "error"
+
+
+@contextmanager
+def written(path: Path) -> Iterator[Path]:
+    """Yield a temporary name beside ``path``; rename it to ``path`` once the block succeeds,
+    so that an interrupted run leaves no partial file."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
+    os.close(fd)
+    try:
+        yield Path(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide the report from the team
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+def keep_figure(outcome: Any, alt: str, fig: Any) -> None:
+    """Keep a case's figure twice: a compact PNG for the page, the pickled figure for the PDF
+    (drawn there as vectors at print size).  Both are bytes, so they cross process bounds."""
+    outcome.figures.append((alt, figure_png(fig)))
+    outcome.vector_figures.append(pickle.dumps(fig))
 
 
 def _anchor(i: int) -> str:
     return f"case-{i + 1}"
 
 
-def _verdict(o: Any, t: Any) -> str:
-    if o.state == ERROR:
-        return "—"
-    return "fail" if t.check(o.scores.get(t.score)) else "pass"
+def _why(o: Any, names: PathNames) -> str:
+    if o.state == PASS:
+        return ""
+    return "; ".join(o.failures) or names.text((o.message or "").splitlines()[0])
 
 
-def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -> Path:
-    """Write the report page (summary worst first, one section per case, parameters, versions)."""
-    page = Page(manifest.title)
-    counts = {s: sum(o.state == s for o in outcomes) for s in (PASS, FAIL, ERROR)}
-    page.paragraph(
-        f"{len(outcomes)} cases: {counts[PASS]} passed, {counts[FAIL]} failed, "
-        f"{counts[ERROR]} errored. Written {now_iso()} from {manifest.path.name}.",
-        css="note",
-    )
-    page.heading("Summary (worst first)")
+def case_thresholds(manifest: Manifest, o: Any) -> list:
+    """The thresholds that apply to a case (the defaults it has scores for, and its own)."""
+    case = next((c for c in manifest.cases if c.name == o.name), None)
+    if case is None:
+        return []
+    if o.state == ERROR and not o.scores:
+        return list(case.thresholds.values())
+    return case.applicable(o.scores)[0]
+
+
+def summary_columns(manifest: Manifest, outcomes: list) -> list[tuple[str, str]]:
+    """(score, header) of the summary's score columns: every thresholded score, in the
+    manifest's order, then K and φ_K errors if no threshold names them."""
+    scores: list[str] = []
+    for c in manifest.cases:
+        for t in c.thresholds.values():
+            if t.score not in scores:
+                scores.append(t.score)
+    for s in ("K_error_percent", "phi_error_deg"):
+        if s not in scores:
+            scores.append(s)
+    out = []
+    for s in scores:
+        default = [t for t in manifest.thresholds.values() if t.score == s]
+        limit = f" ({', '.join(threshold_text(t) for t in default)})" if default else ""
+        out.append((s, score_label(s) + limit))
+    return out
+
+
+def _summary(page: Page, manifest: Manifest, outcomes: list, names: PathNames) -> None:
+    columns = summary_columns(manifest, outcomes)
     rows, css, links = [], {}, {}
     for i, o in enumerate(outcomes):
-        why = "; ".join(o.failures) or (o.message or "").splitlines()[0] if o.state != PASS else ""
-        rows.append(
-            [
-                o.name,
-                o.state.upper(),
-                o.scores.get("K_error_percent"),
-                o.scores.get("phi_error_deg"),
-                o.scores.get("F_T_fit_percent"),
-                why,
-            ]
-        )
-        css[i] = [None, o.state]
+        ts = {t.score: t for t in case_thresholds(manifest, o)}
+        cells: list[Any] = [o.name, o.kind or "—", o.state.upper()]
+        classes: list[str | None] = [None, None, o.state]
+        for score, _header in columns:
+            value = o.scores.get(score)
+            t = ts.get(score)
+            cls = None
+            if t is not None and o.state != ERROR:
+                cls = FAIL if t.check(value) else PASS
+                default = manifest.thresholds.get(t.key)
+                if default is None or default.limit != t.limit:  # the case's own limit
+                    value = f"{format_value(value)} ({threshold_text(t)})"
+            cells.append(value)
+            classes.append(cls)
+        cells += [_why(o, names), ", ".join(flags(o))]
+        rows.append(cells)
+        css[i] = classes
         links[(i, 0)] = _anchor(i)
-    page.table(
-        ["case", "state", "K error [%]", "φ_K error [deg]", "F_T fit [%]", "why"],
-        rows,
-        css,
-        links,
+    header = ["case", "kind", "state", *(h for _s, h in columns), "why", "flags"]
+    page.table(header, rows, css, links)
+
+
+def _inputs(o: Any, names: PathNames) -> list[list[str]]:
+    """(role, file relative to the manifest, short sha256) of a case's files."""
+    rows = []
+    for role, path in (("measured", o.measured), ("parameters", o.params)):
+        digest = o.inputs.get(str(path))
+        rows.append([role, names.name(path), short_hash(digest) if digest else "—"])
+    return rows
+
+
+def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNames) -> None:
+    page.raw(f'<section class="case" id="{_anchor(i)}">')
+    page.heading(f"{o.name} — {o.state.upper()}")
+    inputs = _inputs(o, names)
+    page.raw(
+        '<table class="meta"><tbody>'
+        + "".join(
+            f"<tr><td>{html.escape(r)}</td><td><code>{html.escape(f)}</code></td>"
+            f'<td class="muted">sha256 {html.escape(h)}</td></tr>'
+            for r, f, h in inputs
+        )
+        + f"<tr><td>kind</td><td>{html.escape(o.kind or '—')}</td><td></td></tr></tbody></table>"
     )
-    if manifest.thresholds:
-        page.heading("Default thresholds", level=3)
-        page.table(["threshold", "limit"], [[t.key, t.limit] for t in manifest.thresholds.values()])
-    for i, o in enumerate(outcomes):
-        page.heading(f"{o.name} — {o.state.upper()}", anchor=_anchor(i))
-        page.table(["measured", "parameters", "kind"], [[o.measured, o.params, o.kind or "—"]])
-        if o.message:
-            page.paragraph("This case errored:", css="error")
-            page.preformatted(o.message)
-        if o.failures:
-            page.paragraph("Failed thresholds: " + "; ".join(o.failures), css="fail")
-        for alt, png in o.figures:
-            page.image(png, alt)
-        if o.scores:
-            page.heading("Scores", level=3)
-            page.table(["score", "value"], [[k, v] for k, v in o.scores.items()])
-        case = next(c for c in manifest.cases if c.name == o.name)
-        case_thresholds = {k: t for k, t in case.thresholds.items() if t.score in o.scores}
-        if case_thresholds:
-            page.table(
-                ["threshold", "limit", "value", "result"],
-                [
-                    [
-                        t.key,
-                        t.limit,
-                        o.scores.get(t.score),
-                        "—"
-                        if o.state == ERROR
-                        else ("fail" if t.check(o.scores.get(t.score)) else "pass"),
-                    ]
-                    for t in case_thresholds.values()
-                ],
-            )
+    if o.message:
+        first, _, rest = names.text(o.message).partition("\n")
+        page.paragraph("This case could not run: " + first, css="error")
+        if rest.strip():
+            page.open_details("where it failed")
+            page.preformatted(rest)
+            page.close_details()
+    if o.failures:
+        page.paragraph("Failed thresholds: " + "; ".join(o.failures), css="fail")
+    notes = flags(o)
+    if notes:
+        page.paragraph("Flags: " + ", ".join(notes), css="note")
+    for alt, png in o.figures:
+        page.image(png, alt)
+    ts = case_thresholds(manifest, o)
+    rows = key_rows(o.scores, ts, o.state == ERROR)
+    if rows:
+        page.table(
+            ["quantity", "measured", "predicted", "score", "value", "threshold", "result"],
+            [
+                [r.quantity, r.measured, r.predicted, r.score, r.value, r.threshold, r.verdict]
+                for r in rows
+            ],
+            {j: [None] * 6 + [r.verdict or None] for j, r in enumerate(rows)},
+        )
+    if o.scores:
+        page.open_details(f"All {len(o.scores)} scores of this case")
+        page.table(["score", "value", "unit"], [[k, v, _unit(k)] for k, v in o.scores.items()])
         if o.summary:
-            page.preformatted(o.summary)
-    page.heading("Parameter sets used")
+            page.preformatted(names.text(o.summary))
+        page.close_details()
+    page.raw("</section>")
+
+
+def _unit(name: str) -> str:
+    label = score_label(name)
+    return label[label.rindex("[") + 1 : -1]
+
+
+def _parameter_sets(page: Page, outcomes: list, names: PathNames) -> None:
     done = set()
     for o in outcomes:
         if o.params in done or not o.params_info:
             continue
         done.add(o.params)
-        page.heading(o.params_info.get("name") or o.params, level=3)
+        page.open_details(f"Parameter set: {o.params_info.get('name') or names.name(o.params)}")
         unc = o.params_info.get("uncertainties") or {}
         if unc:
             page.table(
@@ -109,48 +198,62 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
             )
         prov = o.params_info.get("provenance") or {}
         if prov:
-            page.preformatted(tomli_w.dumps(prov))
+            page.preformatted(names.text(tomli_w.dumps(prov)))
+        page.close_details()
+
+
+def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -> Path:
+    """Write the report page: overview (summary table and figure), one section per case
+    (worst first), the parameter sets, the inputs with their hashes and the versions."""
+    from .overview import plot_overview
+
+    names = PathNames(manifest.path)
+    page = Page(manifest.title)
+    counts = {s: sum(o.state == s for o in outcomes) for s in (PASS, FAIL, ERROR)}
+    page.paragraph(
+        f"{len(outcomes)} cases: {counts[PASS]} passed, {counts[FAIL]} failed, "
+        f"{counts[ERROR]} could not run. Written {now_iso()} from "
+        f"{manifest.path.name} (sha256 {short_hash(sha256(manifest.path))}); paths are "
+        "relative to the manifest's folder.",
+        css="note",
+    )
+    page.heading("Overview (worst first)", anchor="overview")
+    _summary(page, manifest, outcomes, names)
+    if manifest.thresholds:
+        page.paragraph(
+            "Default thresholds: "
+            + "; ".join(
+                f"{score_label(t.score)} {threshold_text(t)}" for t in manifest.thresholds.values()
+            )
+            + ". A limit shown in a cell is the case's own.",
+            css="note",
+        )
+    fig = plot_overview(outcomes, manifest.thresholds)
+    if fig is not None:
+        page.image(figure_png(fig), "overview: K and phi_K errors against frequency")
+    for i, o in enumerate(outcomes):
+        _case_section(page, manifest, i, o, names)
+    page.heading("Parameter sets used")
+    _parameter_sets(page, outcomes, names)
     page.heading("Inputs and versions")
     hashes = {}
     for o in outcomes:
         hashes.update(o.inputs)
-    page.table(["input file", "sha256"], sorted(hashes.items()))
-    page.table(["package", "version"], list(versions.items()))
-    path.write_text(page.render(), encoding="utf-8")
+    page.table(
+        ["input file", "sha256 (first 12 hex digits)"],
+        sorted((names.name(k), short_hash(v)) for k, v in hashes.items()),
+    )
+    page.table(
+        ["package", "version"],
+        [["hydromount", __version__]] + [[k, v] for k, v in versions.items() if k != "hydromount"],
+    )
+    with written(path) as tmp:
+        tmp.write_text(page.render(), encoding="utf-8")
     return path
 
 
 def write_pdf(path: Path, manifest: Manifest, outcomes: list) -> Path:
-    """Write the PDF: a summary page, then every figure of every case (matplotlib's PdfPages)."""
-    import matplotlib
+    """Write the PDF (cover, overview, one page per case): see :func:`.pdf.write_pdf`."""
+    from .pdf import write_pdf as _write_pdf
 
-    matplotlib.use("Agg")
-    import matplotlib.image as mpimg
-    import matplotlib.pyplot as plt
-    from matplotlib.backends.backend_pdf import PdfPages
-
-    with PdfPages(path) as pdf:
-        fig = plt.figure(figsize=(8.27, 11.69))
-        lines = [manifest.title, ""] + [
-            f"{o.state.upper():5s}  {o.name}"
-            + (f"  ({'; '.join(o.failures)})" if o.failures else "")
-            for o in outcomes
-        ]
-        fig.text(0.08, 0.95, "\n".join(lines), va="top", family="monospace", fontsize=9)
-        pdf.savefig(fig)
-        plt.close(fig)
-        for o in outcomes:
-            for alt, png in o.figures:
-                img = mpimg.imread(io.BytesIO(png), format="png")
-                h, w = img.shape[:2]
-                fig = plt.figure(figsize=(11.69, 11.69 * h / w + 0.6))
-                ax = fig.add_axes((0, 0, 1, h / (h + 0.6 * w / 11.69)))
-                ax.imshow(img)
-                ax.axis("off")
-                fig.suptitle(f"{alt} — {o.state.upper()}", fontsize=11)
-                pdf.savefig(fig)
-                plt.close(fig)
-        d = pdf.infodict()
-        d["Title"] = manifest.title
-        d["Creator"] = "hydromount"
-    return path
+    return _write_pdf(path, manifest, outcomes)

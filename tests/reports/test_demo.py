@@ -20,7 +20,16 @@ def test_demo_writes_the_report(demo, capsys):
     rows = read_scores(out / "scores.csv")
     assert len(rows) == 6  # five rig time histories and one spectrum ship
     assert all(r["state"] in ("pass", "fail") for r in rows.values())  # none errors
-    assert check_self_contained(out / "index.html") == 6
+    assert check_self_contained(out / "index.html") == 1 + 6  # the overview, then each case
+
+
+def test_demo_page_is_small_and_starts_with_the_overview(demo):
+    """The issue's bound: the demo's page (7 figures inline) stays under 500 kB."""
+    _code, out = demo
+    text = (out / "index.html").read_text(encoding="utf-8")
+    assert len(text.encode("utf-8")) <= 500_000
+    assert text.index('alt="overview') < text.index('id="case-1"')
+    assert str(out) not in text  # paths relative to the manifest's folder
 
 
 def test_demo_fits_the_shipped_truth(demo):

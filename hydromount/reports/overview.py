@@ -1,0 +1,255 @@
+"""The campaign at a glance: K and φ_K errors of every case against frequency.
+
+:func:`case_points` takes what a case's comparison gave (the ``compare --json`` object) and
+returns its points — one for a time history, one per frequency and amplitude for a spectrum —
+so that the report can carry them from a worker process as plain numbers.
+:func:`plot_overview` draws them all: the errors against frequency (one marker shape per
+amplitude, the failed cases in red, the default threshold band shaded), and, below, the measured
+and predicted K(f) and φ_K(f) of the spectra with the time-history cases as single points.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["case_points", "plot_overview"]
+
+_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
+_PASS_COLOUR = "tab:blue"
+_FAIL_COLOUR = "tab:red"
+_BAND = {"color": "tab:green", "alpha": 0.13, "lw": 0}
+
+
+def _get(d: Mapping[str, Any], *keys: str) -> float | None:
+    for k in keys:
+        if not isinstance(d, Mapping):
+            return None
+        d = d.get(k)  # type: ignore[assignment]
+    if isinstance(d, bool) or not isinstance(d, (int, float)):
+        return None
+    return float(d)
+
+
+def case_points(scores: Mapping[str, Any]) -> list[dict[str, float | None]]:
+    """The overview's points of one case, from its ``compare --json`` object.
+
+    Parameters
+    ----------
+    scores : mapping
+        ``result.to_dict()`` of a time-history or spectrum comparison.
+
+    Returns
+    -------
+    list of dict
+        Keys ``frequency_hz`` [Hz], ``amplitude_mm`` [mm], ``K_error_percent`` [%],
+        ``phi_error_deg`` [deg], ``K_measured_N_per_mm``, ``K_predicted_N_per_mm`` [N/mm],
+        ``phi_K_measured_deg``, ``phi_K_predicted_deg`` [deg]; a missing value is None.
+
+    Examples
+    --------
+    >>> case_points({"K_error_percent": 2.0, "phi_error_deg": -1.0,
+    ...              "measured": {"frequency_hz": 10.0, "amplitude_mm": 0.5}})[0]["frequency_hz"]
+    10.0
+    """
+    if isinstance(scores.get("points"), list):  # a spectrum: one point per (f, X)
+        keys = (
+            "frequency_hz",
+            "amplitude_mm",
+            "K_error_percent",
+            "phi_error_deg",
+            "K_measured_N_per_mm",
+            "K_predicted_N_per_mm",
+            "phi_K_measured_deg",
+            "phi_K_predicted_deg",
+        )
+        return [{k: _get(p, k) for k in keys} for p in scores["points"]]
+    return [
+        {
+            "frequency_hz": _get(scores, "measured", "frequency_hz"),
+            "amplitude_mm": _get(scores, "measured", "amplitude_mm"),
+            "K_error_percent": _get(scores, "K_error_percent"),
+            "phi_error_deg": _get(scores, "phi_error_deg"),
+            "K_measured_N_per_mm": _get(scores, "measured", "K_N_per_mm"),
+            "K_predicted_N_per_mm": _get(scores, "predicted", "K_N_per_mm"),
+            "phi_K_measured_deg": _get(scores, "measured", "phi_K_deg"),
+            "phi_K_predicted_deg": _get(scores, "predicted", "phi_K_deg"),
+        }
+    ]
+
+
+def _amplitude_key(a: float | None) -> str:
+    return "?" if a is None else f"{a:.3g}"
+
+
+def _band(ax: Axes, thresholds: Mapping[str, Any], score: str) -> bool:
+    """Shade the pass band of a score's default threshold (after the points are drawn)."""
+    inf = float("inf")
+    lo, hi = -inf, inf
+    for t in thresholds.values():
+        if t.score != score:
+            continue
+        if t.kind == "max_abs":
+            lo, hi = max(lo, -t.limit), min(hi, t.limit)
+        elif t.kind == "max":
+            hi = min(hi, t.limit)
+        elif t.kind == "min":
+            lo = max(lo, t.limit)
+    if lo == -inf and hi == inf:
+        return False
+    finite = [v for v in (lo, hi) if abs(v) < inf]
+    pad = 0.2 * (hi - lo) if len(finite) == 2 else 0.2 * max(abs(finite[0]), 1.0)
+    ylo, yhi = ax.get_ylim()
+    ylo = min(ylo, lo - pad) if lo > -inf else ylo
+    yhi = max(yhi, hi + pad) if hi < inf else yhi
+    ax.axhspan(max(lo, ylo), min(hi, yhi), **_BAND)
+    for v in finite:
+        ax.axhline(v, color="tab:green", lw=0.8, ls="--")
+    ax.set_ylim(ylo, yhi)
+    return True
+
+
+def _series(outcomes: Sequence[Any]) -> list[tuple[Any, str, list[dict]]]:
+    """(outcome, amplitude key, points sorted by frequency) for every case and amplitude."""
+    out = []
+    for o in outcomes:
+        by_amp: dict[str, list[dict]] = {}
+        for p in getattr(o, "points", None) or []:
+            if p.get("frequency_hz") is None:
+                continue
+            by_amp.setdefault(_amplitude_key(p.get("amplitude_mm")), []).append(p)
+        for amp, pts in by_amp.items():
+            out.append((o, amp, sorted(pts, key=lambda p: p["frequency_hz"])))
+    return out
+
+
+def _xy(pts: list[dict], key: str) -> tuple[list[float], list[float]]:
+    sel = [p for p in pts if p.get(key) is not None]
+    return [p["frequency_hz"] for p in sel], [p[key] for p in sel]
+
+
+def plot_overview(
+    outcomes: Sequence[Any], thresholds: Mapping[str, Any], path: Any = None
+) -> Figure | None:
+    """Draw the campaign's overview; None when no case has a frequency to plot.
+
+    Parameters
+    ----------
+    outcomes : sequence of CaseOutcome
+        The cases, each with ``points`` (:func:`case_points`), ``state`` and ``name``.
+    thresholds : mapping of Threshold
+        The manifest's default thresholds: the band of ``K_error_percent`` and ``phi_error_deg``
+        is shaded (a case's own thresholds may differ: its table says so).
+    path : str, path-like or file-like, optional
+        Where to save the figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure or None
+    """
+    from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    from ..datasets.figures import save_figure
+
+    series = _series(outcomes)
+    if not series:
+        return None
+    amps = sorted(
+        {a for _o, a, _p in series}, key=lambda a: (a == "?", float(a) if a != "?" else 0)
+    )
+    marker = {a: _MARKERS[i % len(_MARKERS)] for i, a in enumerate(amps)}
+    spectra = any(len(p) > 1 for _o, _a, p in series)
+    rows = 2 if spectra else 1
+    fig = Figure(figsize=(9.0, 3.3 * rows + 1.0), layout="constrained")
+    axes = fig.subplots(rows, 2, squeeze=False)
+    labelled: set[str] = set()
+    for o, amp, pts in series:
+        failed = o.state != "pass"
+        colour = _FAIL_COLOUR if failed else _PASS_COLOUR
+        style = {
+            "marker": marker[amp],
+            "color": colour,
+            "ms": 7 if failed else 6,
+            "mfc": colour if failed else "white",
+            "mew": 1.3,
+            "lw": 1.0 if len(pts) > 1 else 0,
+        }
+        for ax, key in ((axes[0, 0], "K_error_percent"), (axes[0, 1], "phi_error_deg")):
+            f, y = _xy(pts, key)
+            ax.plot(f, y, **style)
+            if failed and len(pts) == 1 and y and o.name not in labelled:
+                ax.annotate(
+                    o.name,
+                    (f[0], y[0]),
+                    xytext=(4, 4),
+                    textcoords="offset points",
+                    fontsize=7,
+                    color=_FAIL_COLOUR,
+                )
+        if failed:
+            labelled.add(o.name)
+        if rows == 2:
+            for ax, meas, pred in (
+                (axes[1, 0], "K_measured_N_per_mm", "K_predicted_N_per_mm"),
+                (axes[1, 1], "phi_K_measured_deg", "phi_K_predicted_deg"),
+            ):
+                f, y = _xy(pts, meas)
+                ax.plot(
+                    f,
+                    y,
+                    marker=marker[amp],
+                    color="k",
+                    ms=5,
+                    mfc="k",
+                    lw=1.0 if len(pts) > 1 else 0,
+                )
+                f, y = _xy(pts, pred)
+                ax.plot(
+                    f,
+                    y,
+                    marker=marker[amp],
+                    color="tab:red",
+                    ms=5,
+                    mfc="none",
+                    lw=1.0 if len(pts) > 1 else 0,
+                    ls="--",
+                )
+    bands = []
+    for ax, score, label in (
+        (axes[0, 0], "K_error_percent", "K error [%]"),
+        (axes[0, 1], "phi_error_deg", "φ_K error [deg]"),
+    ):
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        bands.append(_band(ax, thresholds, score))
+        ax.set_ylabel(label)
+        ax.set_xlabel("frequency [Hz]")
+        ax.grid(True, lw=0.3, alpha=0.6)
+    if rows == 2:
+        axes[1, 0].set_ylabel("K [N/mm]")
+        axes[1, 1].set_ylabel("φ_K [deg]")
+        for ax in axes[1]:
+            ax.set_xlabel("frequency [Hz]")
+            ax.grid(True, lw=0.3, alpha=0.6)
+            ax.set_title("measured (black, filled) and predicted (red, open)", fontsize=9)
+    handles: list[Any] = [
+        Line2D([], [], marker=marker[a], color="0.3", mfc="white", lw=0, label=f"X = {a} mm")
+        for a in amps
+    ]
+    handles.append(Line2D([], [], marker="o", color=_PASS_COLOUR, mfc="white", lw=0, label="pass"))
+    handles.append(Line2D([], [], marker="o", color=_FAIL_COLOUR, lw=0, label="fail or error"))
+    if any(bands):
+        handles.append(Patch(facecolor="tab:green", alpha=0.3, label="default threshold band"))
+    fig.legend(
+        handles=handles, loc="outside lower center", ncols=min(len(handles), 6), frameon=False
+    )
+    n_fail = sum(o.state != "pass" for o in outcomes)
+    fig.suptitle(f"Overview: {len(outcomes)} cases, {n_fail} not passed — errors against frequency")
+    if path is not None:
+        save_figure(fig, path)
+    return fig

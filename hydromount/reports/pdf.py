@@ -1,0 +1,270 @@
+"""The report as a PDF to print and sign: cover, overview, one page per case (A4 portrait).
+
+The cover carries the title, the date, the hydromount version, the manifest (with its hash), the
+default thresholds and the summary table with each case's state; the summary runs on to more
+pages when there are many cases.  Then the overview figure, then one page per case, worst first:
+its figure drawn as vectors (the worker's figure, pickled) over its key scores.  Text is embedded
+as TrueType (``pdf.fonttype`` 42) so a PDF reader can search and copy it.
+"""
+
+from __future__ import annotations
+
+import pickle
+import textwrap
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .. import __version__
+from ..datasets.provenance import now_iso, sha256
+from .html import format_value
+from .render import ERROR, case_thresholds, summary_columns, written
+from .scoretable import PathNames, flags, key_rows, score_label, short_hash, threshold_text
+
+if TYPE_CHECKING:
+    from ..datasets.manifest import Manifest
+
+__all__ = ["write_pdf"]
+
+_A4 = (8.27, 11.69)  # [in]
+_ROW = 0.021  # a table row's height [fraction of the page]: 9 pt text with room
+_STATE_COLOURS = {"pass": "#e3f5e1", "fail": "#fde2e1", "error": "#fff1cc"}
+_FIRST_PAGE_ROWS = 24
+_NEXT_PAGE_ROWS = 40
+
+
+def _clip(text: str, n: int) -> str:
+    return text if len(text) <= n else text[: n - 1] + "…"
+
+
+def _table(fig: Any, top: float, header: list[str], rows: list[list[str]], colours=None) -> float:
+    """Draw a table whose top edge is at ``top`` (figure fraction); returns its bottom edge."""
+    height = _ROW * (len(rows) + 1)
+    ax = fig.add_axes((0.07, top - height, 0.86, height))
+    ax.axis("off")
+    widths = [max(len(str(c)) for c in col) + 2 for col in zip(header, *rows, strict=True)]
+    total = sum(widths)
+    table = ax.table(
+        cellText=rows or [[""] * len(header)],
+        colLabels=header,
+        cellColours=colours,
+        colWidths=[w / total for w in widths],
+        bbox=(0, 0, 1, 1),
+        cellLoc="left",
+    )
+    table.auto_set_font_size(False)
+    table.set_fontsize(8)
+    for (r, _c), cell in table.get_celld().items():
+        cell.set_edgecolor("#bbbbbb")
+        if r == 0:
+            cell.set_facecolor("#eeeeee")
+            cell.get_text().set_fontweight("bold")
+    return top - height
+
+
+def _summary_rows(manifest: Manifest, outcomes: list, names: PathNames) -> tuple[list, list, list]:
+    columns = summary_columns(manifest, outcomes)
+    header = ["case", "state"] + [h.split(" (")[0] for _s, h in columns] + ["why / flags"]
+    rows, colours = [], []
+    for o in outcomes:
+        why = "; ".join(o.failures) if o.failures else names.text((o.message or "").split("\n")[0])
+        note = ", ".join(flags(o))
+        cells = [_clip(o.name, 28), o.state.upper()]
+        cells += [format_value(o.scores.get(s)) for s, _h in columns]
+        cells.append(_clip("; ".join(x for x in (why, note) if x), 46))
+        rows.append(cells)
+        colours.append(["white", _STATE_COLOURS[o.state]] + ["white"] * (len(cells) - 2))
+    return header, rows, colours
+
+
+def _footer(fig: Any, manifest: Manifest, page: int) -> None:
+    fig.text(
+        0.07,
+        0.02,
+        f"{_clip(manifest.title, 80)} — hydromount {__version__}",
+        fontsize=7,
+        color="0.4",
+    )
+    fig.text(0.93, 0.02, f"page {page}", fontsize=7, color="0.4", ha="right")
+
+
+def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> int:
+    from matplotlib.figure import Figure
+
+    counts = {s: sum(o.state == s for o in outcomes) for s in ("pass", "fail", "error")}
+    fig = Figure(figsize=_A4)
+    title = textwrap.fill(manifest.title, 60)
+    fig.text(0.07, 0.95, title, fontsize=16, fontweight="bold", va="top")
+    y = 0.95 - 0.028 * (title.count("\n") + 1) - 0.01
+    fig.text(0.07, y, "Batch validation report", fontsize=12, va="top")
+    meta = [
+        f"Date: {now_iso()}",
+        f"hydromount version: {__version__}",
+        f"Manifest: {manifest.path.name} (sha256 {short_hash(sha256(manifest.path))})",
+        f"Cases: {len(outcomes)} — {counts['pass']} passed, {counts['fail']} failed, "
+        f"{counts['error']} could not run",
+    ]
+    y -= 0.035
+    for line in meta:
+        fig.text(0.07, y, line, fontsize=10, va="top")
+        y -= 0.02
+    y -= 0.015
+    fig.text(
+        0.07,
+        y,
+        "Thresholds (defaults; a case may set its own)",
+        fontsize=11,
+        fontweight="bold",
+        va="top",
+    )
+    y -= 0.012
+    rows = [[score_label(t.score), threshold_text(t), t.key] for t in manifest.thresholds.values()]
+    for c in manifest.cases:
+        for k in sorted(c.own_thresholds):
+            t = c.thresholds[k]
+            rows.append([f"{score_label(t.score)}, case {c.name}", threshold_text(t), t.key])
+    if rows:
+        y = _table(fig, y, ["score", "limit", "manifest key"], rows[:12]) - 0.02
+    else:
+        fig.text(0.07, y - 0.01, "none: every case passes when it runs", fontsize=9, va="top")
+        y -= 0.04
+    fig.text(0.07, y, "Summary (worst first)", fontsize=11, fontweight="bold", va="top")
+    y -= 0.012
+    header, srows, colours = _summary_rows(manifest, outcomes, names)
+    room = min(_FIRST_PAGE_ROWS, max(int((y - 0.06) / _ROW) - 1, 1))
+    _table(fig, y, header, srows[:room], colours[:room])
+    page = 1
+    _footer(fig, manifest, page)
+    pdf.savefig(fig)
+    rest, rest_colours = srows[room:], colours[room:]
+    while rest:
+        page += 1
+        fig = Figure(figsize=_A4)
+        fig.text(0.07, 0.95, "Summary (continued)", fontsize=11, fontweight="bold", va="top")
+        n = _NEXT_PAGE_ROWS
+        _table(fig, 0.93, header, rest[:n], rest_colours[:n])
+        rest, rest_colours = rest[n:], rest_colours[n:]
+        _footer(fig, manifest, page)
+        pdf.savefig(fig)
+    return page
+
+
+def _overview_page(pdf: Any, manifest: Manifest, outcomes: list, page: int) -> int:
+    from .overview import plot_overview
+
+    fig = plot_overview(outcomes, manifest.thresholds)
+    if fig is None:
+        return page
+    w, h = fig.get_size_inches()
+    fig.set_size_inches(_A4[0], _A4[0] * h / w + 1.0)
+    fig.get_layout_engine().set(rect=(0.03, 0.1, 0.94, 0.88))
+    _legend_below(fig, 0.1)
+    _footer(fig, manifest, page + 1)
+    pdf.savefig(fig)
+    return page + 1
+
+
+def _legend_below(fig: Any, y: float) -> None:
+    """Move the figure's legends (drawn at its bottom edge) to just under its axes at ``y``."""
+    for legend in list(fig.legends):
+        handles, labels = legend.legend_handles, [t.get_text() for t in legend.texts]
+        legend.remove()
+        fig.legend(
+            handles,
+            labels,
+            loc="upper center",
+            bbox_to_anchor=(0.5, y),
+            ncols=min(len(labels), 6),
+            frameon=False,
+            fontsize=9,
+        )
+
+
+def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int) -> int:
+    from matplotlib.figure import Figure
+
+    fig = pickle.loads(o.vector_figures[0]) if o.vector_figures else Figure()
+    fig.set_size_inches(*_A4)
+    top = 0.40  # the figure above, the scores below
+    if o.vector_figures:
+        fig.get_layout_engine().set(rect=(0.03, top + 0.03, 0.94, 0.97 - top - 0.03))
+        _legend_below(fig, top + 0.03)
+    else:
+        fig.text(0.07, 0.95, o.name, fontsize=14, fontweight="bold", va="top")
+    y = top - 0.01
+    state = o.state.upper() + (": " + "; ".join(o.failures) if o.failures else "")
+    if o.state == ERROR:
+        state += ": " + names.text((o.message or "").split("\n")[0])
+    fig.text(
+        0.07,
+        y,
+        textwrap.fill(f"{o.name} — {state}", 95),
+        fontsize=10,
+        fontweight="bold",
+        va="top",
+        color={"pass": "#155724", "fail": "#8a1c1c"}.get(o.state, "#7a5500"),
+    )
+    y -= 0.035
+    files = "; ".join(
+        f"{role} {names.name(path)}"
+        + (f" (sha256 {short_hash(o.inputs[str(path)])})" if str(path) in o.inputs else "")
+        for role, path in (("measured", o.measured), ("parameters", o.params))
+    )
+    fig.text(0.07, y, textwrap.fill(files, 110), fontsize=8, va="top", color="0.3")
+    y -= 0.035
+    rows = key_rows(o.scores, case_thresholds(manifest, o), o.state == ERROR)
+    if rows:
+        cells = [
+            [
+                r.quantity,
+                format_value(r.measured),
+                format_value(r.predicted),
+                r.score,
+                format_value(r.value),
+                r.threshold or "—",
+                r.verdict or "—",
+            ]
+            for r in rows
+        ]
+        colours = [["white"] * 6 + [_STATE_COLOURS.get(r.verdict, "white")] for r in rows]
+        _table(
+            fig,
+            y,
+            ["quantity", "measured", "predicted", "score", "value", "threshold", "result"],
+            cells,
+            colours,
+        )
+    _footer(fig, manifest, page + 1)
+    pdf.savefig(fig)
+    return page + 1
+
+
+def write_pdf(path: Path, manifest: Manifest, outcomes: list) -> Path:
+    """Write the PDF report: cover with summary, overview figure, one page per case.
+
+    Parameters
+    ----------
+    path : Path
+        The PDF to write (written under a temporary name, then renamed).
+    manifest : Manifest
+        The manifest the cases came from (title, thresholds, its file for the hash).
+    outcomes : list of CaseOutcome
+        The cases, worst first.
+    """
+    import matplotlib
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    names = PathNames(manifest.path)
+    with (
+        matplotlib.rc_context({"pdf.fonttype": 42}),
+        written(path) as tmp,
+        PdfPages(tmp) as pdf,
+    ):
+        page = _cover(pdf, manifest, outcomes, names)
+        page = _overview_page(pdf, manifest, outcomes, page)
+        for o in outcomes:
+            page = _case_page(pdf, manifest, o, names, page)
+        info = pdf.infodict()
+        info["Title"] = manifest.title
+        info["Subject"] = "hydromount batch validation report"
+        info["Creator"] = f"hydromount {__version__}"
+    return path
