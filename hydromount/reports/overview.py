@@ -179,6 +179,7 @@ def plot_overview(
             "mfc": colour if failed else "white",
             "mew": 1.3,
             "lw": 1.0 if len(pts) > 1 else 0,
+            "zorder": 4 if failed else 3,  # a failure is never hidden under a pass
         }
         for ax, key in ((axes[0, 0], "K_error_percent"), (axes[0, 1], "phi_error_deg")):
             f, y = _xy(pts, key)

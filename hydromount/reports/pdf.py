@@ -97,7 +97,7 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
     y = 0.95 - 0.028 * (title.count("\n") + 1) - 0.01
     fig.text(0.07, y, "Batch validation report", fontsize=12, va="top")
     meta = [
-        f"Date: {now_iso()}",
+        f"Date: {now_iso().split(' (')[0]} (UTC)",
         f"hydromount version: {__version__}",
         f"Manifest: {manifest.path.name} (sha256 {short_hash(sha256(manifest.path))})",
         f"Cases: {len(outcomes)} — {counts['pass']} passed, {counts['fail']} failed, "
@@ -188,6 +188,8 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
     if o.vector_figures:
         fig.get_layout_engine().set(rect=(0.03, top + 0.03, 0.94, 0.97 - top - 0.03))
         _legend_below(fig, top + 0.03)
+        title = fig._suptitle.get_text() if fig._suptitle is not None else ""
+        fig.suptitle(f"{o.name} — {o.state.upper()}\n{title}".strip(), fontsize=11)
     else:
         fig.text(0.07, 0.95, o.name, fontsize=14, fontweight="bold", va="top")
     y = top - 0.01
@@ -211,7 +213,7 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
     )
     fig.text(0.07, y, textwrap.fill(files, 110), fontsize=8, va="top", color="0.3")
     y -= 0.035
-    rows = key_rows(o.scores, case_thresholds(manifest, o), o.state == ERROR)
+    rows = key_rows(o.scores, case_thresholds(manifest, o), o.state == ERROR) if o.scores else []
     if rows:
         cells = [
             [

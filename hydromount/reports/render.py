@@ -98,6 +98,7 @@ def summary_columns(manifest: Manifest, outcomes: list) -> list[tuple[str, str]]
 
 def _summary(page: Page, manifest: Manifest, outcomes: list, names: PathNames) -> None:
     columns = summary_columns(manifest, outcomes)
+    any_flags = any(flags(o) for o in outcomes)
     rows, css, links = [], {}, {}
     for i, o in enumerate(outcomes):
         ts = {t.score: t for t in case_thresholds(manifest, o)}
@@ -114,12 +115,14 @@ def _summary(page: Page, manifest: Manifest, outcomes: list, names: PathNames) -
                     value = f"{format_value(value)} ({threshold_text(t)})"
             cells.append(value)
             classes.append(cls)
-        cells += [_why(o, names), ", ".join(flags(o))]
+        cells.append(_why(o, names))
+        if any_flags:  # a column only when some case raises a flag (docs: scoretable.flags)
+            cells.append(", ".join(flags(o)))
         rows.append(cells)
         css[i] = classes
         links[(i, 0)] = _anchor(i)
-    header = ["case", "kind", "state", *(h for _s, h in columns), "why", "flags"]
-    page.table(header, rows, css, links)
+    header = ["case", "kind", "state", *(h for _s, h in columns), "why"]
+    page.table(header + (["flags"] if any_flags else []), rows, css, links)
 
 
 def _inputs(o: Any, names: PathNames) -> list[list[str]]:
@@ -159,7 +162,7 @@ def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNam
     for alt, png in o.figures:
         page.image(png, alt)
     ts = case_thresholds(manifest, o)
-    rows = key_rows(o.scores, ts, o.state == ERROR)
+    rows = key_rows(o.scores, ts, o.state == ERROR) if o.scores else []
     if rows:
         page.table(
             ["quantity", "measured", "predicted", "score", "value", "threshold", "result"],
