@@ -23,6 +23,8 @@ _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
 _PASS_COLOUR = "tab:blue"
 _FAIL_COLOUR = "tab:red"
 _BAND = {"color": "tab:green", "alpha": 0.13, "lw": 0}
+_MEASURED = {"color": "k", "mfc": "k"}
+_PREDICTED = {"color": "tab:red", "mfc": "none", "ls": "--"}
 
 
 def _get(d: Mapping[str, Any], *keys: str) -> float | None:
@@ -200,27 +202,9 @@ def plot_overview(
                 (axes[1, 0], "K_measured_N_per_mm", "K_predicted_N_per_mm"),
                 (axes[1, 1], "phi_K_measured_deg", "phi_K_predicted_deg"),
             ):
-                f, y = _xy(pts, meas)
-                ax.plot(
-                    f,
-                    y,
-                    marker=marker[amp],
-                    color="k",
-                    ms=5,
-                    mfc="k",
-                    lw=1.0 if len(pts) > 1 else 0,
-                )
-                f, y = _xy(pts, pred)
-                ax.plot(
-                    f,
-                    y,
-                    marker=marker[amp],
-                    color="tab:red",
-                    ms=5,
-                    mfc="none",
-                    lw=1.0 if len(pts) > 1 else 0,
-                    ls="--",
-                )
+                for key, side in ((meas, _MEASURED), (pred, _PREDICTED)):
+                    f, y = _xy(pts, key)
+                    ax.plot(f, y, marker=marker[amp], ms=5, lw=1.0 if len(pts) > 1 else 0, **side)
     bands = []
     for ax, score, label in (
         (axes[0, 0], "K_error_percent", "K error [%]"),
