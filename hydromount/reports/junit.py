@@ -16,7 +16,7 @@ from typing import Any
 
 from .. import __version__
 from .render import ERROR, FAIL, written
-from .scoretable import PathNames, score_label
+from .scoretable import PathNames, flags, score_label
 
 __all__ = ["check_junit_path", "junit_tree", "write_junit"]
 
@@ -77,6 +77,7 @@ def junit_tree(result: Any) -> ET.ElementTree:
             )
             node.text = _clean(text)
         lines = [f"measured: {names.name(o.measured)}", f"parameters: {names.name(o.params)}"]
+        lines += [f"flag: {f}" for f in flags(o)]
         lines += [
             f"{score_label(k)} = {o.scores[k]:.4g}"
             for k in _OUTPUT_SCORES

@@ -30,6 +30,7 @@ _ROW = 0.021  # a table row's height [fraction of the page]: 9 pt text with room
 _STATE_COLOURS = {"pass": "#e3f5e1", "fail": "#fde2e1", "error": "#fff1cc"}
 _FIRST_PAGE_ROWS = 24
 _NEXT_PAGE_ROWS = 40
+_FONTTYPE = 42  # TrueType: a reader can search and copy the text
 
 
 def _clip(text: str, n: int) -> str:
@@ -257,7 +258,7 @@ def write_pdf(path: Path, manifest: Manifest, outcomes: list) -> Path:
 
     names = PathNames(manifest.path)
     with (
-        matplotlib.rc_context({"pdf.fonttype": 42}),
+        matplotlib.rc_context({"pdf.fonttype": _FONTTYPE}),
         written(path) as tmp,
         PdfPages(tmp) as pdf,
     ):

@@ -158,7 +158,7 @@ def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNam
         page.paragraph("Failed thresholds: " + "; ".join(o.failures), css="fail")
     notes = flags(o)
     if notes:
-        page.paragraph("Flags: " + ", ".join(notes), css="note")
+        page.paragraph("Flags (not failures): " + "; ".join(notes), css="error")
     for alt, png in o.figures:
         page.image(png, alt)
     ts = case_thresholds(manifest, o)

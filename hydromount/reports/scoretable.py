@@ -161,18 +161,20 @@ def _row(quantity, scores, mk, pk, sk, ts, errored) -> KeyRow:
 
 
 def flags(o: Any) -> list[str]:
-    """The notes a case raises beside its verdict: any true ``*_flag`` score, and ``o.flags``.
+    """The notes a case raises beside its verdict (they do not fail it).
 
-    ``loss_angle_flag`` (the loop's energy and φ_K disagree by more than 2°, docs/scores.md)
-    reads "loss angle check"; another part may attach its own list of notes as ``o.flags``.
+    Any true ``*_flag`` score — ``loss_angle_flag`` (the loop's energy and φ_K disagree by more
+    than 2°, docs/scores.md) reads "loss angle check" — then the case's ``warnings`` and
+    ``flags`` lists, where another part (the cavitation check, say) attaches its notes.
     """
     out = [
         k.removesuffix("_flag").replace("_", " ") + " check"
         for k, v in (o.scores or {}).items()
         if v is True and k.endswith("_flag") and not k.startswith(("measured_", "predicted_"))
     ]
-    extra = getattr(o, "flags", None) or []
-    return out + [str(f) for f in extra]
+    for attr in ("warnings", "flags"):
+        out += [str(f) for f in getattr(o, attr, None) or []]
+    return out
 
 
 def short_hash(digest: str) -> str:

@@ -62,12 +62,13 @@ def test_key_rows_put_each_threshold_beside_its_score():
 class _O:
     scores: dict
     flags: list = field(default_factory=list)
+    warnings: list = field(default_factory=list)
 
 
 def test_flags_from_scores_and_from_other_parts():
     o = _O({"loss_angle_flag": True, "measured_loss_angle_flag": True, "x_flag": False})
     assert flags(o) == ["loss angle check"]  # the side-wise copies are not repeated
-    assert flags(_O({}, ["cavitation risk"])) == ["cavitation risk"]
+    assert flags(_O({}, ["other"], ["predicted cavitation"])) == ["predicted cavitation", "other"]
 
 
 def test_paths_relative_to_the_manifest(tmp_path):
