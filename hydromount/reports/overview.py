@@ -20,6 +20,7 @@ if TYPE_CHECKING:
 __all__ = ["case_points", "plot_overview"]
 
 _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
+_MAX_NAMED = 12
 _PASS_COLOUR = "tab:blue"
 _FAIL_COLOUR = "tab:red"
 _BAND = {"color": "tab:green", "alpha": 0.13, "lw": 0}
@@ -171,6 +172,8 @@ def plot_overview(
     fig = Figure(figsize=(9.0, 3.3 * rows + 1.0), layout="constrained")
     axes = fig.subplots(rows, 2, squeeze=False)
     labelled: set[str] = set()
+    # failed single-point cases are named beside their marker, while that stays readable
+    name_them = sum(o.state != "pass" and len(p) == 1 for o, _a, p in series) <= _MAX_NAMED
     for o, amp, pts in series:
         failed = o.state != "pass"
         colour = _FAIL_COLOUR if failed else _PASS_COLOUR
@@ -186,7 +189,7 @@ def plot_overview(
         for ax, key in ((axes[0, 0], "K_error_percent"), (axes[0, 1], "phi_error_deg")):
             f, y = _xy(pts, key)
             ax.plot(f, y, **style)
-            if failed and len(pts) == 1 and y and o.name not in labelled:
+            if name_them and failed and len(pts) == 1 and y and o.name not in labelled:
                 ax.annotate(
                     o.name,
                     (f[0], y[0]),

@@ -149,3 +149,20 @@ def test_palette_png_is_smaller_and_same_size(outcomes):
     # the palette keeps the pure colours of the lines: red and black survive
     rgb = np.asarray(b.convert("RGB")).reshape(-1, 3)
     assert (rgb == 0).all(axis=1).any()
+
+
+def test_spectra_figure_legend_is_outside_the_axes():
+    from hydromount.compare import compare_spectra
+    from hydromount.datasets.sweepfile import SweepData
+
+    f, a = np.meshgrid([2.0, 10.0, 20.0], [0.5e-3, 1.0e-3])
+    data = {"frequency": f.ravel(), "amplitude": a.ravel(), "K": 3e5 + 1e4 * f.ravel()}
+    data["phi_K"] = np.radians(10.0 + f.ravel())
+    fig = compare_spectra(SweepData(data, path="m.csv"), SweepData(data, path="p.csv")).plot()
+    fig.canvas.draw()
+    assert all(ax.get_legend() is None for ax in fig.axes)
+    (legend,) = fig.legends
+    labels = [t.get_text() for t in legend.texts]
+    assert labels == ["measured", "predicted", "X = 0.5 mm", "X = 1 mm"]
+    for ax in fig.axes:
+        assert not _overlaps(legend.get_window_extent(), ax.get_window_extent())
