@@ -27,6 +27,8 @@ from hydromount.datasets.synthetic.timehistory import as_measured
 from hydromount.datasets.timehistory import write_timehistory
 from hydromount.simulate import steady_state
 
+pytestmark = pytest.mark.slow  # four cases simulated and rendered: a few seconds
+
 TITLE = "Mount N: rig validation (4 cases)"
 STATES = {"same model": "pass", "more air": "fail", "tight K": "fail", "missing file": "error"}
 
