@@ -1,0 +1,123 @@
+"""Build the FMI 2.0 co-simulation FMU of a parameter set (pythonfmu, then a checked description).
+
+:func:`write_fmu` writes a script that subclasses :class:`~hydromount.export.slave.MountSlave`
+and the parameter file into the FMU's ``resources/``, lets pythonfmu package them with its
+binaries (shipped in its wheel: ``linux64`` and ``win64``), and then completes pythonfmu's
+``modelDescription.xml``: units of ``x``, ``F_T`` and ``p1`` with their unit definitions, the
+outputs' direct dependence on ``x``, and the ``ModelStructure/InitialUnknowns`` that FMI 2.0
+requires for outputs computed at initialization (pythonfmu writes none, which
+``fmpy.validation.validate_fmu`` reports).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+from xml.dom.minidom import parseString
+
+from .. import __version__
+from ..datasets.paramfile import save_params
+from ..params import MountParams
+from .slave import PARAMS_FILE
+
+__all__ = ["MODEL_IDENTIFIER", "write_fmu"]
+
+#: The FMU's model identifier (the class in its script, the name of its binaries).
+MODEL_IDENTIFIER = "HydroMount"
+
+_SCRIPT = f'''"""A hydromount {__version__} FMU: the slave is hydromount.export.slave."""
+
+from hydromount.export.slave import MountSlave
+
+
+class {MODEL_IDENTIFIER}(MountSlave):
+    """The hydraulic engine mount of resources/{PARAMS_FILE}."""
+'''
+
+#: Units of the interface: name -> (unit, SI base-unit exponents).
+_UNITS = {
+    "x": ("m", {"m": "1"}),
+    "F_T": ("N", {"kg": "1", "m": "1", "s": "-2"}),
+    "p1": ("Pa", {"kg": "1", "m": "-1", "s": "-2"}),
+    "rubber_frequency_Hz": ("Hz", {"s": "-1"}),
+}
+
+
+def write_fmu(params: MountParams, path: str | Path, *, source: str | None = None) -> Path:
+    """Write the co-simulation FMU of a parameter set.
+
+    Parameters
+    ----------
+    params : MountParams
+        The parameter set; its values become the FMU's parameters (start values).
+    path : str or path
+        The ``.fmu`` to write (written to a temporary name, then renamed).
+    source : str, optional
+        Where the parameters came from (file or built-in name), for the FMU's description.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    from pythonfmu import FmuBuilder
+
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="hydromount-fmu-") as tmp:
+        work = Path(tmp)
+        script = work / "hydromount_mount.py"
+        script.write_text(_SCRIPT, encoding="utf-8")
+        save_params(params, work / PARAMS_FILE)
+        raw = FmuBuilder.build_FMU(
+            script, dest=work / "raw" / f"{MODEL_IDENTIFIER}.fmu",
+            project_files=[work / PARAMS_FILE],
+        )  # fmt: skip
+        name = params.name or source or "parameter set"
+        partial = out.with_name(f".{out.name}.partial")
+        try:
+            _complete(Path(raw), partial, f"{name} (from {source})" if source else name)
+            os.replace(partial, out)
+        finally:
+            partial.unlink(missing_ok=True)
+    return out
+
+
+def _complete(raw: Path, out: Path, what: str) -> None:
+    """Copy the FMU, completing its modelDescription.xml (module notes)."""
+    with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
+        for item in zin.infolist():
+            data = zin.read(item.filename)
+            if item.filename == "modelDescription.xml":
+                data = _description(data, what)
+            elif "__pycache__" in item.filename:
+                continue
+            zout.writestr(item, data)
+
+
+def _description(xml: bytes, what: str) -> bytes:
+    root = ET.fromstring(xml)
+    root.set("description", f"{root.get('description', '')}. Parameters: {what}.")
+    root.set("generationTool", f"hydromount {__version__} with {root.get('generationTool')}")
+    variables = root.find("ModelVariables")
+    index = {sv.get("name"): i + 1 for i, sv in enumerate(variables)}
+    for sv in variables:
+        if sv.get("name") in _UNITS:
+            sv[0].set("unit", _UNITS[sv.get("name")][0])
+    units = ET.Element("UnitDefinitions")
+    for unit, base in dict(_UNITS.values()).items():
+        ET.SubElement(ET.SubElement(units, "Unit", name=unit), "BaseUnit", base)
+    # UnitDefinitions come before LogCategories and ModelVariables (FMI 2.0 schema order)
+    root.insert(list(root).index(root.find("CoSimulation")) + 1, units)
+    structure = root.find("ModelStructure")
+    for child in list(structure):
+        structure.remove(child)
+    outputs = ET.SubElement(structure, "Outputs")
+    initial = ET.SubElement(structure, "InitialUnknowns")
+    for name in ("F_T", "p1"):  # both depend on x directly, on the state and the parameters
+        ET.SubElement(outputs, "Unknown", index=str(index[name]), dependencies=str(index["x"]),
+                      dependenciesKind="dependent")  # fmt: skip
+        ET.SubElement(initial, "Unknown", index=str(index[name]))
+    return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")
