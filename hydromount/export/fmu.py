@@ -21,7 +21,7 @@ from xml.dom.minidom import parseString
 from .. import __version__
 from ..datasets.paramfile import save_params
 from ..params import MountParams
-from .slave import PARAMS_FILE
+from .slave import PARAMS_FILE, fmi_name
 
 __all__ = ["MODEL_IDENTIFIER", "write_fmu"]
 
@@ -31,6 +31,11 @@ MODEL_IDENTIFIER = "HydroMount"
 _SCRIPT = f'''"""A hydromount {__version__} FMU: the slave is hydromount.export.slave."""
 
 from hydromount.export.slave import MountSlave
+
+# pythonfmu's loader (findClass) releases a reference to this module's namespace that it does
+# not own (a borrowed PyModule_GetDict) at every instantiation, so a second FMU instance in one
+# process found the namespace freed; these references keep it alive for 100 000 instantiations.
+_PINS = [globals()] * 100_000
 
 
 class {MODEL_IDENTIFIER}(MountSlave):
@@ -78,26 +83,28 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
         name = params.name or source or "parameter set"
         partial = out.with_name(f".{out.name}.partial")
         try:
-            _complete(Path(raw), partial, f"{name} (from {source})" if source else name)
+            starts = {fmi_name(p): params.get(p) for p in params.numeric_paths()}
+            what = f"{name} (from {source})" if source else name
+            _complete(Path(raw), partial, what, starts)
             os.replace(partial, out)
         finally:
             partial.unlink(missing_ok=True)
     return out
 
 
-def _complete(raw: Path, out: Path, what: str) -> None:
+def _complete(raw: Path, out: Path, what: str, starts: dict[str, float]) -> None:
     """Copy the FMU, completing its modelDescription.xml (module notes)."""
     with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
             data = zin.read(item.filename)
             if item.filename == "modelDescription.xml":
-                data = _description(data, what)
+                data = _description(data, what, starts)
             elif "__pycache__" in item.filename:
                 continue
             zout.writestr(item, data)
 
 
-def _description(xml: bytes, what: str) -> bytes:
+def _description(xml: bytes, what: str, starts: dict[str, float]) -> bytes:
     root = ET.fromstring(xml)
     root.set("description", f"{root.get('description', '')}. Parameters: {what}.")
     root.set("generationTool", f"hydromount {__version__} with {root.get('generationTool')}")
@@ -106,6 +113,8 @@ def _description(xml: bytes, what: str) -> bytes:
     for sv in variables:
         if sv.get("name") in _UNITS:
             sv[0].set("unit", _UNITS[sv.get("name")][0])
+        if sv.get("name") in starts:  # pythonfmu writes 16 digits; a double needs 17
+            sv[0].set("start", repr(starts[sv.get("name")]))
     units = ET.Element("UnitDefinitions")
     for unit, base in dict(_UNITS.values()).items():
         ET.SubElement(ET.SubElement(units, "Unit", name=unit), "BaseUnit", base)

@@ -21,7 +21,6 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
 
 from .. import __version__
@@ -46,13 +45,20 @@ def fmi_name(dotted: str) -> str:
     return re.sub(r"\.(\d+)(?=\.|$)", r"[\1]", dotted)
 
 
-def _poly_through(points: list[tuple[float, float]], t_ref: float) -> np.ndarray:
-    """Coefficients (lowest first) in s = t − t_ref of the polynomial through ``points``."""
-    if len(points) == 1:
-        return np.array([points[0][1]])
-    s = np.array([p[0] - t_ref for p in points])
-    x = np.array([p[1] for p in points])
-    return np.polyfit(s, x, len(points) - 1)[::-1]
+def _poly_through(points: list[tuple[float, float]], t_ref: float) -> list[float]:
+    """Coefficients (lowest first) in s = t − t_ref of the polynomial through 1–3 ``points``."""
+    (t0, x0), rest = points[-1], points[:-1]
+    s0 = t0 - t_ref
+    if not rest:
+        return [x0]
+    x1, s1 = rest[-1][1], rest[-1][0] - t_ref
+    d01 = (x0 - x1) / (s0 - s1)
+    if len(rest) == 1:
+        return [x0 - d01 * s0, d01]
+    x2, s2 = rest[-2][1], rest[-2][0] - t_ref
+    c2 = (d01 - (x1 - x2) / (s1 - s2)) / (s0 - s2)  # Newton's divided differences
+    c1 = d01 - c2 * (s0 + s1)
+    return [x0 - c1 * s0 - c2 * s0 * s0, c1, c2]
 
 
 class MountSlave(Fmi2Slave):
@@ -158,9 +164,8 @@ class MountSlave(Fmi2Slave):
         del self._history[:-2]
         self._stepper.step(h, poly)
         self._t = t + h
-        powers = np.arange(len(poly))
-        self._x_out = float(np.sum(poly * h**powers))
-        self._xdot_out = float(np.sum(poly[1:] * powers[1:] * h ** (powers[1:] - 1)))
+        self._x_out = sum(c * h**k for k, c in enumerate(poly))
+        self._xdot_out = sum(k * c * h ** (k - 1) for k, c in enumerate(poly) if k)
         return True
 
     def _outputs(self) -> tuple[float, float]:

@@ -124,10 +124,13 @@ class TimeStepper:
         """
         if not h > 0:
             raise ValueError(f"the step must be positive, got {h} s")
-        c = np.asarray(x_poly, float)[::-1]  # highest order first, for numpy.polyval
+        c = [float(v) for v in x_poly][::-1]  # highest order first
 
         def x_at(s: float) -> float:
-            return float(np.polyval(c, s))
+            value = 0.0
+            for ck in c:  # Horner
+                value = value * s + ck
+            return value
 
         y, s = self.state, 0.0
         dt = min(self._h or h, h)

@@ -1,0 +1,97 @@
+"""The K(f, X) table: K', K'' from K and phi_K, provenance, and the round trip through compare."""
+
+import hashlib
+import json
+
+import numpy as np
+import pytest
+
+from hydromount.cli import main
+from hydromount.compare import compare
+from hydromount.datasets import load_params, read_table, save_params
+from hydromount.datasets.sweepfile import read_sweep
+from hydromount.export import DEFINITIONS, stiffness_table
+from hydromount.simulate import steady_state
+
+NAME = "kim-singh-1993-N"
+FREQS, AMPS = [8.0, 16.0], [0.5e-3, 1.0e-3]
+
+
+@pytest.fixture(scope="module")
+def table_csv(tmp_path_factory):
+    d = tmp_path_factory.mktemp("table")
+    params_file = save_params(load_params(NAME), d / "mount.toml")
+    table = stiffness_table(load_params(params_file), FREQS, AMPS, source=str(params_file))
+    return table.to_csv(d / "table.csv"), params_file
+
+
+def test_columns_and_units(table_csv):
+    path, _ = table_csv
+    t = read_table(path, "sweep")
+    assert [c.text for c in t.columns] == [
+        "frequency [Hz]", "amplitude [mm]", "K [N/mm]", "phi_K [deg]",
+        "K' [N/mm]", "K'' [N/mm]", "tan_phi_K [-]",
+    ]  # fmt: skip
+    cols = np.array(t.rows, float).T
+    f, x_mm, k, phi_deg, k1, k2, tan = cols
+    phi = np.radians(phi_deg)
+    # K' = K cos phi_K and K'' = K sin phi_K (SAE J1085), to the file's 10 significant digits
+    np.testing.assert_allclose(k1, k * np.cos(phi), rtol=1e-9)
+    np.testing.assert_allclose(k2, k * np.sin(phi), rtol=1e-9)
+    np.testing.assert_allclose(tan, k2 / k1, rtol=1e-9)
+    # K and phi_K are the simulator's, independently computed at one point (Eq. 34)
+    ss = steady_state(load_params(NAME), f[1], x_mm[1] * 1e-3)
+    np.testing.assert_allclose(k[1], ss.K_N_m * 1e-3, rtol=1e-9)
+    np.testing.assert_allclose(phi[1], ss.phi_K_rad, rtol=1e-9)
+
+
+def test_metadata_provenance_and_definitions(table_csv):
+    path, params_file = table_csv
+    meta = read_table(path, "sweep").metadata
+    assert meta["params_file"] == str(params_file)
+    assert meta["params_sha256"] == hashlib.sha256(params_file.read_bytes()).hexdigest()
+    assert json.loads(meta["params_provenance"]) == dict(load_params(NAME).provenance)
+    for key, text in DEFINITIONS.items():
+        assert meta[key] == text
+    assert meta["source"] == "predicted"
+    assert meta["preload"] == "-1200 N"
+
+
+def test_round_trip_through_compare(table_csv):
+    path, params_file = table_csv
+    # read back as a measured spectrum: every grid point, nothing left out
+    data = read_sweep(path)
+    assert len(data) == len(FREQS) * len(AMPS)
+    assert not data.rows_left_out
+    # against itself: exactly zero
+    same = compare(path, path).to_dict()
+    assert same["K_error_percent"] == 0.0
+    assert same["phi_error_deg"] == 0.0
+    # against the parameter set it came from (simulated again on the table's grid): zero to
+    # the file's 10 significant digits (K rounded by <= 5e-10 relative = 5e-8 %, phi_K by
+    # <= 5e-10 of ~80 deg)
+    res = compare(path, params_file).to_dict()
+    assert res["points_compared"] == 4
+    assert not res["points_left_out"]
+    assert abs(res["K_error_percent"]) <= 1e-7
+    assert abs(res["phi_error_deg"]) <= 1e-7
+
+
+def test_cli_table_and_bad_input(tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    code = main(["export", NAME, "--format", "table", "-o", str(out), "--frequency", "10:20:2",
+                 "--amplitude", "0.5", "--json"])  # fmt: skip
+    assert code == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["frequency_Hz"] == [10.0, 20.0]
+    assert data["amplitude_mm"] == [0.5, 0.5]
+    np.testing.assert_allclose(
+        data["K_storage_N_per_mm"],
+        np.array(data["K_N_per_mm"]) * np.cos(np.radians(data["phi_K_deg"])), rtol=1e-12,
+    )  # fmt: skip
+    assert read_sweep(out).values["K"].size == 2
+    assert main(["export", NAME, "--format", "fmu", "-o", str(tmp_path / "m.fmu"),
+                 "--amplitude", "1"]) == 2  # fmt: skip
+    assert main(["export", NAME, "--format", "fmu", "-o", str(tmp_path / "m.zip")]) == 2
+    assert main(["export", NAME, "--format", "table", "-o", str(out), "--amplitude", "x"]) == 2
+    assert "--amplitude" in capsys.readouterr().err
