@@ -22,9 +22,11 @@ from pathlib import Path
 from typing import Any
 
 from pythonfmu import Fmi2Causality, Fmi2Slave, Fmi2Variability, Integer, Real
+from pythonfmu.enums import Fmi2Status
 
 from .. import __version__
 from ..datasets.paramfile import read_toml
+from ..errors import DomainError
 from ..params import MountParams
 from .stepper import DEFAULT_RTOL, TimeStepper
 
@@ -162,7 +164,11 @@ class MountSlave(Fmi2Slave):
         order = int(self.input_extrapolation)
         poly = _poly_through(self._history[-(order + 1) :], t)
         del self._history[:-2]
-        self._stepper.step(h, poly)
+        try:
+            self._stepper.step(h, poly)
+        except DomainError as exc:  # the master is told why (fmi2Discard, the log says it)
+            self.log(f"hydromount: {exc}", Fmi2Status.error)
+            return False
         self._t = t + h
         self._x_out = sum(c * h**k for k, c in enumerate(poly))
         self._xdot_out = sum(k * c * h ** (k - 1) for k, c in enumerate(poly) if k)

@@ -102,8 +102,14 @@ class TimeStepper:
         self.state[:] = 0.0
         self.t, self._h, self._k0 = 0.0, None, None
 
-    def _f(self, y: np.ndarray, x: float) -> np.ndarray:
-        return rhs(0.0, y, (x, 0.0), self.system)
+    def _f(self, y: np.ndarray, x: float, t: float) -> np.ndarray:
+        v2 = self.system.V2_bar_m3 - y[0]  # Eq. (23)
+        if not v2 > 0.0:
+            raise DomainError(
+                "the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0 only; the "
+                f"state reaches V2 = {v2 * 1e6:.4g} cc at t = {t:.6g} s (x = {x * 1e3:.4g} mm)"
+            )
+        return rhs(t, y, (x, 0.0), self.system)
 
     def step(self, h: float, x_poly) -> None:
         """Advance the state from t to t + h with x(t + s) = Σ_k c_k s^k over the step.
@@ -120,7 +126,7 @@ class TimeStepper:
         ------
         DomainError
             When the state leaves the lower chamber law's domain (V2 ≤ 0) or a value becomes
-            non-finite, naming the time.
+            non-finite, naming the time; the state is then left as it was at t.
         """
         if not h > 0:
             raise ValueError(f"the step must be positive, got {h} s")
@@ -136,13 +142,13 @@ class TimeStepper:
         dt = min(self._h or h, h)
         x_start = x_at(0.0)
         # FSAL: the last stage of the previous step is the first of this one if x is the same
-        k0 = self._k0[1] if self._k0 and self._k0[0] == x_start else self._f(y, x_start)
+        k0 = self._k0[1] if self._k0 and self._k0[0] == x_start else self._f(y, x_start, self.t)
         while s < h * (1 - 1e-12):
             free, dt = dt, min(dt, h - s)  # the proposal, and the step cut to the interval
             k = [k0]
             for i in range(1, 7):
                 yi = y + dt * sum(a * kj for a, kj in zip(_A[i], k, strict=False) if a)
-                k.append(self._f(yi, x_at(s + _C[i] * dt)))
+                k.append(self._f(yi, x_at(s + _C[i] * dt), self.t + s + _C[i] * dt))
             y_new = yi  # the 7th stage is the 5th-order solution (FSAL)
             err = dt * sum(e * kj for e, kj in zip(_E, k, strict=True) if e)
             scale = self._atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
@@ -159,18 +165,8 @@ class TimeStepper:
             dt *= min(5.0, max(0.2, 0.9 * ratio**-0.2)) if ratio > 0 else 5.0
             if ratio <= 1.0 and free > dt:
                 dt = free  # a step cut short by the interval does not shrink the next one
-        self._check(y, x_at(h))
         self.state, self._k0, self._h = y, (x_at(h), k0), dt
         self.t += h
-
-    def _check(self, y: np.ndarray, x: float) -> None:
-        _v1, v2 = chamber_volumes(y[0], x, self.system)
-        if not float(v2) > 0.0:
-            raise DomainError(
-                "the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0 only; the "
-                f"state reaches V2 = {float(v2) * 1e6:.4g} cc at t = {self.t:.6g} s "
-                f"(x = {x * 1e3:.4g} mm)"
-            )
 
     def outputs(self, x: float, xdot: float) -> tuple[float, float]:
         """(F_T [N], p1 [Pa]) of the current state at stroke ``x`` [m] and velocity ``xdot`` [m/s].

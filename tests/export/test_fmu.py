@@ -1,18 +1,22 @@
 """The exported FMU: valid for fmpy, and simulated by fmpy it reproduces `simulate`'s F_T."""
 
+import json
 import zipfile
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 fmpy = pytest.importorskip("fmpy", reason="fmpy is in the test extra")
 from fmpy import read_model_description, simulate_fmu  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
 
-from hydromount.datasets import load_params  # noqa: E402
+from hydromount.cli import main  # noqa: E402
+from hydromount.datasets import load_params, save_params  # noqa: E402
 from hydromount.export import write_fmu  # noqa: E402
 from hydromount.export.slave import fmi_name  # noqa: E402
 from hydromount.simulate import steady_state  # noqa: E402
+from hydromount.simulate.model import lower_pressure, upper_pressure  # noqa: E402
 
 NAME = "kim-singh-1993-N"
 
@@ -20,6 +24,16 @@ NAME = "kim-singh-1993-N"
 @pytest.fixture(scope="module")
 def fmu(tmp_path_factory):
     return write_fmu(load_params(NAME), tmp_path_factory.mktemp("fmu") / "mount.fmu", source=NAME)
+
+
+def test_cli_writes_the_fmu(tmp_path, capsys):
+    out = tmp_path / "m.fmu"
+    assert main(["export", NAME, "--format", "fmu", "-o", str(out), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["inputs"] == {"x": "m"}
+    assert data["outputs"] == {"F_T": "N", "p1": "Pa"}
+    assert validate_fmu(str(out)) == []
+    assert not list(tmp_path.glob(".*partial"))  # written to a temporary name, then renamed
 
 
 def test_fmu_is_valid(fmu):
@@ -67,13 +81,14 @@ def _fmu_force(fmu, f, X, n, cycles, start_values=None):
     [(7.0, 3), (15.0, 5), (30.0, 9)],
 )
 def test_fmu_reproduces_simulate(fmu, f, cycles):
-    X, n = 1.0e-3, 500  # the paper's largest stroke: the trapped-air branch is visited
+    X, n = 1.0e-3, 250  # the paper's largest stroke: the trapped-air branch is visited
     ss = steady_state(load_params(NAME), f, X, samples_per_cycle=n)
     F, p1 = _fmu_force(fmu, f, X, n, cycles)
     span = np.ptp(ss.F_T)
-    # 0.5 % of the range (the issue's criterion); what is left at n = 500 is the quadratic
-    # extrapolation of x over a communication step near the sharp trapped-air feature
-    # (0.25 % at 7 Hz, 0.01 % at 15 Hz, 0.02 % at 30 Hz measured)
+    # 0.5 % of the range (the issue's criterion); what is left at 250 steps per cycle is the
+    # quadratic extrapolation of x over a communication step near the sharp trapped-air
+    # feature, and at 30 Hz the transient (0.18 % at 7 Hz, 0.003 % at 15 Hz, 0.05 % at 30 Hz
+    # measured)
     assert np.max(np.abs(F - ss.F_T)) <= 5e-3 * span
     assert np.max(np.abs(p1 - ss.p1)) <= 5e-3 * np.ptp(ss.p1)
 
@@ -92,3 +107,35 @@ def test_fmu_parameter_reaches_the_model(fmu):
     # per cycle; the first two steps, with fewer past inputs, are left out
     err = F1 - F0 - b_r * X * w * np.cos(w * t)
     assert np.max(np.abs(err[3:])) <= 2.2e-3 * b_r * X * w
+
+
+def test_slave_holds_input_and_reports_domain_errors(tmp_path):
+    # the slave class itself, as the FMU's binary drives it, without an FMU around it
+    from hydromount.export.slave import PARAMS_FILE, MountSlave
+
+    params = load_params(NAME)
+    save_params(params, tmp_path / PARAMS_FILE)
+    s = MountSlave(instance_name="mount", resources=str(tmp_path))
+    s.setup_experiment(0.0)
+    s.exit_initialization_mode()
+    assert s.get_real([1, 2]) == pytest.approx([0.0, s._stepper.system.p_bar_pa], abs=1e-9)
+    s.set_real([0], [0.2e-3])  # a step in x to 0.2 mm, then held (never set again)
+    F = []
+    for k in range(600):
+        assert s.do_step(k * 1e-3, 1e-3)
+        F.append(s.get_real([1])[0])
+    assert s.get_real([0]) == [0.2e-3]
+    # settled, the track has balanced the chambers again: p1(V1-bar + V - A_p x) = p2(V2-bar - V)
+    # (Eqs. 15, 16, 23, 25) and F_T = k_r x + A_p (p-bar - p) (Eq. 14), solved here directly
+    sy, x = s._stepper.system, 0.2e-3
+    V = brentq(lambda v: float(upper_pressure(sy.V1_bar_m3 + v - sy.piston_area_m2 * x, sy)
+                               - lower_pressure(sy.V2_bar_m3 - v, sy)), -1e-6, 1e-6)  # fmt: skip
+    F_static = sy.k_r_N_m * x + sy.piston_area_m2 * (sy.p_bar_pa - float(lower_pressure(
+        sy.V2_bar_m3 - V, sy)))  # fmt: skip
+    # the flow that circulates through the two paths has only quadratic damping and decays
+    # slowly (+-14 % at 0.3 s, measured), so the mean over 0.2-0.6 s is compared: 2 %
+    assert np.mean(F[200:]) == pytest.approx(F_static, rel=2e-2)
+    s.set_real([0], [20e-3])  # 20 mm up: A_p x = 100 cc > V2-bar; the track refills chamber 1
+    steps = [s.do_step(0.4 + k * 1e-3, 1e-3) for k in range(1000)]  # until V2 <= 0
+    assert False in steps
+    assert "V2 > 0" in s.log_queue[-1].msg
