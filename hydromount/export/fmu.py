@@ -30,12 +30,24 @@ MODEL_IDENTIFIER = "HydroMount"
 
 _SCRIPT = f'''"""A hydromount {__version__} FMU: the slave is hydromount.export.slave."""
 
+import atexit
+import ctypes
+import gc
+
 from hydromount.export.slave import MountSlave
 
+# In a host that is not Python, pythonfmu starts Python and finalizes it in a thread of its own
+# when the FMU is unloaded; the garbage collection of that finalization crashed (heap
+# corruption, measured with scipy.optimize imported, also in an FMU that only imports it).
+# Freezing the collector at exit leaves those objects to the process.
+atexit.register(gc.freeze)
+
 # pythonfmu's loader (findClass) releases a reference to this module's namespace that it does
-# not own (a borrowed PyModule_GetDict) at every instantiation, so a second FMU instance in one
-# process found the namespace freed; these references keep it alive for 100 000 instantiations.
+# not own (a borrowed PyModule_GetDict) at every instantiation: a second FMU instance in one
+# process found the namespace freed, and a host that finalizes Python at exit crashed.  These
+# references keep it alive for 100 000 instantiations, and are themselves never released.
 _PINS = [globals()] * 100_000
+ctypes.pythonapi.Py_IncRef(ctypes.py_object(_PINS))
 
 
 class {MODEL_IDENTIFIER}(MountSlave):
