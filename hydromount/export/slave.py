@@ -152,7 +152,8 @@ class MountSlave(Fmi2Slave):
     def _set_x(self, value: float) -> None:
         self.x = float(value)
         self._x_out = self.x
-        pts = self._history[-int(self.input_extrapolation) :] if self.input_extrapolation else []
+        past = [p for p in self._history if p[0] < self._t]
+        pts = past[-int(self.input_extrapolation) :] if self.input_extrapolation else []
         poly = _poly_through([*pts, (self._t, self.x)], self._t)
         self._xdot_out = float(poly[1]) if len(poly) > 1 else 0.0
 
