@@ -1,0 +1,223 @@
+"""Run independent tasks here, in a local process pool or on a Dask cluster; write atomically.
+
+One function, :func:`run_tasks`, maps a module-level function over a list of items and returns
+the results in the items' order, whichever runs them:
+
+- ``jobs=1`` (no scheduler): one after the other in this process;
+- ``jobs=N``: a local pool of N processes (:class:`concurrent.futures.ProcessPoolExecutor`);
+- ``scheduler="local"``: a :class:`distributed.LocalCluster` of ``workers`` processes with one
+  thread each (the simulator's kernel holds the GIL, so threads would not help);
+- ``scheduler="tcp://HOST:PORT"``: an existing Dask scheduler (a SLURM or Kubernetes cluster
+  started by ``dask-jobqueue``, ``dask-kubernetes`` or ``dask scheduler`` / ``dask worker``);
+  the workers need the same hydromount (and its dependencies) installed;
+- ``scheduler=<distributed.Client>``: a client the caller owns (tests share one cluster).
+
+Ctrl-C (``KeyboardInterrupt``) cancels what has not run, terminates the local pool's or the
+local cluster's worker processes at once and re-raises, so the command line exits 130 within a
+second or two with no worker left behind.  On an external cluster the futures are cancelled
+(Dask cannot stop a task that a worker is already running; it finishes and is discarded).
+
+:func:`atomic_path` is the other half of "no partial output": a file is written under a
+temporary name in its folder and renamed onto its name only when complete.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from .errors import InputError
+
+__all__ = ["atomic_path", "check_scheduler", "run_tasks"]
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it onto ``path`` when the block succeeds.
+
+    On any exception (``KeyboardInterrupt`` included) the temporary file is removed and
+    ``path`` is left as it was, so a reader never sees a half-written file.
+
+    >>> import tempfile
+    >>> d = Path(tempfile.mkdtemp())
+    >>> with atomic_path(d / "a.txt") as tmp:
+    ...     _ = tmp.write_text("done")
+    >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
+    ('done', ['a.txt'])
+    """
+    path = Path(path)
+    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")  # suffix kept: formats
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def check_scheduler(scheduler: Any, workers: int | None = None) -> None:
+    """Validate ``--scheduler`` and ``--workers`` before anything runs (an InputError if bad)."""
+    if workers is not None and workers < 1:
+        raise InputError(f"--workers must be at least 1, got {workers}")
+    if scheduler is None or not isinstance(scheduler, str):
+        return
+    if scheduler != "local" and "://" not in scheduler and ":" not in scheduler:
+        raise InputError(
+            f"--scheduler: expected 'local' or a scheduler address such as "
+            f"tcp://10.0.0.5:8786, got {scheduler!r}"
+        )
+    try:
+        import distributed  # noqa: F401
+    except ImportError:  # pragma: no cover - a dependency; only a broken install lacks it
+        raise InputError(
+            "--scheduler needs dask.distributed: pip install 'dask[distributed]'"
+        ) from None
+
+
+def run_tasks(
+    fn: Callable[[Any], Any],
+    items: Sequence[Any],
+    *,
+    jobs: int = 1,
+    scheduler: Any = None,
+    workers: int | None = None,
+    on_result: Callable[[int, Any], Any] | None = None,
+) -> list[Any]:
+    """``[fn(item) for item in items]``, run serially, in a process pool or on Dask.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (it is pickled by reference to the workers).  It should not
+        raise for an item's own failure: return the failure as a result instead.
+    items : sequence
+        Picklable arguments, one task each.
+    jobs : int, optional
+        Local pool size when ``scheduler`` is None; 1 (default) runs in this process.
+    scheduler : None, "local", str or distributed.Client, optional
+        Where to run (module notes).
+    workers : int, optional
+        Worker processes of a ``"local"`` cluster (default: ``jobs`` if above 1, else the
+        number of cores).
+    on_result : callable, optional
+        Called in this process as ``on_result(index, result)`` as each task finishes, in the
+        order they finish (to write a result file or move a progress bar).
+
+    Returns
+    -------
+    list
+        The results in the order of ``items``.
+    """
+    items = list(items)
+    results: list[Any] = [None] * len(items)
+
+    def done(i: int, r: Any) -> None:
+        results[i] = r
+        if on_result is not None:
+            on_result(i, r)
+
+    if not items:
+        return results
+    if scheduler is not None:
+        _run_dask(fn, items, scheduler, workers or (jobs if jobs > 1 else None), done)
+    elif jobs <= 1 or len(items) == 1:
+        for i, item in enumerate(items):
+            done(i, fn(item))
+    else:
+        _run_pool(fn, items, jobs, done)
+    return results
+
+
+def _run_pool(fn, items, jobs, done) -> None:
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(items)))
+    try:
+        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        for fut in as_completed(futures):
+            done(futures[fut], fut.result())
+    except BaseException:  # Ctrl-C or a failed task: stop the workers now, not at their end
+        _terminate_pool(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _terminate_pool(pool: ProcessPoolExecutor) -> None:
+    # Python 3.14 has ProcessPoolExecutor.terminate_workers(); before, the processes are
+    # reachable only through the private _processes map.
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.terminate()
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.join(timeout=1.0)
+            if p.is_alive():
+                p.kill()
+
+
+def _run_dask(fn, items, scheduler, workers, done) -> None:
+    from distributed import Client
+    from distributed import as_completed as dask_completed
+
+    cluster = None
+    if isinstance(scheduler, Client):
+        client, own = scheduler, False
+    elif scheduler == "local":
+        from distributed import LocalCluster
+
+        cluster = LocalCluster(
+            n_workers=workers or os.cpu_count() or 1,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,  # a worker restart notice is not the user's business
+        )
+        client, own = Client(cluster), True
+    else:
+        try:
+            client, own = Client(scheduler, timeout="10s"), True
+        except OSError as exc:
+            raise InputError(f"--scheduler: cannot reach {scheduler}: {exc}") from None
+    futures = []
+    interrupted = False
+    try:
+        # pure=False: a task per item even when two items are equal (each has its own index)
+        futures = client.map(fn, items, pure=False)
+        index = {f.key: i for i, f in enumerate(futures)}
+        for fut in dask_completed(futures):
+            done(index[fut.key], fut.result())
+    except BaseException:
+        interrupted = True
+        with contextlib.suppress(Exception):
+            client.cancel(futures, force=True)
+        if cluster is not None:
+            _kill_cluster(cluster)
+        raise
+    finally:
+        # after Ctrl-C the workers are gone already: do not wait on a clean hand-shake
+        wait = 0.5 if interrupted else 5
+        if own:
+            with contextlib.suppress(BaseException):
+                client.close(timeout=wait)
+        if cluster is not None:
+            with contextlib.suppress(BaseException):
+                cluster.close(timeout=wait)
+
+
+def _kill_cluster(cluster) -> None:
+    """Terminate a LocalCluster's worker processes at once (a clean close waits for tasks)."""
+    import signal
+
+    from distributed.core import Status
+
+    for nanny in list(getattr(cluster, "workers", {}).values()):
+        with contextlib.suppress(Exception):
+            pid = nanny.pid
+            nanny.status = Status.closing  # else the nanny starts a fresh worker at once
+            if pid:
+                os.kill(pid, signal.SIGKILL)
