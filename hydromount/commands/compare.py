@@ -78,6 +78,11 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--jobs", type=int, default=1, metavar="N", help="parallel worker processes (default 1)"
     )
+    p.add_argument(
+        "--scheduler", metavar="local|ADDRESS",
+        help="run the cases as Dask tasks: 'local' (a LocalCluster of --jobs workers, or all "
+             "cores) or a scheduler address tcp://HOST:8786 (docs/study.md)",
+    )  # fmt: skip
     p.set_defaults(handler=_run_report)
 
 
@@ -95,10 +100,22 @@ def _run_report(args: argparse.Namespace) -> int:
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
     manifest = read_manifest(args.manifest)
+    workers = _check_scheduler(args)
     with _progress_bar(len(manifest.cases), "cases") as bar:
-        result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update)
+        result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
+                            scheduler=args.scheduler, workers=workers)  # fmt: skip
     _emit(args, result.summary(), result.to_dict())
     return EXIT_FAILED if result.any_failed else EXIT_OK
+
+
+def _check_scheduler(args: argparse.Namespace) -> int | None:
+    """--scheduler checked; the LocalCluster's size is --jobs when given."""
+    from ..execute import check_scheduler
+    from .study import _quiet_dask
+
+    check_scheduler(args.scheduler)
+    _quiet_dask()
+    return args.jobs if args.scheduler == "local" and args.jobs > 1 else None
 
 
 @command

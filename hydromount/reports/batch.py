@@ -1,10 +1,11 @@
 """The batch validation report: run every case of a manifest, score it, write HTML, CSV and PDF.
 
 ``run_report(manifest_path, out_dir, jobs=1)`` runs the cases (in parallel processes when
-``jobs > 1``), checks each against its thresholds and writes ``DIR/index.html`` (one
-self-contained file), ``DIR/scores.csv`` (one row per case, the scores of ``compare --json``
-flattened) and ``DIR/report.pdf`` (the same figures).  A case that errors is reported with its
-message and the other cases still run.
+``jobs > 1``, as Dask tasks with ``scheduler=``; results in the manifest's order either way),
+checks each against its thresholds and writes ``DIR/index.html`` (one self-contained file),
+``DIR/scores.csv`` (one row per case, the scores of ``compare --json`` flattened) and
+``DIR/report.pdf`` (the same figures).  A case that errors is reported with its message and the
+other cases still run.
 """
 
 from __future__ import annotations
@@ -15,7 +16,6 @@ import math
 import platform
 import traceback
 from collections.abc import Callable, Mapping
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from importlib import metadata
 from pathlib import Path
@@ -24,6 +24,7 @@ from typing import Any
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
+from ..execute import atomic_path, run_tasks
 from .render import ERROR, FAIL, PASS, write_html, write_pdf
 
 __all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
@@ -207,6 +208,8 @@ def run_report(
     out_dir: str | Path,
     jobs: int = 1,
     progress: Callable[[int], Any] | None = None,
+    scheduler: Any = None,
+    workers: int | None = None,
 ) -> ReportResult:
     """Run every case of a manifest and write ``index.html``, ``scores.csv``, ``report.pdf``.
 
@@ -220,6 +223,10 @@ def run_report(
         Parallel worker processes, default 1 (in this process).
     progress : callable, optional
         Called with 1 each time a case finishes (e.g. ``tqdm.update``).
+    scheduler, workers : optional
+        Run the cases as Dask tasks: ``"local"`` (a LocalCluster of ``workers``), a scheduler
+        address or a ``distributed.Client`` (:func:`hydromount.execute.run_tasks`).  The
+        report is the same whichever runs it: the cases are ordered worst first by name.
 
     Raises
     ------
@@ -229,24 +236,21 @@ def run_report(
     manifest = read_manifest(manifest_path)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    outcomes: list[CaseOutcome] = []
-    if jobs <= 1 or len(manifest.cases) == 1:
-        for case in manifest.cases:
-            outcomes.append(evaluate_case(case))
-            if progress:
-                progress(1)
-    else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            futures = [pool.submit(evaluate_case, case) for case in manifest.cases]
-            for fut in as_completed(futures):
-                outcomes.append(fut.result())
-                if progress:
-                    progress(1)
+    tick = (lambda _i, _r: progress(1)) if progress else None
+    outcomes = run_tasks(
+        evaluate_case, manifest.cases, jobs=jobs, scheduler=scheduler, workers=workers,
+        on_result=tick,
+    )  # fmt: skip
     outcomes = _order(outcomes)
     versions = _versions()
-    html_path = write_html(out / "index.html", manifest, outcomes, versions)
-    csv_path = _write_scores_csv(out / "scores.csv", outcomes)
-    pdf_path = write_pdf(out / "report.pdf", manifest, outcomes)
+    # each file under a temporary name, renamed when complete (Ctrl-C leaves no partial file)
+    html_path, csv_path, pdf_path = out / "index.html", out / "scores.csv", out / "report.pdf"
+    with atomic_path(html_path) as tmp:
+        write_html(tmp, manifest, outcomes, versions)
+    with atomic_path(csv_path) as tmp:
+        _write_scores_csv(tmp, outcomes)
+    with atomic_path(pdf_path) as tmp:
+        write_pdf(tmp, manifest, outcomes)
     return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path)
 
 

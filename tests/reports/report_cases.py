@@ -1,0 +1,26 @@
+"""A small manifest for the execution tests: N cases of mount N at several frequencies."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hydromount.datasets import builtin_params
+from hydromount.datasets.synthetic.timehistory import as_measured
+from hydromount.datasets.timehistory import write_timehistory
+from hydromount.simulate import steady_state
+
+
+def write_cases(folder: Path, frequencies=(8.0, 12.0, 16.0), copies: int = 1) -> Path:
+    """Measured records (the same model plus sensor noise, seeded) and their manifest."""
+    params = builtin_params("kim-singh-1993-N")
+    lines = ['title = "execution"', "[thresholds]", "max_abs_K_error_percent = 5.0"]
+    for i, f in enumerate(frequencies):
+        clean = steady_state(params, f, 0.5e-3).to_timehistory()
+        rec = as_measured(clean, cycles=3.5, sample_rate_hz=1000.0, seed=i, start_phase_rad=0.5)
+        write_timehistory(folder / f"m{i}.csv", rec)
+        for c in range(copies):
+            lines += ["[[cases]]", f'name = "{f:g} Hz #{c}"', f'measured = "m{i}.csv"',
+                      'params = "kim-singh-1993-N"']  # fmt: skip
+    path = folder / "manifest.toml"
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
