@@ -133,10 +133,35 @@ def run_tasks(
     return results
 
 
-def _run_pool(fn, items, jobs, done) -> None:
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(items)))
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """Block SIGINT in this thread while a local pool forks its workers: they inherit the mask,
+    so a Ctrl-C at the terminal, which reaches the whole process group, interrupts only this
+    process, which then stops the workers itself.  The block lasts milliseconds.  (Dask's
+    workers are spawned, which resets the mask: they are stopped the same way, but one that is
+    still importing when Ctrl-C comes prints its KeyboardInterrupt.)"""
+    import signal
+    import threading
+
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not (
+        threading.main_thread()
+    ):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
-        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _run_pool(fn, items, jobs, done) -> None:
+    n = min(jobs, len(items))
+    pool = ProcessPoolExecutor(max_workers=n)
+    try:
+        with _sigint_blocked():  # the pool forks its workers on the first submits
+            futures = {pool.submit(fn, item): i for i, item in enumerate(items[:n])}
+        futures.update({pool.submit(fn, item): i for i, item in enumerate(items) if i >= n})
         for fut in as_completed(futures):
             done(futures[fut], fut.result())
     except BaseException:  # Ctrl-C or a failed task: stop the workers now, not at their end
@@ -164,28 +189,21 @@ def _run_dask(fn, items, scheduler, workers, done) -> None:
     from distributed import Client
     from distributed import as_completed as dask_completed
 
-    cluster = None
-    if isinstance(scheduler, Client):
-        client, own = scheduler, False
-    elif scheduler == "local":
-        from distributed import LocalCluster
-
-        cluster = LocalCluster(
-            n_workers=workers or os.cpu_count() or 1,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,  # a worker restart notice is not the user's business
-        )
-        client, own = Client(cluster), True
-    else:
-        try:
-            client, own = Client(scheduler, timeout="10s"), True
-        except OSError as exc:
-            raise InputError(f"--scheduler: cannot reach {scheduler}: {exc}") from None
-    futures = []
+    cluster = client = None
+    own = not isinstance(scheduler, Client)
+    futures: list = []
     interrupted = False
     try:
+        if not own:
+            client = scheduler
+        elif scheduler == "local":
+            cluster = _local_cluster(workers)
+            client = Client(cluster)
+        else:
+            try:
+                client = Client(scheduler, timeout="10s")
+            except OSError as exc:
+                raise InputError(f"--scheduler: cannot reach {scheduler}: {exc}") from None
         # pure=False: a task per item even when two items are equal (each has its own index)
         futures = client.map(fn, items, pure=False)
         index = {f.key: i for i, f in enumerate(futures)}
@@ -193,20 +211,42 @@ def _run_dask(fn, items, scheduler, workers, done) -> None:
             done(index[fut.key], fut.result())
     except BaseException:
         interrupted = True
-        with contextlib.suppress(Exception):
-            client.cancel(futures, force=True)
+        if client is not None:
+            with contextlib.suppress(Exception):
+                client.cancel(futures, force=True)
         if cluster is not None:
             _kill_cluster(cluster)
         raise
     finally:
         # after Ctrl-C the workers are gone already: do not wait on a clean hand-shake
         wait = 0.5 if interrupted else 5
-        if own:
+        if own and client is not None:
             with contextlib.suppress(BaseException):
                 client.close(timeout=wait)
         if cluster is not None:
             with contextlib.suppress(BaseException):
                 cluster.close(timeout=wait)
+            if interrupted:  # else distributed's atexit hook waits 10 s for a clean close
+                from distributed.deploy.spec import SpecCluster
+
+                SpecCluster._instances.discard(cluster)
+
+
+def _local_cluster(workers: int | None):
+    """A LocalCluster of ``workers`` processes with one thread each."""
+    from distributed import LocalCluster
+
+    # no worker at first, then scale: the cluster object exists at once, so a Ctrl-C while
+    # the workers start (seconds on a loaded machine) can still stop them
+    cluster = LocalCluster(
+        n_workers=0,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=logging.ERROR,  # a worker restart notice is not the user's business
+    )
+    cluster.scale(workers or os.cpu_count() or 1)
+    return cluster
 
 
 def _kill_cluster(cluster) -> None:
@@ -215,6 +255,8 @@ def _kill_cluster(cluster) -> None:
 
     from distributed.core import Status
 
+    with contextlib.suppress(Exception):
+        cluster.scale(0)  # no more workers to start
     for nanny in list(getattr(cluster, "workers", {}).values()):
         with contextlib.suppress(Exception):
             pid = nanny.pid

@@ -13,7 +13,7 @@ from hydromount.reports.batch import run_report
 from hydromount.study import read_study, run_study
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "reports"))
-from report_cases import write_cases  # noqa: E402
+from report_cases import write_cases
 
 pytestmark = pytest.mark.slow
 

@@ -47,7 +47,8 @@ def test_files_written(serial):
     csv = pd.read_csv(out / "results.csv", comment="#")
     assert np.allclose(csv["K [N/mm]"], result.table["K [N/mm]"], rtol=1e-15)  # repr round-trips
     record = read_toml(out / "study.toml")
-    assert record["study"]["variants"] == 6 and len(record["variants"]) == 6
+    assert record["study"]["variants"] == 6
+    assert len(record["variants"]) == 6
     assert (out / "study.png").read_bytes().startswith(b"\x89PNG")
     assert not [p for p in out.rglob("*.tmp*")]
 
