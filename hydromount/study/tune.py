@@ -37,6 +37,9 @@ DEFAULT_SPAN = 5.0
 DIFF_STEP = 1e-3
 #: Relative step of the reported sensitivity matrix (central differences).
 SENS_STEP = 1e-2
+#: Above this condition number of the elasticity matrix, the summary says the targets are
+#: not independent in the free names.
+ILL_CONDITIONED = 100.0
 
 
 def default_tune_bounds(start: float) -> tuple[float, float]:
@@ -84,12 +87,19 @@ class TuneResult:
     def elasticity(self) -> np.ndarray:
         return self.sensitivity * self.values[None, :] / self.achieved[:, None]
 
+    @property
+    def condition(self) -> float | None:
+        """Condition number of the elasticity matrix (None when it is not finite): large means
+        the targets cannot be set independently with these free names."""
+        c = float(np.linalg.cond(self.elasticity))
+        return c if np.isfinite(c) else None
+
     def to_dict(self) -> dict[str, Any]:
         """The ``tune --json`` object."""
         return {
             "parameters": {
                 n: {"start": float(s), "value": float(v), "low": lo, "high": hi,
-                    "at_bound": bool(np.isclose(v, lo, rtol=1e-6) or np.isclose(v, hi, rtol=1e-6))}
+                    "at_bound": _at_bound(v, lo, hi)}
                 for n, s, v, (lo, hi) in zip(self.free, self.start, self.values, self.bounds,
                                               strict=True)
             },
@@ -103,6 +113,7 @@ class TuneResult:
                             for t, row in zip(self.targets, self.sensitivity, strict=True)},
             "elasticity": {t.name: dict(zip(self.free, map(float, row), strict=True))
                            for t, row in zip(self.targets, self.elasticity, strict=True)},
+            "elasticity_condition": self.condition,
             "amplitude_mm": self.amplitude_m * 1e3,
             "tolerance_percent": self.tolerance_percent,
             "evaluations": self.evaluations,
@@ -117,8 +128,7 @@ class TuneResult:
                  f"{self.evaluations} evaluations in {self.seconds:.1f} s ({self.message})",
                  "design values:"]  # fmt: skip
         for n, s, v, (lo, hi) in zip(self.free, self.start, self.values, self.bounds, strict=True):
-            edge = "  AT A BOUND" if np.isclose(v, lo, rtol=1e-6) or np.isclose(v, hi, rtol=1e-6) \
-                else ""  # fmt: skip
+            edge = "  AT A BOUND (widen it with --bounds)" if _at_bound(v, lo, hi) else ""
             lines.append(f"  {n:<{w}}  {s:>10.5g} -> {v:<10.5g} [{lo:.4g}, {hi:.4g}]{edge}")
         tw = max(len(t.name) for t in self.targets)
         lines.append("targets:")
@@ -134,6 +144,11 @@ class TuneResult:
         for t, srow, erow in zip(self.targets, self.sensitivity, self.elasticity, strict=True):
             cells = "".join(f"  {s:>12.4g} ({e:+6.3f})" for s, e in zip(srow, erow, strict=True))
             lines.append(f"  {t.name:<{tw}}{cells}")
+        c = self.condition
+        if len(self.free) > 1 and len(self.targets) > 1 and (c is None or c > ILL_CONDITIONED):
+            lines.append(f"  the elasticities are nearly dependent (condition number "
+                         f"{'inf' if c is None else f'{c:.3g}'}): these free names cannot set "
+                         "these targets independently")  # fmt: skip
         return "\n".join(lines)
 
     def tuned_params(self) -> MountParams:
@@ -149,6 +164,12 @@ class TuneResult:
             "when": datetime.now(timezone.utc).isoformat(timespec="seconds"),
         }  # fmt: skip
         return dataclasses.replace(self.params, provenance=prov)
+
+
+def _at_bound(v: float, lo: float, hi: float) -> bool:
+    """Within 1e-4 of the range's width of an end (the fit's bound transform never quite
+    reaches it)."""
+    return bool(min(v - lo, hi - v) <= 1e-4 * (hi - lo))
 
 
 def _ident(dotted: str) -> str:
