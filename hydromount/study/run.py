@@ -254,10 +254,6 @@ def run_study(
     run_tasks(run_variant, tasks, jobs=jobs, scheduler=scheduler, workers=workers,
               on_result=finished)  # fmt: skip
     done: list[VariantRun] = [r for r in runs if r is not None]
-    for v, run in zip(spec.variants, done, strict=True):
-        for message in run.warnings:
-            warnings.warn(f"variant {v.index} ({v.label()}): {message}", RangeWarning,
-                          stacklevel=2)  # fmt: skip
     table = assemble(spec, done)
     where = _where(scheduler, workers, jobs)
     seconds = time.perf_counter() - t0
@@ -275,6 +271,10 @@ def run_study(
         paths["figure"] = out / "study.png"
         with atomic_path(paths["figure"]) as tmp:
             plot_study(spec, table, tmp)
+    for v, run in zip(spec.variants, done, strict=True):  # after the files: -W error keeps them
+        for message in run.warnings:
+            warnings.warn(f"variant {v.index} ({v.label()}): {message}", RangeWarning,
+                          stacklevel=2)  # fmt: skip
     return StudyResult(spec, table, done, reused, seconds, paths, where)
 
 

@@ -4,8 +4,8 @@ Target names (the value's unit is in the name or given here):
 
 - ``peak_loss_frequency_Hz``: f̂_φ, where φ_K(f) peaks at the amplitude X [Hz];
 - ``peak_loss_deg``: φ̂_K, the peak loss angle [deg];
-- ``K_at_<F>Hz``: |K*| at F Hz [N/mm] (``K_at_15Hz=300``);
-- ``phi_K_at_<F>Hz``: φ_K at F Hz [deg].
+- ``K_at_<F>Hz``: |K*| at F Hz [N/mm] (``K_at_15Hz=300``; also written ``K_at_Hz=15:300``);
+- ``phi_K_at_<F>Hz``: φ_K at F Hz [deg] (``phi_K_at_20Hz=30`` or ``phi_K_at_Hz=20:30``).
 
 The peak is found on a coarse sweep over the search range (default 1–50 Hz, the paper's),
 then refined by a bounded Brent search on φ_K(f) between the coarse neighbours of the largest
@@ -48,11 +48,16 @@ def parse_target(text: str) -> Target:
 
     >>> parse_target("K_at_15Hz=300")
     Target(name='K_at_15Hz', value=300.0, unit='N/mm', frequency_hz=15.0)
+    >>> parse_target("K_at_Hz=15:300") == parse_target("K_at_15Hz=300")
+    True
     """
     name, eq, val = text.partition("=")
     name = name.strip()
+    if name in ("K_at_Hz", "phi_K_at_Hz") and ":" in val:  # the F:VALUE spelling
+        f_text, _colon, val = val.partition(":")
+        name = f"{name[:-3]}_{f_text.strip()}Hz"
     expected = ("expected NAME=VALUE with NAME one of peak_loss_frequency_Hz, peak_loss_deg, "
-                "K_at_<F>Hz [N/mm], phi_K_at_<F>Hz [deg]")  # fmt: skip
+                "K_at_<F>Hz [N/mm], phi_K_at_<F>Hz [deg] (or K_at_Hz=F:VALUE)")  # fmt: skip
     if not eq:
         raise InputError(f"--target: {expected}, got {text!r}")
     try:

@@ -85,3 +85,25 @@ def test_cli_bad_scheduler_exit_2(tmp_path, capsys):
     path = write_study(tmp_path)
     assert main(["study", str(path), "-o", str(tmp_path), "--scheduler", "nowhere"]) == 2
     assert "scheduler" in capsys.readouterr().err
+
+
+def test_a_failed_variant_is_its_rows_status(tmp_path, monkeypatch):
+    import hydromount.simulate
+    from hydromount.errors import DomainError
+
+    real = hydromount.simulate.sweep
+
+    def sweep(params, f, x, **kw):  # the variant with the longest track cannot be solved
+        if params.get("track.paths.0.length_cm") == 20.0:
+            raise DomainError("V2 left its domain (stand-in)")
+        return real(params, f, x, **kw)
+
+    monkeypatch.setattr(hydromount.simulate, "sweep", sweep)
+    spec = read_study(write_study(tmp_path))
+    result = run_study(spec, tmp_path / "out", figure=True)
+    bad = result.table[result.table["track.paths.0.length_cm"] == 20.0]
+    assert len(bad) == 24  # 2 variants × 12 points, none dropped
+    assert bad["status"].str.startswith("failed: DomainError: V2 left").all()
+    assert bad["K [N/mm]"].isna().all()
+    assert (result.table[result.table["track.paths.0.length_cm"] < 20.0]["status"] == "ok").all()
+    assert result.to_dict()["failed_variants"] == 2
