@@ -16,7 +16,7 @@ def write_cases(folder: Path, frequencies=(8.0, 12.0, 16.0), copies: int = 1) ->
     lines = ['title = "execution"', "[thresholds]", "max_abs_K_error_percent = 5.0"]
     for i, f in enumerate(frequencies):
         clean = steady_state(params, f, 0.5e-3).to_timehistory()
-        rec = as_measured(clean, cycles=3.5, sample_rate_hz=1000.0, seed=i, start_phase_rad=0.5)
+        rec = as_measured(clean, cycles=2.5, sample_rate_hz=600.0, seed=i, start_phase_rad=0.5)
         write_timehistory(folder / f"m{i}.csv", rec)
         for c in range(copies):
             lines += ["[[cases]]", f'name = "{f:g} Hz #{c}"', f'measured = "m{i}.csv"',
