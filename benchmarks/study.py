@@ -59,6 +59,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3, help="timed runs of each (default 3)")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster workers (default 2)")
+    ap.add_argument("--scheduler", metavar="ADDRESS",
+                    help="time an existing cluster instead of a LocalCluster")  # fmt: skip
     args = ap.parse_args()
     import distributed
 
@@ -72,10 +74,15 @@ def main() -> None:
     one = [sweep(p, f, x).seconds for _ in range(args.repeat)]
 
     t0 = time.perf_counter()
-    cluster = distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                       processes=True, dashboard_address=None,
-                                       silence_logs=40)  # fmt: skip
-    client = distributed.Client(cluster)
+    cluster = None
+    if args.scheduler:
+        client = distributed.Client(args.scheduler)
+        args.workers = len(client.scheduler_info()["workers"])
+    else:
+        cluster = distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
+                                           processes=True, dashboard_address=None,
+                                           silence_logs=40)  # fmt: skip
+        client = distributed.Client(cluster)
     start = time.perf_counter() - t0
     t0 = time.perf_counter()
     client.gather(client.map(_warm, range(4 * args.workers), pure=False))
@@ -94,7 +101,8 @@ def main() -> None:
         serial.append(timed())
         dask.append(timed(scheduler=client))
     client.close()
-    cluster.close()
+    if cluster is not None:
+        cluster.close()
     shutil.rmtree(tmp)
     points = len(spec.variants) * spec.points
     s, d, o = statistics.median(serial), statistics.median(dask), statistics.median(one)
@@ -103,10 +111,11 @@ def main() -> None:
           f"= {o / spec.points * 1e3:.3f} ms a point")  # fmt: skip
     print(f"serial study:   median {s:.3f} s ({', '.join(f'{v:.2f}' for v in serial)}) "
           f"= {s / points * 1e3:.3f} ms a point, {s / points / (o / spec.points):.2f}× a sweep's")
-    print(f"LocalCluster ({args.workers} workers): median {d:.3f} s "
+    where = f"scheduler {args.scheduler}" if args.scheduler else "LocalCluster"
+    print(f"{where} ({args.workers} workers): median {d:.3f} s "
           f"({', '.join(f'{v:.2f}' for v in dask)}) = {d / points * 1e3:.3f} ms a point")
     print(f"  cluster start-up {start:.2f} s, worker warm-up {warm:.2f} s (not in the timing)")
-    print(f"speed-up serial / LocalCluster: {s / d:.2f}× (target ≥ 1.7× on 2 idle cores)")
+    print(f"speed-up serial / {where}: {s / d:.2f}× (target ≥ 1.7× on 2 idle cores)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")
     np.testing.assert_array_less(0, d)
 
