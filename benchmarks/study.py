@@ -109,11 +109,15 @@ def main() -> None:
     print(f"study: {len(spec.variants)} variants × {spec.points} points = {points} points")
     print(f"single sweep of the map ({spec.points} points): median {o:.3f} s "
           f"= {o / spec.points * 1e3:.3f} ms a point")  # fmt: skip
-    print(f"serial study:   median {s:.3f} s ({', '.join(f'{v:.2f}' for v in serial)}) "
-          f"= {s / points * 1e3:.3f} ms a point, {s / points / (o / spec.points):.2f}× a sweep's")
+    print(
+        f"serial study:   median {s:.3f} s ({', '.join(f'{v:.2f}' for v in serial)}) "
+        f"= {s / points * 1e3:.3f} ms a point, {s / points / (o / spec.points):.2f}× a sweep's"
+    )
     where = f"scheduler {args.scheduler}" if args.scheduler else "LocalCluster"
-    print(f"{where} ({args.workers} workers): median {d:.3f} s "
-          f"({', '.join(f'{v:.2f}' for v in dask)}) = {d / points * 1e3:.3f} ms a point")
+    print(
+        f"{where} ({args.workers} workers): median {d:.3f} s "
+        f"({', '.join(f'{v:.2f}' for v in dask)}) = {d / points * 1e3:.3f} ms a point"
+    )
     print(f"  cluster start-up {start:.2f} s, worker warm-up {warm:.2f} s (not in the timing)")
     print(f"speed-up serial / {where}: {s / d:.2f}× (target ≥ 1.7× on 2 idle cores)")
     print(f"load average after: {os.getloadavg()[0]:.2f}")

@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 from . import __version__
 from .commands import compare, identify, simulate  # noqa: F401  (importing registers them)
-from .commands import study  # noqa: F401  (study, tune)
+from .commands import study as _study  # noqa: F401  (registers study, tune)
 from .commands.common import _COMMANDS, _FIT_COMMANDS, EXIT_BAD_INPUT
 from .errors import DomainError, InputError, RangeWarning
 

@@ -64,8 +64,8 @@ def test_cli_tune_writes_tuned_file(tmp_path, capsys):
     from hydromount.datasets import load_params
 
     out = tmp_path / "tuned.toml"
-    code = main(["tune", "kim-singh-1993-N", "--free", LENGTH, "--target",
-                 "peak_loss_frequency_Hz=11", "--search", "2:30", "-o", str(out), "--json"])  # fmt: skip
+    code = main(["tune", "kim-singh-1993-N", "--free", LENGTH, "--search", "2:30",
+                 "--target", "peak_loss_frequency_Hz=11", "-o", str(out), "--json"])  # fmt: skip
     d = json.loads(capsys.readouterr().out)
     assert code == 0
     assert d["targets"]["peak_loss_frequency_Hz"]["met"]
