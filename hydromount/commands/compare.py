@@ -85,6 +85,11 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
         help="also write JUnit XML: one testcase per case, <failure> with the failed "
         "thresholds, <error> for a case that could not run",
     )
+    p.add_argument(
+        "--scheduler", metavar="local|ADDRESS",
+        help="run the cases as Dask tasks: 'local' (a LocalCluster of --jobs workers, or all "
+             "cores) or a scheduler address tcp://HOST:8786 (docs/study.md)",
+    )  # fmt: skip
     p.set_defaults(handler=_run_report)
 
 
@@ -106,8 +111,10 @@ def _run_report(args: argparse.Namespace) -> int:
         from ..reports.junit import check_junit_path
 
         check_junit_path(args.junit)
+    workers = _check_scheduler(args)
     with _progress_bar(len(manifest.cases), "cases") as bar:
-        result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update)
+        result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
+                            scheduler=args.scheduler, workers=workers)  # fmt: skip
     data, text = result.to_dict(), result.summary()
     if args.junit:
         from ..reports.junit import write_junit
@@ -116,6 +123,16 @@ def _run_report(args: argparse.Namespace) -> int:
         text += f"\nJUnit XML: {args.junit}"
     _emit(args, text, data)
     return EXIT_FAILED if result.any_failed else EXIT_OK
+
+
+def _check_scheduler(args: argparse.Namespace) -> int | None:
+    """--scheduler checked; the LocalCluster's size is --jobs when given."""
+    from ..execute import check_scheduler
+    from .study import _quiet_dask
+
+    check_scheduler(args.scheduler)
+    _quiet_dask()
+    return args.jobs if args.scheduler == "local" and args.jobs > 1 else None
 
 
 @command
