@@ -35,6 +35,7 @@ __all__ = ["CHAMBERS", "ComplianceData", "read_compliance"]
 
 #: The two chambers of the mount (#1 under the top element, #2 above the bellow).
 CHAMBERS = ("upper", "lower")
+_MAX_TUBE_M = 10.0  # a sight glass wider than this is a typo (and 1e308 m would overflow)
 _KNOWN_META = ("chamber", "tube_diameter", "p_atm", "temperature", "specimen")
 
 
@@ -144,9 +145,10 @@ def read_compliance(path: str | Path) -> ComplianceData:
     v_col = _one_of(table, ("volume", "level_drop"), "volume")
 
     tube = table.meta_quantity("tube_diameter", "length", default_unit="mm")
-    if tube is not None and not tube > 0:
+    if tube is not None and not 0 < tube < _MAX_TUBE_M:
         raise table.error(
-            f"metadata 'tube_diameter' must be positive, got '{table.meta('tube_diameter')}'",
+            f"metadata 'tube_diameter' must be positive and below {_MAX_TUBE_M:g} m (a "
+            f"sight glass), got '{table.meta('tube_diameter')}'",
             row=table.metadata_lines["tube_diameter"],
         )
     if v_col.name == "level_drop" and tube is None:

@@ -1,11 +1,13 @@
 """The one CSV layer under every hydromount file reader.
 
 A hydromount CSV starts with metadata lines ``# key: value`` (the first is
-``# hydromount: KIND``), then a header row of ``name [unit]`` columns, then data rows.  This
-module reads that shape with the standard :mod:`csv` module — not pandas, whose ``read_csv``
-pads short rows with NaN and can drop bad lines without a word — and keeps every line number,
-so that a reader can say ``file:line: column 'dp [kPa]': 'abc' is not a number`` and count every
-row it leaves out.
+``# hydromount: KIND``), then a header row of ``name [unit]`` columns, then data rows, the
+cells separated by commas, semicolons or tabs (a decimal comma with the latter two).  The
+numbers are parsed by pandas' C parser, but pandas never decides about a row: this layer
+numbers every line, counts every row's cells (``read_csv`` pads a short row with NaN and cuts a
+long one) and reads a bad cell's text from its line, so that a reader can say
+``file:line: column 'dp [kPa]': 'abc' is not a number`` and count every row it leaves out.
+An ``.xlsx`` workbook is read into the same shape (:mod:`hydromount.datasets.xlsx`).
 """
 
 from __future__ import annotations
@@ -14,17 +16,22 @@ import csv
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import InputError, LeftOutRow
-from .units import UnitProblem, parse_quantity, to_si
+from ._cells import MAX_CELL_CHARS, CsvCells, ListCells, to_float
+from .units import UnitProblem, parse_quantity, pressure_reference, to_si
 
-__all__ = ["KINDS", "Column", "RawTable", "read_table"]
+__all__ = ["KINDS", "Column", "RawTable", "header_columns", "parse_metadata", "read_table"]
 
 KINDS = ("compliance", "track", "rubber", "timehistory", "sweep")
+
+#: Whether a pressure column or metadata value is absolute or gauge (a unit's mark must agree).
+_REFERENCES = {"p_abs": "absolute", "p1": "absolute", "p2": "absolute", "p_gauge": "gauge"}
+_META_REFERENCES = {"p_atm": "absolute"}
 
 _HEADER = re.compile(r"^\s*([^\[\]]+?)\s*(?:\[([^\[\]]*)\])?\s*$")
 
@@ -55,10 +62,10 @@ class RawTable:
         The line number of each metadata key.
     columns : list of Column
         The header.
-    rows : list of list of str
-        The data rows (cells stripped), one per non-blank line.
-    lines : list of int
-        Line number (1-based) of each data row.
+    header_line : int
+        The header's line number.
+    cells : CsvCells or ListCells
+        The data rows (one per non-blank, non-comment line) and their line numbers.
     """
 
     path: str
@@ -67,8 +74,12 @@ class RawTable:
     metadata_lines: dict[str, int]
     columns: list[Column]
     header_line: int
-    rows: list[list[str]] = field(default_factory=list)
-    lines: list[int] = field(default_factory=list)
+    cells: CsvCells | ListCells
+
+    @property
+    def lines(self) -> np.ndarray:
+        """Line number (1-based) of each data row."""
+        return self.cells.lines
 
     # ---- metadata
     def error(self, message: str, **where) -> InputError:
@@ -94,6 +105,10 @@ class RawTable:
         text = self.meta(key, required=required)
         if text is None:
             return default
+        if quantity == "pressure" and key in _META_REFERENCES:
+            parts = text.split(None, 1)
+            if len(parts) == 2:
+                self._check_reference(parts[1], _META_REFERENCES[key], row=self.metadata_lines[key])
         try:
             return parse_quantity(text, quantity, default_unit)
         except UnitProblem as exc:
@@ -130,12 +145,26 @@ class RawTable:
             )
         return col
 
+    def _check_reference(self, unit: str, expected: str | None, **where) -> None:
+        """A gauge unit (``psig``) where an absolute pressure is expected, or the reverse."""
+        _base, ref = pressure_reference(unit)
+        if ref is not None and expected is not None and ref != expected:
+            other = "p_gauge" if ref == "gauge" else "p_abs"
+            raise self.error(
+                f"unit '{unit}' marks {'a gauge' if ref == 'gauge' else 'an absolute'} "
+                f"pressure: this column holds {expected} pressures (write '{_base}', or give "
+                f"the readings in a '{other} [{unit}]' column)",
+                **where,
+            )
+
     def _conversion(self, col: Column, quantity: str) -> tuple[float, float]:
         unit = col.unit
         if unit is None:
             if quantity == "dimensionless":
                 return 1.0, 0.0
             raise self.error(f"no unit: expected '{col.name} [unit]'", column=col.text)
+        if quantity == "pressure":
+            self._check_reference(unit, _REFERENCES.get(col.name), column=col.text)
         try:
             one = to_si(1.0, unit, quantity)
             zero = to_si(0.0, unit, quantity)
@@ -170,59 +199,77 @@ class RawTable:
         """
         optional = {k: v for k, v in (optional or {}).items() if v[0] is not None}
         conv = {k: self._conversion(c, q) for k, (c, q) in {**required, **optional}.items()}
-        out: dict[str, list[float]] = {k: [] for k in conv}
-        kept: list[int] = []
-        left: list[LeftOutRow] = []
+        cells = self.cells
+        raw = cells.floats(sorted({c.index for c, _q in (*required.values(), *optional.values())}))
+        reasons: dict[int, str] = self._bad_lengths()
+        bad = np.zeros(len(cells), dtype=bool)
+        bad[list(reasons)] = True
+        out: dict[str, np.ndarray] = {}
+        for key, (col, _q) in required.items():
+            scale, offset = conv[key]
+            with np.errstate(over="ignore", invalid="ignore"):
+                si = raw[col.index] * scale + offset
+            new = ~np.isfinite(si) & ~bad
+            if new.any():
+                where = np.flatnonzero(new)
+                for i, text in zip(where, cells.texts(col.index, where), strict=True):
+                    reasons[int(i)] = f"column '{col.text}': {_why(text, cells.decimal)}"
+                bad |= new
+            out[key] = si
+        for key, (col, _q) in optional.items():
+            scale, offset = conv[key]
+            with np.errstate(over="ignore", invalid="ignore"):
+                si = raw[col.index] * scale + offset
+            si[~np.isfinite(si)] = math.nan
+            out[key] = si
+        keep = ~bad
+        values = {k: v[keep] for k, v in out.items()}
+        left = [LeftOutRow(int(cells.lines[i]), reasons[i]) for i in sorted(reasons)]
+        return values, cells.lines[keep], left
+
+    def _bad_lengths(self) -> dict[int, str]:
+        """Rows whose cell count differs from the header's (trailing empty cells do not count)."""
         ncol = len(self.columns)
-        for cells, line in zip(self.rows, self.lines, strict=True):
-            if len(cells) != ncol:
-                left.append(LeftOutRow(line, f"has {len(cells)} cells, the header has {ncol}"))
-                continue
-            row_values: dict[str, float] = {}
-            reason = None
-            for key, (col, _q) in required.items():
-                v, why = _number(cells[col.index])
-                if why:
-                    reason = f"column '{col.text}': {why}"
-                    break
-                row_values[key] = v
-            if reason:
-                left.append(LeftOutRow(line, reason))
-                continue
-            for key, (col, _q) in optional.items():
-                v, why = _number(cells[col.index])
-                row_values[key] = math.nan if why else v
-            for key, v in row_values.items():
-                scale, offset = conv[key]
-                out[key].append(v * scale + offset)
-            kept.append(line)
-        values = {k: np.asarray(v, dtype=float) for k, v in out.items()}
-        return values, np.asarray(kept, dtype=int), left
+        out = {}
+        for i in np.flatnonzero(self.cells.ncells != ncol):
+            cells = self.cells.row_cells(int(i))
+            if len(cells) > ncol and not any(cells[ncol:]):
+                continue  # '1;2;;' from a spreadsheet with empty columns after the data
+            out[int(i)] = f"has {len(cells)} cells, the header has {ncol}"
+        return out
 
     def text_column(self, col: Column | None) -> dict[int, str]:
         """Cells of a text column by line number (empty dict if the column is absent)."""
         if col is None:
             return {}
-        return {
-            line: cells[col.index] if col.index < len(cells) else ""
-            for cells, line in zip(self.rows, self.lines, strict=True)
-        }
+        texts = self.cells.texts(col.index, range(len(self.cells)))
+        return dict(zip(self.cells.lines.tolist(), texts, strict=True))
 
 
-def _number(cell: str) -> tuple[float, str | None]:
+def _show(text: str) -> str:
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def _why(cell: str, decimal: str = ".") -> str:
     if cell == "":
-        return math.nan, "empty"
-    try:
-        v = float(cell)
-    except ValueError:
-        return math.nan, f"'{cell}' is not a number"
+        return "empty"
+    v = to_float(cell, decimal)
+    if math.isnan(v) and cell.strip().lower().lstrip("+-") not in ("nan",):
+        hint = ""
+        if decimal == "," and "." in cell:
+            hint = " (this file's decimal mark is a comma)"
+        return f"'{_show(cell)}' is not a number{hint}"
     if not math.isfinite(v):
-        return math.nan, f"'{cell}' is not a finite number"
-    return v, None
+        return f"'{_show(cell)}' is not a finite number"
+    return f"'{_show(cell)}' is out of range once converted to SI units"
 
 
 def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
-    """Read a hydromount CSV of the given KIND (or one of several kinds).
+    """Read a hydromount CSV (comma, semicolon or tab) or xlsx file of the given KIND(s).
+
+    The separator is the one of ``,``, ``;`` and TAB that the header row holds most of; with
+    ``;`` or TAB, a comma between digits in the data makes the comma the decimal mark
+    (``1,5;2,25``).  A ``.xlsx`` file goes through :func:`hydromount.datasets.xlsx.read_xlsx`.
 
     Raises
     ------
@@ -233,48 +280,87 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
     kinds = (kind,) if isinstance(kind, str) else tuple(kind)
     p = Path(path)
     name = str(path)
+    if p.suffix.lower() in (".xlsx", ".xlsm"):
+        from .xlsx import read_xlsx
+
+        return read_xlsx(p, kinds)
     try:
-        text = p.read_text(encoding="utf-8-sig")
+        raw = p.read_bytes()
     except FileNotFoundError:
         raise InputError("no such file", file=name) from None
     except IsADirectoryError:
         raise InputError("is a directory, expected a CSV file", file=name) from None
-    except UnicodeDecodeError:
-        raise InputError("is not a text file (not UTF-8)", file=name) from None
-    lines = text.splitlines()
-    if not any(line.strip() for line in lines):
+    if raw.startswith(b"\xef\xbb\xbf"):
+        raw = raw[3:]
+    try:
+        raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise InputError("is not a text file (not UTF-8)", file=name, row=line) from None
+    if b"\r" in raw:
+        raw = raw.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    if not raw.strip():
         raise InputError("the file is empty", file=name)
 
+    pos, number = 0, 0
+    head: list[tuple[int, str]] = []
+    while pos < len(raw):
+        nl = raw.find(b"\n", pos)
+        nl = len(raw) if nl < 0 else nl
+        number += 1
+        text = raw[pos:nl].decode("utf-8")
+        pos = nl + 1
+        head.append((number, text))
+        if text.strip() and not text.strip().startswith("#"):
+            break
+    found_kind, metadata, meta_lines = parse_metadata(head, kinds, name)
+    header_line, header_text = head[-1]
+    if not header_text.strip() or header_text.strip().startswith("#"):
+        raise InputError("no header row after the metadata lines", file=name)
+    sep = max((",", ";", "\t"), key=lambda c: (header_text.count(c), c == ","))
+    header = next(csv.reader([header_text], delimiter=sep))
+    columns = header_columns(header, name, header_line)
+    cells = _data_cells(raw[pos:], header_line, sep, len(columns), name, columns)
+    if not len(cells):
+        raise InputError("no data rows after the header", file=name, row=header_line)
+    return RawTable(name, found_kind, metadata, meta_lines, columns, header_line, cells)
+
+
+def parse_metadata(
+    head: Sequence[tuple[int, str]], kinds: Sequence[str], name: str
+) -> tuple[str, dict[str, str], dict[str, int]]:
+    """The ``# key: value`` lines before the header: the KIND, the other keys, their lines."""
     metadata: dict[str, str] = {}
     meta_lines: dict[str, int] = {}
     found_kind = None
-    i = 0
-    while i < len(lines):
-        raw = lines[i].strip()
-        if not raw:
-            i += 1
-            continue
+    for number, text in head:
+        raw = text.strip()
         if not raw.startswith("#"):
-            break
+            continue
+        if len(raw) > MAX_CELL_CHARS:
+            raise InputError(
+                f"metadata line is {len(raw)} characters long (at most {MAX_CELL_CHARS})",
+                file=name,
+                row=number,
+            )
         body = raw.lstrip("#").strip()
-        if ":" in body:
-            key, value = body.split(":", 1)
-            key, value = key.strip(), value.strip()
-            if found_kind is None:
-                if key != "hydromount":
-                    raise InputError(
-                        f"the first metadata line must be '# hydromount: KIND' "
-                        f"(KIND one of {', '.join(kinds)}), got '{raw}'",
-                        file=name,
-                        row=i + 1,
-                    )
-                found_kind = value
-            elif key in metadata:
-                raise InputError(f"metadata key '{key}' is given twice", file=name, row=i + 1)
-            else:
-                metadata[key] = value
-                meta_lines[key] = i + 1
-        i += 1
+        if ":" not in body:
+            continue
+        key, value = (part.strip() for part in body.split(":", 1))
+        if found_kind is None:
+            if key != "hydromount":
+                raise InputError(
+                    f"the first metadata line must be '# hydromount: KIND' "
+                    f"(KIND one of {', '.join(kinds)}), got '{_show(raw)}'",
+                    file=name,
+                    row=number,
+                )
+            found_kind = value
+        elif key in metadata:
+            raise InputError(f"metadata key '{key}' is given twice", file=name, row=number)
+        else:
+            metadata[key] = value
+            meta_lines[key] = number
     if found_kind is None:
         raise InputError(
             f"not a hydromount CSV: the first line must be '# hydromount: KIND' "
@@ -288,17 +374,20 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
             file=name,
             row=1,
         )
-    if i >= len(lines):
-        raise InputError("no header row after the metadata lines", file=name)
-    header_line = i + 1
-    reader = csv.reader(lines[i:])
-    header = next(reader)
+    return found_kind, metadata, meta_lines
+
+
+def header_columns(header: Sequence[str], name: str, header_line: int) -> list[Column]:
+    """The header's ``name [unit]`` cells (empty cells after the last one are dropped)."""
+    header = list(header)
+    while len(header) > 1 and not header[-1].strip():
+        header.pop()
     columns = []
     for j, cell in enumerate(header):
         m = _HEADER.match(cell)
-        if not m or not m.group(1):
+        if not m or not m.group(1) or len(cell) > MAX_CELL_CHARS:
             raise InputError(
-                f"header cell {j + 1} '{cell}' is not of the form 'name [unit]'",
+                f"header cell {j + 1} '{_show(cell)}' is not of the form 'name [unit]'",
                 file=name,
                 row=header_line,
             )
@@ -306,14 +395,75 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
         columns.append(
             Column(j, cell.strip(), m.group(1).strip(), None if unit is None else unit.strip())
         )
-    table = RawTable(name, found_kind, metadata, meta_lines, columns, header_line)
-    for k, cells in enumerate(reader, start=header_line + 1):
-        if not any(c.strip() for c in cells):
-            continue
-        if cells and cells[0].lstrip().startswith("#"):
-            continue
-        table.rows.append([c.strip() for c in cells])
-        table.lines.append(k)
-    if not table.rows:
-        raise InputError("no data rows after the header", file=name, row=header_line)
-    return table
+    return columns
+
+
+_SPECIAL = np.zeros(256, dtype=bool)
+_SPECIAL[[ord(c) for c in "# \t,;\n"]] = True
+_DECIMAL_COMMA = re.compile(rb"\d,\d")
+
+
+def _data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, columns):
+    """The data section as a cell store, blank and comment lines removed, every line numbered."""
+    decimal = "," if sep != "," and _DECIMAL_COMMA.search(data) else "."
+    if b'"' in data:  # quoted cells: the csv module splits them (slower, rare in bench files)
+        rows, lines = [], []
+        for k, cells in enumerate(
+            csv.reader(data.decode("utf-8").split("\n"), delimiter=sep), start=header_line + 1
+        ):
+            if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
+                continue
+            rows.append([c.strip() for c in cells])
+            lines.append(k)
+        store = ListCells(rows, lines, decimal)
+        long_rows = [i for i, r in enumerate(rows) if sum(map(len, r)) > MAX_CELL_CHARS]
+        _check_long(store, long_rows, name, columns)
+        return store
+    starts, ends = _line_bounds(data)
+    arr = np.frombuffer(data, dtype=np.uint8)
+    first = np.full(len(starts), ord("\n"), dtype=np.uint8)
+    nonempty = ends > starts
+    first[nonempty] = arr[starts[nonempty]]
+    skip = []
+    for i in np.flatnonzero(_SPECIAL[first]):
+        text = data[starts[i] : ends[i]].decode("utf-8")
+        if not text.replace(sep, "").strip() or text.lstrip().startswith("#"):
+            skip.append(int(i))
+    numbers = np.arange(header_line + 1, header_line + 1 + len(starts))
+    if skip:
+        pieces, prev = [], 0
+        for i in skip:
+            pieces.append(data[prev : starts[i]])
+            prev = ends[i] + 1
+        pieces.append(data[prev:])
+        data = b"".join(pieces)
+        numbers = np.delete(numbers, skip)
+        starts, ends = _line_bounds(data)
+    store = CsvCells(data, numbers, starts, ends, sep, decimal, ncol)
+    _check_long(store, np.flatnonzero(ends - starts > MAX_CELL_CHARS), name, columns)
+    return store
+
+
+def _line_bounds(data: bytes) -> tuple[np.ndarray, np.ndarray]:
+    arr = np.frombuffer(data, dtype=np.uint8)
+    nl = np.flatnonzero(arr == ord("\n"))
+    starts = np.concatenate(([0], nl + 1))
+    ends = np.concatenate((nl, [len(data)]))
+    if starts[-1] >= len(data):  # the file ends with a newline
+        starts, ends = starts[:-1], ends[:-1]
+    return starts, ends
+
+
+def _check_long(store, candidates, name: str, columns) -> None:
+    """A cell longer than MAX_CELL_CHARS is an error naming its line and column."""
+    for i in candidates:
+        for j, cell in enumerate(store.row_cells(int(i))):
+            if len(cell) > MAX_CELL_CHARS:
+                col = columns[j].text if j < len(columns) else f"cell {j + 1}"
+                raise InputError(
+                    f"a cell of {len(cell)} characters (at most {MAX_CELL_CHARS}): "
+                    "not a bench reading",
+                    file=name,
+                    row=int(store.lines[i]),
+                    column=col,
+                )

@@ -31,7 +31,7 @@ from .units import UnitProblem, to_si
 
 __all__ = ["Flowmeter", "TrackData", "read_track"]
 
-_RANGE = re.compile(r"^\s*([-+0-9.eE]+)\s*\.\.\s*([-+0-9.eE]+)\s*(.+?)\s*$")
+_RANGE = re.compile(r"^\s*([-+0-9.,eE]+?)\s*\.\.\s*([-+0-9.,eE]+)\s*(.+?)\s*$")
 _PREFIX = "flowmeter."
 
 
@@ -43,6 +43,11 @@ class Flowmeter:
     low_m3_s: float
     high_m3_s: float
     text: str
+    unit: str = "lpm"
+
+    def in_unit(self, q_m3_s: float) -> str:
+        """A flow in this meter's own unit: ``0.1514 lpm`` for a meter declared in lpm."""
+        return _in_unit(q_m3_s, self.unit)
 
     def holds(self, q_m3_s: np.ndarray) -> np.ndarray:
         """True where |q| is inside the range (ends included)."""
@@ -50,6 +55,10 @@ class Flowmeter:
         # a reading written at the range's end in another unit may differ in the last digits
         tol = 1e-9 * self.high_m3_s
         return (a >= self.low_m3_s - tol) & (a <= self.high_m3_s + tol)
+
+
+def _in_unit(q_m3_s: float, unit: str) -> str:
+    return f"{q_m3_s / to_si(1.0, unit, 'flow'):.4g} {unit}"
 
 
 @dataclass
@@ -127,15 +136,19 @@ def _flowmeters(table: RawTable) -> dict[str, Flowmeter]:
                 row=line,
             )
         try:
-            low, high = float(m.group(1)), float(m.group(2))
+            low, high = (float(_figure(m.group(k))) for k in (1, 2))
             low_si, high_si = (float(to_si(v, m.group(3), "flow")) for v in (low, high))
         except ValueError as exc:  # UnitProblem is a ValueError, and so is float('1.2.3')
             why = str(exc) if isinstance(exc, UnitProblem) else f"'{text}' is not LOW..HIGH UNIT"
             raise table.error(f"metadata '{key}': {why}", row=line) from None
         if not 0 <= low_si < high_si:
             raise table.error(f"metadata '{key}': expected 0 ≤ LOW < HIGH, got '{text}'", row=line)
-        out[name] = Flowmeter(name, low_si, high_si, text.strip())
+        out[name] = Flowmeter(name, low_si, high_si, text.strip(), m.group(3))
     return out
+
+
+def _figure(text: str) -> str:
+    return text.replace(",", ".") if "." not in text else text  # a decimal comma: '0,05'
 
 
 def _positive(table: RawTable, key: str, quantity: str, default=None) -> float:
@@ -211,11 +224,12 @@ def read_track(path: str | Path) -> TrackData:
                 left.append(
                     LeftOutRow(
                         int(line),
-                        f"q = {q[i] / laws.LPM_M3_S:.4g} lpm is outside flowmeter '{name}' "
+                        f"q = {meters[name].in_unit(q[i])} is outside flowmeter '{name}' "
                         f"range {meters[name].text}",
                     )
                 )
     elif meters:
+        q_unit = table.require("q").unit or "lpm"  # the readings' own unit
         inside = np.zeros(len(q), dtype=bool)
         for m in meters.values():
             inside |= m.holds(q)
@@ -224,7 +238,7 @@ def read_track(path: str | Path) -> TrackData:
             left.append(
                 LeftOutRow(
                     int(lines[i]),
-                    f"q = {q[i] / laws.LPM_M3_S:.4g} lpm is outside every declared flowmeter "
+                    f"q = {_in_unit(q[i], q_unit)} is outside every declared flowmeter "
                     "range (" + ", ".join(f"{m.name} {m.text}" for m in meters.values()) + ")",
                 )
             )

@@ -6,6 +6,7 @@ a CSV header or a metadata value and to give the factor (and offset) to SI.
 
 from __future__ import annotations
 
+import re
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -14,7 +15,7 @@ import numpy as np
 if TYPE_CHECKING:
     import pint
 
-__all__ = ["UnitProblem", "parse_quantity", "registry", "to_si"]
+__all__ = ["UnitProblem", "parse_quantity", "pressure_reference", "registry", "to_si"]
 
 #: What each quantity is converted to inside hydromount, and how to say it in an error.
 SI_UNITS = {
@@ -81,6 +82,8 @@ _COMMON: dict[tuple[str, str], tuple[float, float]] = {
             "l": 1e-3,
             "L": 1e-3,
             "in**3": _INCH_M**3,
+            "cm**3": 1e-6,
+            "mm**3": 1e-9,
         }.items()
     },
     **{
@@ -114,19 +117,75 @@ def registry() -> pint.UnitRegistry:
     return ureg
 
 
+#: Spellings a lab writes for the units above, by lower-case text: only those that cannot mean
+#: another unit (``mpa`` could be MPa or mPa, ``mbar`` mbar or Mbar: those stay case-sensitive).
+_ALIASES: dict[tuple[str, str], str] = {
+    **{
+        ("pressure", a): u
+        for a, u in {"pa": "Pa", "kpa": "kPa", "bar": "bar", "psi": "psi"}.items()
+    },
+    **{
+        ("flow", a): u
+        for a, u in {"lpm": "lpm", "gpm": "gpm", "l/min": "l/min", "ccm": "ccm"}.items()
+    },
+    **{
+        ("volume", a): u
+        for a, u in {
+            "cc": "cc",
+            "ml": "ml",
+            "l": "l",
+            "cm**3": "cm**3",
+            "in**3": "in**3",
+            "mm**3": "mm**3",
+            "m**3": "m**3",
+        }.items()
+    },
+    **{("length", a): u for a, u in {"mm": "mm", "cm": "cm", "in": "in"}.items()},
+    **{("area", a): u for a, u in {"mm**2": "mm**2", "cm**2": "cm**2", "m**2": "m**2"}.items()},
+    ("frequency", "hz"): "Hz",
+    **{("force", a): u for a, u in {"n": "N", "kn": "kN", "lbf": "lbf"}.items()},
+    **{("stiffness", a): u for a, u in {"n/mm": "N/mm", "n/m": "N/m", "kn/m": "kN/m"}.items()},
+    ("angle", "deg"): "deg",
+    ("angle", "rad"): "rad",
+    **{("temperature", a): "degC" for a in ("degc", "c", "celsius")},
+}
+
+#: A pressure unit's gauge or absolute mark: ``psig``, ``barg``, ``kPa(g)``, ``kPa g``, ``psia``,
+#: ``bar(a)``, ``kPa abs``.  Only after one of these units, so that no other unit loses a letter.
+_REFERENCE = re.compile(
+    r"^(?P<unit>pa|kpa|mpa|bar|mbar|psi)\s*(?:(?P<g>g|\(g\)|gauge|\(gauge\))|"
+    r"(?P<a>a|\(a\)|abs|\(abs\)|absolute|\(absolute\)))$",
+    re.IGNORECASE,
+)
+_POWER = re.compile(r"(?<=[a-zA-Z])([23])(?![0-9.])")
+
+
+def pressure_reference(unit: str) -> tuple[str, str | None]:
+    """Split a gauge or absolute mark off a pressure unit.
+
+    >>> pressure_reference("psig"), pressure_reference("kPa(a)"), pressure_reference("bar")
+    (('psi', 'gauge'), ('kPa', 'absolute'), ('bar', None))
+    """
+    m = _REFERENCE.match(unit.strip())
+    if m is None:
+        return unit.strip(), None
+    return m.group("unit"), "gauge" if m.group("g") else "absolute"
+
+
 def _clean(unit: str) -> str:
-    return (
+    text = (
         unit.strip().replace("^", "**").replace("³", "**3").replace("²", "**2").replace("°", "deg")
     )
+    return _POWER.sub(r"**\1", text) if "**" not in text else text  # cm3 -> cm**3
 
 
 @lru_cache(maxsize=256)
 def _factor(unit: str, quantity: str) -> tuple[float, float]:
     """(scale, offset) with SI = scale * value + offset."""
     target, what = SI_UNITS[quantity]
-    text = _clean(unit)
-    if quantity == "temperature" and text in ("C", "degC", "celsius"):
-        text = "degC"
+    text = _clean(pressure_reference(unit)[0] if quantity == "pressure" else unit)
+    if (quantity, text) not in _COMMON:
+        text = _ALIASES.get((quantity, text.lower()), text)
     if (quantity, text) in _COMMON:
         return _COMMON[(quantity, text)]
     import pint
@@ -178,8 +237,11 @@ def parse_quantity(text: str, quantity: str, default_unit: str | None = None) ->
     parts = text.strip().split(None, 1)
     if not parts:
         raise UnitProblem(f"expected a number with a unit ({SI_UNITS[quantity][1]}), got nothing")
+    figure = parts[0]
+    if "," in figure and "." not in figure:
+        figure = figure.replace(",", ".")  # a decimal comma: '98,7 kPa'
     try:
-        number = float(parts[0])
+        number = float(figure)
     except ValueError:
         raise UnitProblem(
             f"expected a number with a unit ({SI_UNITS[quantity][1]}), got '{text}'"
@@ -189,4 +251,7 @@ def parse_quantity(text: str, quantity: str, default_unit: str | None = None) ->
     unit = parts[1] if len(parts) > 1 else default_unit
     if unit is None:
         raise UnitProblem(f"'{text}' has no unit: expected {SI_UNITS[quantity][1]}")
-    return to_si(number, unit, quantity)
+    value = to_si(number, unit, quantity)
+    if not np.isfinite(value) or (value != 0 and abs(value) < 1e-300):
+        raise UnitProblem(f"'{text}' is out of range once converted to SI units")
+    return value

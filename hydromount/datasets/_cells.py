@@ -1,0 +1,181 @@
+"""Cell stores under :class:`~hydromount.datasets.table.RawTable`: the data rows of one file.
+
+A store knows, for each data row, its line number and how many cells it has, and gives a
+column's cells either as floats (NaN where a cell is empty or not a number) or as text.  Two
+stores:
+
+- :class:`CsvCells` keeps the data section's bytes and parses the columns asked for with
+  pandas' C parser (``engine="c"``, ``dtype=float``), once.  It never lets pandas decide about
+  a row: blank and comment lines are removed beforehand, the cells of every line are counted
+  here (pandas pads a short row with NaN and silently cuts a long one), and the text of a bad
+  cell is taken from the line itself, so that the caller can report ``file:line: column``.
+- :class:`ListCells` holds rows already split (a quoted CSV read by :mod:`csv`, an xlsx sheet
+  read by openpyxl).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import warnings
+
+import numpy as np
+
+__all__ = ["MAX_CELL_CHARS", "CsvCells", "ListCells", "to_float"]
+
+#: Longest cell a bench file may hold; a longer one is an error (not a reading).
+MAX_CELL_CHARS = 1000
+
+
+def to_float(cell: str, decimal: str = ".") -> float:
+    """``float(cell)`` with the file's decimal mark; NaN when the cell is not a number."""
+    text = cell.strip()
+    if decimal == ",":
+        if "." in text:  # '1.500' in a decimal-comma file may be a thousands mark
+            return math.nan
+        text = text.replace(",", ".")
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+class ListCells:
+    """Rows already split into cells (lists of str, float or int), with their line numbers."""
+
+    def __init__(self, rows: list[list], lines: list[int], decimal: str = ".") -> None:
+        self.rows = rows
+        self.lines = np.asarray(lines, dtype=int)
+        self.decimal = decimal
+        self.ncells = np.fromiter((len(r) for r in rows), dtype=int, count=len(rows))
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def _float(self, cell) -> float:
+        if isinstance(cell, bool):
+            return math.nan
+        if isinstance(cell, (int, float)):
+            return float(cell)
+        return to_float(cell, self.decimal) if isinstance(cell, str) else math.nan
+
+    def floats(self, indices: list[int]) -> dict[int, np.ndarray]:
+        out = {}
+        for j in indices:
+            out[j] = np.fromiter(
+                (self._float(r[j]) if j < len(r) else math.nan for r in self.rows),
+                dtype=float,
+                count=len(self.rows),
+            )
+        return out
+
+    def texts(self, j: int, positions) -> list[str]:
+        return [_text(self.rows[i][j]) if j < len(self.rows[i]) else "" for i in positions]
+
+    def row_cells(self, i: int) -> list[str]:
+        return [_text(c) for c in self.rows[i]]
+
+
+def _text(cell) -> str:
+    if cell is None:
+        return ""
+    if isinstance(cell, float):
+        return repr(cell)
+    return str(cell).strip()
+
+
+class CsvCells:
+    """The data section of a delimited text file, parsed on demand by pandas' C parser.
+
+    Parameters
+    ----------
+    data : bytes
+        The data lines (UTF-8, ``\\n`` line ends, no blank or comment line).
+    lines : numpy.ndarray
+        Line number in the file of each data line.
+    starts, ends : numpy.ndarray
+        Byte offsets of each line in ``data`` (``ends`` excludes the newline).
+    sep, decimal : str
+        Separator and decimal mark.
+    ncol : int
+        Number of header cells.
+    """
+
+    def __init__(self, data: bytes, lines, starts, ends, sep: str, decimal: str, ncol: int):
+        self.data = data
+        self.lines = np.asarray(lines, dtype=int)
+        self.starts = starts
+        self.ends = ends
+        self.sep = sep
+        self.decimal = decimal
+        self.ncol = ncol
+        arr = np.frombuffer(data, dtype=np.uint8)
+        seps = np.flatnonzero(arr == ord(sep))
+        self.ncells = np.searchsorted(seps, ends) - np.searchsorted(seps, starts) + 1
+        self._cache: dict[int, np.ndarray] = {}
+
+    def __len__(self) -> int:
+        return len(self.lines)
+
+    def row_cells(self, i: int) -> list[str]:
+        text = self.data[self.starts[i] : self.ends[i]].decode("utf-8")
+        return [c.strip() for c in text.split(self.sep)]
+
+    def texts(self, j: int, positions) -> list[str]:
+        out = []
+        for i in positions:
+            cells = self.row_cells(int(i))
+            out.append(cells[j] if j < len(cells) else "")
+        return out
+
+    def floats(self, indices: list[int]) -> dict[int, np.ndarray]:
+        todo = [j for j in indices if j not in self._cache]
+        if todo:
+            try:
+                frame = self._read(todo, float)
+                for j in todo:
+                    self._cache[j] = frame[j].to_numpy(dtype=float, copy=True)
+            except ValueError:  # a text cell somewhere: parse column by column
+                for j in todo:
+                    self._cache[j] = self._one(j)
+        return {j: self._cache[j] for j in indices}
+
+    def _one(self, j: int) -> np.ndarray:
+        try:
+            return self._read([j], float)[j].to_numpy(dtype=float, copy=True)
+        except ValueError:
+            cells = self._read([j], str)[j].to_numpy(dtype=object)
+            return np.fromiter(
+                (to_float(c, self.decimal) if isinstance(c, str) else math.nan for c in cells),
+                dtype=float,
+                count=len(cells),
+            )
+
+    def _read(self, indices: list[int], dtype):
+        import pandas as pd
+
+        kwargs = (
+            {"dtype": {j: "float64" for j in indices}}
+            if dtype is float
+            else {
+                "dtype": {j: str for j in indices},
+                "na_filter": False,
+            }
+        )
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # pandas' own notes; every row is checked here
+            return pd.read_csv(
+                io.BytesIO(self.data),
+                sep=self.sep,
+                decimal=self.decimal,
+                header=None,
+                names=list(range(max(self.ncol, max(indices) + 1))),
+                usecols=indices,
+                index_col=False,
+                engine="c",
+                skip_blank_lines=False,
+                quoting=csv.QUOTE_NONE,
+                encoding="utf-8",
+                **kwargs,
+            )

@@ -1,0 +1,262 @@
+"""Bench files as labs write them: semicolons and decimal commas, tabs, xlsx, unit spellings.
+
+Each lab-style file holds the same readings as a plain hydromount CSV; the truth is that CSV read
+by the same reader, so every comparison is exact (the numbers are the same decimal text).
+"""
+
+import re
+
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+
+from hydromount.datasets.compliance import read_compliance
+from hydromount.datasets.rubber import read_rubber
+from hydromount.datasets.table import read_table
+from hydromount.datasets.track import read_track
+from hydromount.errors import InputError
+
+PLAIN = (
+    "# hydromount: compliance\n# chamber: upper\n# p_atm: 98.7 kPa\n# specimen: HM-7\n"
+    "run,p_abs [kPa],volume [cm^3]\n"
+    "loading,98.7,0.0\nloading,110.25,1.5\nloading,120.5,2.75\nunloading,105.125,0.5\n"
+)
+
+
+def _write(tmp_path, text, name="f.csv"):
+    f = tmp_path / name
+    f.write_bytes(text.encode("utf-8"))
+    return f
+
+
+def _same(a, b):
+    assert_array_equal(a.gauge_pa, b.gauge_pa)
+    assert_array_equal(a.volume_m3, b.volume_m3)
+    assert a.run == b.run
+    assert a.p_atm_pa == b.p_atm_pa
+
+
+@pytest.mark.parametrize(
+    ("sep", "decimal", "eol"),
+    [(";", ",", "\r\n"), ("\t", ",", "\n"), ("\t", ".", "\n"), (";", ".", "\r\n")],
+)
+def test_separators_and_decimal_comma(tmp_path, sep, decimal, eol):
+    truth = read_compliance(_write(tmp_path, PLAIN, "plain.csv"))
+    head, body = PLAIN.split("run,")
+    lab = head.replace("98.7 kPa", f"98{decimal}7 kPa") + "run," + body
+    lines = lab.splitlines()
+    n_meta = 4
+    out = lines[:n_meta] + [
+        line.replace(",", sep).replace(".", decimal) if i >= n_meta else line
+        for i, line in enumerate(lines)
+        if i >= n_meta
+    ]
+    got = read_compliance(_write(tmp_path, eol.join(out) + eol, "lab.csv"))
+    _same(got, truth)
+    assert got.specimen == "HM-7"
+
+
+def test_semicolon_file_numbers_lines_and_reports_bad_rows(tmp_path):
+    f = _write(
+        tmp_path,
+        "\ufeff# hydromount: compliance\r\n# chamber: lower\r\n"
+        "p_gauge [kPa];volume [cm3]\r\n"
+        "0;0,0\r\n\r\n# a comment line\r\n10;1,5\r\n20;\r\n30;1.5\r\n40;2,5;\r\n50;3;4\r\n",
+    )
+    d = read_compliance(f)
+    assert list(d.lines) == [4, 7, 10]  # line 10 has a trailing separator (an empty column)
+    assert [(r.row, r.reason) for r in d.rows_left_out] == [
+        (8, "column 'volume [cm3]': empty"),
+        (9, "column 'volume [cm3]': '1.5' is not a number (this file's decimal mark is a comma)"),
+        (11, "has 3 cells, the header has 2"),
+    ]
+
+
+def test_quoted_cells_go_through_the_csv_module(tmp_path):
+    f = _write(tmp_path, PLAIN.replace("\nloading,", '\n"loading",'))
+    _same(read_compliance(f), read_compliance(_write(tmp_path, PLAIN, "plain.csv")))
+
+
+def _xlsx(path, rows, metadata=None):
+    openpyxl = pytest.importorskip("openpyxl")
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.title = "readings"
+    for r in rows:
+        ws.append(r)
+    if metadata is not None:
+        m = wb.create_sheet("metadata")
+        for r in metadata:
+            m.append(r)
+    wb.save(path)
+    return path
+
+
+def test_xlsx_with_metadata_rows_and_with_a_metadata_sheet(tmp_path):
+    truth = read_compliance(_write(tmp_path, PLAIN))
+    data = [
+        ["loading", 98.7, 0.0],
+        ["loading", 110.25, 1.5],
+        [],
+        ["loading", 120.5, 2.75],
+        ["unloading", 105.125, 0.5],
+    ]
+    header = ["run", "p_abs [kPa]", "volume [cm^3]"]
+    first = _xlsx(
+        tmp_path / "a.xlsx",
+        [
+            ["# hydromount: compliance"],
+            ["# chamber:", "upper"],
+            ["# p_atm: 98,7 kPa"],
+            ["# specimen: HM-7"],
+            header,
+            *data,
+        ],
+    )
+    second = _xlsx(
+        tmp_path / "b.xlsx",
+        [header, *data],
+        metadata=[
+            ["key", "value", "unit"],
+            ["hydromount", "compliance"],
+            ["chamber", "upper"],
+            ["p_atm", 98.7, "kPa"],
+            ["specimen", "HM-7"],
+        ],
+    )
+    for f in (first, second):
+        got = read_compliance(f)
+        _same(got, truth)
+        assert got.specimen == "HM-7"
+    assert list(read_compliance(first).lines) == [6, 7, 9, 10]  # the sheet's row numbers
+
+
+def test_xlsx_bad_cells_name_the_sheet_row(tmp_path):
+    f = _xlsx(
+        tmp_path / "bad.xlsx",
+        [
+            ["# hydromount: compliance"],
+            ["# chamber: upper"],
+            ["p_gauge [kPa]", "volume [cc]"],
+            [0, 0.0],
+            [10, None],
+            [20, "abc"],
+            [30, "2,5"],
+        ],
+    )
+    d = read_compliance(f)
+    assert [(r.row, r.reason) for r in d.rows_left_out] == [
+        (5, "column 'volume [cc]': empty"),
+        (6, "column 'volume [cc]': 'abc' is not a number"),
+    ]
+    np.testing.assert_allclose(d.volume_m3, [0.0, 2.5e-6], rtol=1e-15)
+
+
+def test_not_a_workbook(tmp_path):
+    with pytest.raises(InputError, match=r"x.xlsx: is not an xlsx workbook"):
+        read_table(_write(tmp_path, "# hydromount: track\n", "x.xlsx"), "track")
+
+
+# each alias against the canonical spelling, read from the same numbers
+@pytest.mark.parametrize(
+    ("column", "alias", "canonical"),
+    [
+        ("p_gauge", "PSI", "psi"),
+        ("p_gauge", "psig", "psi"),
+        ("p_gauge", "kpa", "kPa"),
+        ("p_gauge", "KPA", "kPa"),
+        ("p_gauge", "kPa(g)", "kPa"),
+        ("p_gauge", "barg", "bar"),
+        ("p_abs", "psia", "psi"),
+        ("p_abs", "kPa(a)", "kPa"),
+        ("volume", "cm3", "cm^3"),
+        ("volume", "in3", "in^3"),
+        ("volume", "CC", "cc"),
+    ],
+)
+def test_compliance_unit_aliases(tmp_path, column, alias, canonical):
+    def read(unit, name):
+        units = {"p_gauge": "kPa", "volume": "cc"}
+        if column == "p_abs":
+            units = {"p_abs": "kPa", "volume": "cc"}
+        units[column] = unit
+        header = ",".join(f"{n} [{u}]" for n, u in units.items())
+        text = f"# hydromount: compliance\n# chamber: upper\n{header}\n1.5,2\n3.25,4\n"
+        return read_compliance(_write(tmp_path, text, name))
+
+    _same(read(alias, "alias.csv"), read(canonical, "canonical.csv"))
+
+
+@pytest.mark.parametrize(("alias", "canonical"), [("LPM", "lpm"), ("GPM", "gpm"), ("Lpm", "lpm")])
+def test_flow_unit_aliases(tmp_path, alias, canonical):
+    def f(unit, name):
+        return _write(
+            tmp_path,
+            "# hydromount: track\n# channel: N\n# path: 1\n# length: 16,1 cm\n# area: 0.5 cm^2\n"
+            f"q [{unit}];dp [KPA]\n1,5;2\n3;4,25\n",
+            name,
+        )
+
+    a, b = read_track(f(alias, "a.csv")), read_track(f(canonical, "b.csv"))
+    assert_array_equal(a.q_m3_s, b.q_m3_s)
+    assert_array_equal(a.dp_pa, [2000.0, 4250.0])
+    assert a.length_m == pytest.approx(0.161, rel=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("column", "unit", "match"),
+    [
+        ("p_abs", "psig", "unit 'psig' marks a gauge pressure: this column holds absolute"),
+        ("p_abs", "kPa(g)", "unit 'kPa\\(g\\)' marks a gauge pressure"),
+        ("p_gauge", "psia", "unit 'psia' marks an absolute pressure: this column holds gauge"),
+    ],
+)
+def test_gauge_unit_in_an_absolute_column_is_an_error(tmp_path, column, unit, match):
+    f = _write(
+        tmp_path,
+        f"# hydromount: compliance\n# chamber: upper\n{column} [{unit}],volume [cc]\n1,2\n",
+    )
+    where = re.escape(f"column '{column} [{unit}]': ")
+    with pytest.raises(InputError, match=where + match):
+        read_compliance(f)
+
+
+def test_flowmeter_message_in_the_meters_own_unit(tmp_path):
+    f = _write(
+        tmp_path,
+        "# hydromount: track\n# channel: N\n# path: 1\n# length: 16 cm\n# area: 0.5 cm^2\n"
+        "# flowmeter.low: 0,05..0,5 gpm\nq [lpm],dp [kPa],flowmeter\n1,2,low\n0.1514,1,low\n",
+    )
+    d = read_track(f)
+    # 0.1514 lpm / 3.785411784 l/gal = 0.04 gpm
+    assert [r.reason for r in d.rows_left_out] == [
+        "q = 0.04 gpm is outside flowmeter 'low' range 0,05..0,5 gpm"
+    ]
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("# tube_diameter: 1e308 m\np_gauge [kPa],level_drop [mm]\n1,2\n", "tube_diameter"),
+        ("# p_atm: 1e400 kPa\np_abs [kPa],volume [cc]\n1,2\n", "p_atm"),
+        ("p_gauge [kPa],volume [cc]\n1," + "9" * 2000 + "\n", r":4: column 'volume \[cc\]'"),
+    ],
+)
+def test_overflow_and_huge_cells_are_errors_naming_the_place(tmp_path, text, match):
+    f = _write(tmp_path, "# hydromount: compliance\n# chamber: upper\n" + text)
+    with pytest.raises(InputError, match=match):
+        read_compliance(f)
+
+
+def test_overflowing_reading_is_left_out_with_its_reason(tmp_path):
+    f = _write(
+        tmp_path,
+        "# hydromount: rubber\nfrequency [Hz],k_r [N/mm],b_r [N s/m]\n"
+        "1,100,50\n2,1e306,50\n3,inf,50\n4,nan,50\n",
+    )
+    d = read_rubber(f)
+    assert [(r.row, r.reason) for r in d.rows_left_out] == [
+        (4, "column 'k_r [N/mm]': '1e306' is out of range once converted to SI units"),
+        (5, "column 'k_r [N/mm]': 'inf' is not a finite number"),
+        (6, "column 'k_r [N/mm]': 'nan' is not a finite number"),
+    ]
