@@ -76,6 +76,21 @@ class ListCells:
     def row_cells(self, i: int) -> list[str]:
         return [_text(c) for c in self.rows[i]]
 
+    def labels(self, j: int) -> tuple[np.ndarray, list[str]]:
+        """Column j as codes into its distinct stripped texts (see :meth:`CsvCells.labels`)."""
+        texts = self.texts(j, range(len(self.rows)))
+        names = list(dict.fromkeys(texts))
+        lookup = {t: k for k, t in enumerate(names)}
+        return np.fromiter((lookup[t] for t in texts), dtype=int, count=len(texts)), names
+
+
+def _categories(series) -> tuple[np.ndarray, list[str]]:
+    """(codes, names) of a pandas categorical column; a missing cell is the text ""."""
+    codes = series.cat.codes.to_numpy().astype(np.int64)
+    names = [str(c).strip() for c in series.cat.categories] + [""]
+    codes[codes < 0] = len(names) - 1
+    return codes, names
+
 
 def _text(cell) -> str:
     if cell is None:
@@ -114,6 +129,8 @@ class CsvCells:
         seps = np.flatnonzero(arr == ord(sep))
         self.ncells = np.searchsorted(seps, ends) - np.searchsorted(seps, starts) + 1
         self._cache: dict[int, np.ndarray] = {}
+        self._labels: dict[int, tuple[np.ndarray, list[str]]] = {}
+        self.text_columns: list[int] = []  # parsed with the first numeric read (set by caller)
 
     def __len__(self) -> int:
         return len(self.lines)
@@ -129,13 +146,26 @@ class CsvCells:
             out.append(cells[j] if j < len(cells) else "")
         return out
 
+    def labels(self, j: int) -> tuple[np.ndarray, list[str]]:
+        """Column j as ``(codes, names)``: row i's stripped text is ``names[codes[i]]``.
+
+        A text column (a run label, a flowmeter name) holds few distinct values, so pandas
+        parses it as a category: no Python string per row.
+        """
+        if j not in self._labels:
+            self._labels[j] = _categories(self._read([j], "category")[j])
+        return self._labels[j]
+
     def floats(self, indices: list[int]) -> dict[int, np.ndarray]:
         todo = [j for j in indices if j not in self._cache]
         if todo:
+            text = [j for j in self.text_columns if j not in self._labels and j not in todo]
             try:
-                frame = self._read(todo, float)
+                frame = self._read(todo, float, text)
                 for j in todo:
                     self._cache[j] = frame[j].to_numpy(dtype=float, copy=True)
+                for j in text:
+                    self._labels[j] = _categories(frame[j])
             except ValueError:  # a text cell somewhere: parse column by column
                 for j in todo:
                     self._cache[j] = self._one(j)
@@ -152,17 +182,16 @@ class CsvCells:
                 count=len(cells),
             )
 
-    def _read(self, indices: list[int], dtype):
+    def _read(self, indices: list[int], dtype, text: list[int] = ()):
         import pandas as pd
 
-        kwargs = (
-            {"dtype": {j: "float64" for j in indices}}
-            if dtype is float
-            else {
-                "dtype": {j: str for j in indices},
-                "na_filter": False,
-            }
-        )
+        if dtype is float:
+            kwargs = {"dtype": {j: "float64" for j in indices} | {j: "category" for j in text}}
+        elif dtype == "category":
+            kwargs = {"dtype": {j: "category" for j in indices}}
+        else:
+            kwargs = {"dtype": {j: str for j in indices}, "na_filter": False}
+        indices = sorted({*indices, *text})
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # pandas' own notes; every row is checked here
             return pd.read_csv(

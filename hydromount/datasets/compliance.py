@@ -174,17 +174,14 @@ def read_compliance(path: str | Path) -> ComplianceData:
     run_col = table.find("run")
     runs = [""] * len(lines)
     if run_col is not None:
-        labels = table.text_column(run_col)
-        keep = np.ones(len(lines), dtype=bool)
-        for i, line in enumerate(lines):
-            label = labels.get(int(line), "")
-            if label == "":
-                keep[i] = False
-                left.append(LeftOutRow(int(line), f"column '{run_col.text}': empty"))
-            else:
-                runs[i] = label
+        labels = table.text_cells(run_col)[
+            np.searchsorted(table.lines, lines)
+        ]  # the kept rows' labels
+        keep = labels != ""
+        for line in lines[~keep]:
+            left.append(LeftOutRow(int(line), f"column '{run_col.text}': empty"))
         gauge, volume, lines = gauge[keep], volume[keep], lines[keep]
-        runs = [r for r, k in zip(runs, keep, strict=True) if k]
+        runs = labels[keep].tolist()
         left.sort(key=lambda r: r.row)
 
     if len(lines) == 0:

@@ -242,8 +242,15 @@ class RawTable:
         """Cells of a text column by line number (empty dict if the column is absent)."""
         if col is None:
             return {}
-        texts = self.cells.texts(col.index, range(len(self.cells)))
-        return dict(zip(self.cells.lines.tolist(), texts, strict=True))
+        return dict(zip(self.cells.lines.tolist(), self.text_cells(col), strict=True))
+
+    def text_cells(self, col: Column) -> np.ndarray:
+        """Every data row's cell of a text column, stripped, in the order of :attr:`lines`.
+
+        An object array whose equal texts are the same few Python strings.
+        """
+        codes, names = self.cells.labels(col.index)
+        return np.asarray(names, dtype=object)[codes]
 
 
 def _show(text: str) -> str:
@@ -440,6 +447,7 @@ def _data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, c
         numbers = np.delete(numbers, skip)
         starts, ends = _line_bounds(data)
     store = CsvCells(data, numbers, starts, ends, sep, decimal, ncol)
+    store.text_columns = [c.index for c in columns if c.unit is None]
     _check_long(store, np.flatnonzero(ends - starts > MAX_CELL_CHARS), name, columns)
     return store
 

@@ -49,9 +49,10 @@ def _gather(datasets: Sequence[ComplianceData]):
         v.append(d.volume_m3 / CC_M3)
         p.append(d.gauge_pa / KPA_PA)
         lines.append(d.lines)
-        for r in d.run:
-            label = r if r else "(no run)"
-            runs.append(f"{Path(d.path).name}:{label}" if several else r)
+        if several:
+            runs += [f"{Path(d.path).name}:{r if r else '(no run)'}" for r in d.run]
+        else:
+            runs += d.run
         left += [LeftOutRow(r.row, tag + r.reason) for r in d.rows_left_out]
     return np.concatenate(v), np.concatenate(p), np.concatenate(lines), runs, left
 
@@ -206,9 +207,11 @@ def _runs(v, p, residuals, runs, exps):
     labels = list(dict.fromkeys(runs))
     if len(labels) < 2:
         return [], None
+    lookup = {label: code for code, label in enumerate(labels)}  # first-seen order
+    run_codes = np.fromiter((lookup[r] for r in runs), dtype=int, count=len(runs))
     out, curves, ranges = [], [], []
-    for label in labels:
-        idx = np.array([i for i, r in enumerate(runs) if r == label])
+    for code, label in enumerate(labels):
+        idx = np.flatnonzero(run_codes == code)
         res = residuals[idx]
         coefs = None
         if len(idx) > len(exps):

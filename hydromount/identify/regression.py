@@ -116,6 +116,9 @@ class LinearFit:
         )
 
 
+_REFINED = 2.0**-53  # a refinement step below half an ulp of every coefficient: stop
+
+
 def _solve_upper(r: NDArray, b: NDArray) -> NDArray:
     """Back substitution R x = b for upper-triangular R (b may be a matrix)."""
     n = r.shape[0]
@@ -210,12 +213,22 @@ def linear_least_squares(
     a_l = a_s.astype(np.longdouble)
     y_l = yv.astype(np.longdouble)
     for _ in range(refine_steps):
-        f = (y_l - res.astype(np.longdouble) - a_l @ b.astype(np.longdouble)).astype(float)
-        g = (-(a_l.T @ res.astype(np.longdouble))).astype(float)
+        res_l = res.astype(np.longdouble)
+        f = (y_l - res_l - a_l @ b.astype(np.longdouble)).astype(float)
+        g = (-(a_l.T @ res_l)).astype(float)
         u = _solve_lower_t(r, g)
         qf = q.T @ f
-        b = b + _solve_upper(r, qf - u)
+        step = _solve_upper(r, qf - u)
+        b = b + step
         res = res + q @ u + f - q @ qf
+        # Stop when the next step could not change b: refinement contracts the error by
+        # about c u κ per step (u = 2^-53; Björck, Numerical Methods for Least Squares
+        # Problems, sec. 2.9), so the next correction is below an ulp once |step| · c u κ is.
+        # On a tall, thin, well-conditioned design (a 1M-row compliance test: κ ≈ 40) that is
+        # after the first step, each step costing 2 n p extended-precision products.
+        rate = min(1.0, p * np.sqrt(n) * _REFINED * float(sv[0] / sv[-1]))
+        if np.all(np.abs(step) * max(rate, _REFINED) <= _REFINED * np.abs(b)):
+            break
     res = (y_l - a_l @ b.astype(np.longdouble)).astype(float)
     rss = float(res @ res)
     dof = n - p
