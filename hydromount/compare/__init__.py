@@ -57,10 +57,10 @@ def compare(
     CompareResult or SpectraResult
     """
     from ..datasets.sweepfile import SweepData, read_sweep
-    from ..datasets.table import read_table
+    from ..datasets.table import read_kind
 
     if isinstance(measured, (str, Path)):
-        kind = read_table(measured, ("timehistory", "sweep")).kind
+        kind = read_kind(measured, ("timehistory", "sweep"))  # the data are read once, below
     else:
         kind = "sweep" if isinstance(measured, SweepData) else "timehistory"
     if kind == "timehistory":

@@ -59,16 +59,44 @@ def energy_loss_angle(area_j: float, force_amplitude_n: float, amplitude_m: floa
     return float(np.arcsin(np.clip(s, -1.0, 1.0)))
 
 
-def _segment_distance(points: np.ndarray, a: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Distance of points (P, 2) to segments a + s d, s in [0, 1], given per point: (P, K, 2)."""
-    p = points[:, None, :] - a
-    dd = np.einsum("pij,pij->pi", d, d)
-    s = np.clip(np.einsum("pij,pij->pi", p, d) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
-    r = p - s[:, :, None] * d
-    return np.sqrt(np.min(np.einsum("pij,pij->pi", r, r), axis=1))
+def _segment_distance(points: np.ndarray, cand: np.ndarray, verts: np.ndarray, seg: np.ndarray):
+    """Distance of points (P, 2) to their candidate segments ``cand`` (P, K): min over K.
+
+    Segment i runs from ``verts[i]`` to ``verts[i] + seg[i]``; plain component arithmetic
+    (no (P, K, 2) temporaries, no einsum).
+    """
+    px = points[:, :1] - verts[cand, 0]
+    py = points[:, 1:] - verts[cand, 1]
+    dx, dy = seg[cand, 0], seg[cand, 1]
+    dd = dx * dx + dy * dy
+    s = np.clip((px * dx + py * dy) / np.where(dd > 0, dd, 1.0), 0.0, 1.0)
+    px -= s * dx
+    py -= s * dy
+    return np.sqrt(np.min(px * px + py * py, axis=1))
 
 
-def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int = 16) -> np.ndarray:
+def _subdivided(vertices: np.ndarray) -> np.ndarray:
+    """The same closed polyline with its long segments cut into pieces no longer than the median.
+
+    The point set is unchanged, so distances to it are too; but the search below certifies a
+    point with a bound of half the longest segment, which a few long segments (where the loop
+    moves fast between samples) would otherwise make loose for most points.
+    """
+    seg = np.roll(vertices, -1, axis=0) - vertices
+    length = np.hypot(seg[:, 0], seg[:, 1])
+    cap = float(np.median(length))
+    if not cap > 0:
+        cap = float(np.max(length)) or 1.0
+    pieces = np.maximum(1, np.ceil(length / cap).astype(int))
+    if np.all(pieces == 1):
+        return vertices
+    owner = np.repeat(np.arange(len(vertices)), pieces)
+    start = np.cumsum(pieces) - pieces
+    frac = (np.arange(len(owner)) - start[owner]) / pieces[owner]
+    return vertices[owner] + frac[:, None] * seg[owner]
+
+
+def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int = 8) -> np.ndarray:
     """Distance of each point to a closed polyline (through ``vertices`` and back to the first).
 
     Parameters
@@ -78,7 +106,7 @@ def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int 
     vertices : numpy.ndarray
         Shape (S, 2), in path order; the path is closed.
     neighbours : int, optional
-        Vertices nearest each point whose two segments are searched first, default 16.
+        Vertices nearest each point whose two segments are searched first, default 8.
 
     Returns
     -------
@@ -88,9 +116,11 @@ def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int 
     Notes
     -----
     Exact, not approximate: the nearest point of a segment of length ≤ L lies within L/2 of one
-    of its ends, so when the ``neighbours``-th nearest vertex is farther than the distance found
-    plus L/2, no other segment can be nearer; points where that does not hold are searched
-    against every segment.
+    of its ends, so when the k-th nearest vertex (KD-tree) is farther than the distance found
+    plus L/2, no other segment can be nearer.  Long segments are first cut into pieces no longer
+    than the median (the same polyline), so that L is small; the points that the bound does not
+    yet certify are searched again with 4 k vertices, and so on up to every vertex.  Memory and
+    time are O(P k) in chunks, never O(P S).
 
     Examples
     --------
@@ -100,24 +130,32 @@ def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int 
     """
     from scipy.spatial import cKDTree
 
-    nxt = np.roll(vertices, -1, axis=0)
-    seg = nxt - vertices
+    verts = _subdivided(np.asarray(vertices, dtype=float))
+    seg = np.roll(verts, -1, axis=0) - verts
     half_max = 0.5 * float(np.max(np.hypot(seg[:, 0], seg[:, 1])))
-    k = min(neighbours, len(vertices))
-    dist_v, idx = cKDTree(vertices).query(points, k=k)
-    dist_v, idx = dist_v.reshape(len(points), k), idx.reshape(len(points), k)
-    cand = np.concatenate([idx, (idx - 1) % len(vertices)], axis=1)
-    out = _segment_distance(points, vertices[cand], seg[cand])
-    unsure = np.flatnonzero(dist_v[:, -1] < out + half_max) if k < len(vertices) else []
-    for i in range(0, len(unsure), 128):
-        chunk = unsure[i : i + 128]
-        n = len(chunk)
-        out[chunk] = _segment_distance(
-            points[chunk],
-            np.broadcast_to(vertices, (n, *vertices.shape)),
-            np.broadcast_to(seg, (n, *seg.shape)),
-        )
+    tree = cKDTree(verts)
+    n_v = len(verts)
+    out = np.empty(len(points))
+    todo = np.arange(len(points))
+    k = min(neighbours, n_v)
+    while todo.size:
+        chunk = max(1, _CHUNK_PAIRS // (2 * k))
+        left = []
+        for i in range(0, len(todo), chunk):
+            sel = todo[i : i + chunk]
+            dist_v, idx = tree.query(points[sel], k=k)
+            dist_v, idx = dist_v.reshape(len(sel), k), idx.reshape(len(sel), k)
+            cand = np.concatenate([idx, (idx - 1) % n_v], axis=1)
+            d = _segment_distance(points[sel], cand, verts, seg)
+            out[sel] = d
+            if k < n_v:
+                left.append(sel[dist_v[:, -1] < d + half_max])
+        todo = np.concatenate(left) if left else np.empty(0, dtype=int)
+        k = min(4 * k, n_v)
     return out
+
+
+_CHUNK_PAIRS = 1 << 21  # (point, segment) pairs per chunk: ~100 MB of temporaries
 
 
 def loop_shape_distance(
@@ -127,7 +165,7 @@ def loop_shape_distance(
     F_pred_loop: np.ndarray,
     x_scale_m: float,
     F_scale_n: float,
-    neighbours: int = 16,
+    neighbours: int = 8,
 ) -> float:
     """Mean distance of the measured loop's points to the predicted loop, scaled [-].
 

@@ -133,20 +133,34 @@ class RecordAnalysis:
         return None if self.p1 is None else float(np.min(self.p1))
 
 
+def _cycle_fit(basis: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Least-squares coefficients of y on one cycle's Fourier basis.
+
+    Over a whole cycle the columns 1, sin mωt, cos mωt are near-orthogonal (κ(BᵀB) ≈ 2), so the
+    normal equations lose nothing against ``lstsq``, and ``einsum`` + an (2M+1)² solve cost
+    ~30 µs where ``lstsq`` costs ms per call through a multithreaded BLAS on a busy machine.
+    """
+    return np.linalg.solve(np.einsum("ni,nj->ij", basis, basis), np.einsum("ni,n->i", basis, y))
+
+
 def _cycle_vectors(t, x, F, sine: SineFit, harmonics: int, keep_mean: bool):
-    """Harmonic vector, x first harmonic and residual rms of F and x for one cycle."""
-    hf = fourier_filter(t, F, sine.frequency_hz, harmonics, sine.t0_s)
-    hx = fourier_filter(t, x, sine.frequency_hz, 1, sine.t0_s)
-    c = hf.amplitude * np.exp(1j * hf.phase)
-    if keep_mean:
-        c = np.concatenate([[hf.mean], c])
+    """Harmonic vector, x first harmonic and residual rms of F and x for one cycle.
+
+    The same least-squares filter as :func:`~hydromount.simulate.fourier.fourier_filter`.
+    """
     m = np.arange(1, harmonics + 1)
     arg = np.outer(sine.omega * (t - sine.t0_s), m)
-    fit_f = hf.mean + (hf.amplitude * np.sin(arg + hf.phase)).sum(axis=1)
-    fit_x = hx.mean + hx.amplitude[0] * np.sin(sine.omega * (t - sine.t0_s) + hx.phase[0])
-    sig_f = float(np.sqrt(np.mean((F - fit_f) ** 2)))
-    sig_x = float(np.sqrt(np.mean((x - fit_x) ** 2)))
-    return c, hx.complex(1), sig_f, sig_x
+    basis = np.column_stack([np.ones_like(t), np.sin(arg), np.cos(arg)])
+    cf = _cycle_fit(basis, F)
+    cx = _cycle_fit(basis[:, [0, 1, harmonics + 1]], x)
+    a, b = cf[1 : harmonics + 1], cf[harmonics + 1 :]
+    c = np.hypot(a, b) * np.exp(1j * np.arctan2(b, a))
+    if keep_mean:
+        c = np.concatenate([[cf[0]], c])
+    sig_f = float(np.sqrt(np.mean((F - basis @ cf) ** 2)))
+    sig_x = float(np.sqrt(np.mean((x - basis[:, [0, 1, harmonics + 1]] @ cx) ** 2)))
+    x1 = complex(np.hypot(cx[1], cx[2]) * np.exp(1j * np.arctan2(cx[2], cx[1])))
+    return c, x1, sig_f, sig_x
 
 
 def _settled_from(vectors, n_samples: int, harmonics: int, tol: float) -> tuple[int, np.ndarray]:
@@ -242,10 +256,14 @@ def analyse_record(
     n_whole = math.floor(span / period + 1e-9)
     t_end = t[-1] + dt / 2.0
     bounds = t_end - period * np.arange(n_whole, -1, -1)
-    masks = [(t >= lo) & (t < hi) for lo, hi in itertools.pairwise(bounds)]
-    vectors = [_cycle_vectors(t[m], x[m], F[m], first_fit, harmonics, keep_mean) for m in masks]
-    first, changes = _settled_from(vectors, int(masks[-1].sum()), harmonics, settle_tolerance)
-    win = (t >= bounds[first]) & (t < t_end)
+    # t is increasing: cycle j is the slice [edges[j], edges[j + 1]) (no mask per cycle)
+    edges = np.searchsorted(t, bounds, side="left")
+    vectors = [
+        _cycle_vectors(t[lo:hi], x[lo:hi], F[lo:hi], first_fit, harmonics, keep_mean)
+        for lo, hi in itertools.pairwise(edges)
+    ]
+    first, changes = _settled_from(vectors, int(edges[-1] - edges[-2]), harmonics, settle_tolerance)
+    win = slice(int(edges[first]), int(np.searchsorted(t, t_end, side="left")))
     sine = fit_sine(t[win], x[win], first_fit.frequency_hz)
     if not sine.relative_residual <= SINE_RESIDUAL_LIMIT:  # also catches a flat x (inf)
         raise InputError(

@@ -76,7 +76,9 @@ def _spectral_seed(t: np.ndarray, x: np.ndarray) -> float | None:
         return None
     tu = np.linspace(t[0], t[-1], n)
     xu = np.interp(tu, t, x) - np.mean(x)
-    nfft = 8 * int(2 ** np.ceil(np.log2(n)))
+    # 8x zero padding, but at most 2^21 points: the seed only has to land in the right basin
+    # of the fit (a long record's bin, 1/span, is already fine; an 8M-point FFT costs seconds)
+    nfft = max(int(2 ** np.ceil(np.log2(n))), min(8 * int(2 ** np.ceil(np.log2(n))), 1 << 21))
     spec = np.abs(np.fft.rfft(xu * np.hanning(n), nfft))
     freqs = np.fft.rfftfreq(nfft, d=tu[1] - tu[0])
     k = int(np.argmax(spec[1:])) + 1
@@ -132,7 +134,9 @@ def fit_sine(t_s: np.ndarray, x: np.ndarray, frequency_hz: float) -> SineFit:
     xn = (x - np.mean(x)) / scale
     seeds = [2.0 * np.pi * frequency_hz]
     spectral = _spectral_seed(t, x)
-    if spectral is not None and spectral > 0:
+    span = float(t[-1] - t[0])
+    # a spectral peak within a bin (1/span) of the given seed starts the fit in the same basin
+    if spectral is not None and spectral > 0 and abs(spectral - frequency_hz) * span > 0.5:
         seeds.append(2.0 * np.pi * spectral)
     best = min((_fit_from(tc, xn, w0) for w0 in seeds), key=lambda r: r.cost)
     w, c0, a, b = best.x

@@ -25,7 +25,15 @@ from ..errors import InputError, LeftOutRow
 from ._cells import MAX_CELL_CHARS, CsvCells, ListCells, to_float
 from .units import UnitProblem, parse_quantity, pressure_reference, to_si
 
-__all__ = ["KINDS", "Column", "RawTable", "header_columns", "parse_metadata", "read_table"]
+__all__ = [
+    "KINDS",
+    "Column",
+    "RawTable",
+    "header_columns",
+    "parse_metadata",
+    "read_kind",
+    "read_table",
+]
 
 KINDS = ("compliance", "track", "rubber", "timehistory", "sweep")
 
@@ -331,6 +339,36 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
     if not len(cells):
         raise InputError("no data rows after the header", file=name, row=header_line)
     return RawTable(name, found_kind, metadata, meta_lines, columns, header_line, cells)
+
+
+def read_kind(path: str | Path, kinds: Sequence[str]) -> str:
+    """The KIND of a file's ``# hydromount: KIND`` line, reading only its metadata lines.
+
+    For a command that accepts several kinds (``compare``: a time history or a sweep) and then
+    reads the file once with the right reader.  Raises as :func:`read_table` would.
+    """
+    p = Path(path)
+    if p.suffix.lower() in (".xlsx", ".xlsm"):
+        return read_table(p, kinds).kind
+    head: list[tuple[int, str]] = []
+    try:
+        with p.open("r", encoding="utf-8-sig", newline=None) as fh:
+            for number, text in enumerate(fh, start=1):
+                text = text.rstrip("\n")
+                if len(text) > MAX_CELL_CHARS and text.lstrip().startswith("#"):
+                    break  # parse_metadata names the long line
+                head.append((number, text[: MAX_CELL_CHARS + 1]))
+                if text.strip() and not text.strip().startswith("#"):
+                    break
+    except FileNotFoundError:
+        raise InputError("no such file", file=str(path)) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, expected a CSV file", file=str(path)) from None
+    except UnicodeDecodeError:
+        return read_table(p, kinds).kind  # the full reader names the line
+    if not any(text.strip() for _n, text in head):
+        raise InputError("the file is empty", file=str(path))
+    return parse_metadata(head, kinds, str(path))[0]
 
 
 def parse_metadata(

@@ -18,7 +18,7 @@ from ...compare import RecordAnalysis, analyse_record
 from ...compare.spectra import AMPLITUDE_RTOL
 from ...datasets.provenance import sha256
 from ...datasets.sweepfile import SweepData, read_sweep
-from ...datasets.table import read_table
+from ...datasets.table import read_kind
 from ...datasets.timehistory import TimeHistory, read_timehistory
 from ...errors import InputError
 
@@ -114,7 +114,7 @@ def load_targets(measured: Sequence[Any]) -> list[HistoryTarget | SpectrumTarget
             out.append(_spectrum(m, m.path or f"<measured spectrum {i + 1}>", m.path))
         else:
             path = str(m)
-            kind = read_table(path, ("timehistory", "sweep")).kind
+            kind = read_kind(path, ("timehistory", "sweep"))
             if kind == "timehistory":
                 out.append(_history(read_timehistory(path), path, path))
             else:
