@@ -69,6 +69,8 @@ class ComplianceData:
         Test temperature [K].
     specimen : str or None
         Specimen label.
+    all_metadata : dict of str to str
+        Every metadata line of the file as text, for the fit's provenance.
     metadata : dict of str to str
         Every other metadata line (e.g. ``synthetic``), as text.
     """
@@ -87,6 +89,7 @@ class ComplianceData:
     temperature_k: float | None = None
     specimen: str | None = None
     metadata: dict[str, str] = field(default_factory=dict)
+    all_metadata: dict[str, str] = field(default_factory=dict)
 
     @property
     def has_runs(self) -> bool:
@@ -204,4 +207,5 @@ def read_compliance(path: str | Path) -> ComplianceData:
         temperature_k=temperature,
         specimen=table.meta("specimen"),
         metadata={k: v for k, v in table.metadata.items() if k not in _KNOWN_META},
+        all_metadata=dict(table.metadata),
     )

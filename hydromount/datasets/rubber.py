@@ -42,6 +42,8 @@ class RubberData:
         A_p from the metadata [m^2].
     rows_left_out : list of LeftOutRow
         Rows left out, with their reasons.
+    all_metadata : dict of str to str
+        Every metadata line of the file as text, for the fit's provenance.
     metadata : dict of str to str
         Other metadata lines.
     source : str
@@ -57,6 +59,7 @@ class RubberData:
     piston_area_m2: float | None = None
     rows_left_out: list[LeftOutRow] = field(default_factory=list)
     metadata: dict[str, str] = field(default_factory=dict)
+    all_metadata: dict[str, str] = field(default_factory=dict)
 
 
 def read_rubber(path: str | Path) -> RubberData:
@@ -130,4 +133,5 @@ def read_rubber(path: str | Path) -> RubberData:
         piston_area_m2=area,
         rows_left_out=left,
         metadata={k: v for k, v in table.metadata.items() if k != "piston_area"},
+        all_metadata=dict(table.metadata),
     )

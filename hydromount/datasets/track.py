@@ -91,6 +91,8 @@ class TrackData:
         Fluid temperature [K].
     fluid : str or None
         Fluid name.
+    all_metadata : dict of str to str
+        Every metadata line of the file as text, for the fit's provenance.
     metadata : dict of str to str
         Every other metadata line as text (e.g. ``synthetic``, ``true_law``).
     source : str
@@ -114,6 +116,7 @@ class TrackData:
     temperature_K: float | None = None
     fluid: str | None = None
     metadata: dict[str, str] = field(default_factory=dict)
+    all_metadata: dict[str, str] = field(default_factory=dict)
 
     @property
     def name(self) -> str:
@@ -269,4 +272,5 @@ def read_track(path: str | Path) -> TrackData:
         metadata={
             k: v for k, v in table.metadata.items() if k not in known and not k.startswith(_PREFIX)
         },
+        all_metadata=dict(table.metadata),
     )

@@ -185,6 +185,9 @@ def build_params(
     }
     if options:
         provenance["options"] = options
+    metadata = _test_metadata(loaded)
+    if metadata:
+        provenance["metadata"] = metadata
     d: dict[str, Any] = {
         "schema": SCHEMA,
         "fluid": {"density_kg_m3": density},
@@ -198,6 +201,19 @@ def build_params(
     if name is not None:
         d["name"] = name
     return MountParams.from_dict(d)
+
+
+def _test_metadata(loaded: dict) -> dict[str, Any]:
+    """The test files' metadata of each fragment (specimen, operator, ...), by fragment role."""
+    out: dict[str, Any] = {}
+    for role, (_data, _file, rec) in loaded.items():
+        prov = rec.get("provenance", {})
+        for section in (prov, *(v for v in prov.values() if isinstance(v, Mapping))):
+            md = section.get("metadata") if isinstance(section, Mapping) else None
+            if isinstance(md, Mapping) and md:
+                out[role] = dict(md)
+                break
+    return out
 
 
 def _plain(v: Any) -> Any:

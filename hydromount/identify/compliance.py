@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ..datasets.compliance import ComplianceData
+from ..datasets.provenance import merged_metadata
 from ..errors import InputError, LeftOutRow
 from ..laws import CC_M3, KPA_PA
 from .compliance_result import ComplianceFit, RunSpread
@@ -191,6 +192,7 @@ def fit_compliance(
         gauge_kPa=p,
         residual_kPa=reg.residuals,
         run_labels=runs,
+        metadata=merged_metadata([d.all_metadata for d in datasets]),
     )
 
 

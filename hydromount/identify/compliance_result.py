@@ -104,6 +104,8 @@ class ComplianceFit:
         The readings used and their residuals [cc], [kPa].
     run_labels : list of str
         Run of each reading used.
+    metadata : dict
+        The test files' metadata lines (specimen, operator, temperature, ...), merged.
     """
 
     chamber: str
@@ -132,6 +134,7 @@ class ComplianceFit:
     gauge_kPa: np.ndarray = field(repr=False)
     residual_kPa: np.ndarray = field(repr=False)
     run_labels: list[str] = field(repr=False, default_factory=list)
+    metadata: dict[str, Any] = field(repr=False, default_factory=dict)
 
     # ------------------------------------------------------------------ the law
     @property
@@ -293,6 +296,8 @@ class ComplianceFit:
             "rows_used": self.rows_used,
             "rows_left_out": [r.to_dict() for r in self.rows_left_out],
         }
+        if self.metadata:
+            prov["metadata"] = dict(self.metadata)
         if self.selection is not None:
             prov["fit"]["selection"] = {k: v for k, v in self.selection.items() if k != "ranking"}
         if self.confidence is not None:

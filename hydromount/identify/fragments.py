@@ -65,6 +65,9 @@ def track_fragment(fits: Sequence[TrackFit]) -> dict[str, Any]:
         },
         "rows": {f.name: {"used": f.rows_used, "left_out": len(f.rows_left_out)} for f in fits},
     }
+    metadata = {f.name: f.metadata for f in fits if f.metadata}
+    if metadata:  # the test files' own lines: specimen, operator, temperature, date, ...
+        provenance["metadata"] = metadata
     return {
         "schema": SCHEMA,
         "fluid": {"density_kg_m3": rho},
@@ -96,5 +99,6 @@ def rubber_fragment(fit: RubberFit) -> dict[str, Any]:
             },
             "rows": {"used": fit.rows_used, "left_out": len(fit.rows_left_out)},
             "duplicates_averaged": list(fit.duplicates),
+            **({"metadata": dict(fit.metadata)} if fit.metadata else {}),
         },
     }

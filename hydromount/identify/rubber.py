@@ -53,6 +53,7 @@ class RubberFit:
     source: str
     form: str
     duplicates: list[dict[str, Any]] = field(default_factory=list)
+    metadata: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def to_rubber(self, piston_area_m2: float | None = None) -> Rubber:
         """The ``[rubber]`` section, validated (A_p from the argument, else the file's)."""
@@ -157,4 +158,5 @@ def fit_rubber(data: RubberData) -> RubberFit:
         source=data.source,
         form=data.form,
         duplicates=dups,
+        metadata=dict(data.all_metadata),
     )

@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 
 from .. import laws
+from ..datasets.provenance import merged_metadata
 from ..datasets.track import TrackData
 from ..errors import InputError, LeftOutRow
 from ..params import TrackPath
@@ -124,6 +125,7 @@ class TrackFit:
     out_of_range_q_lpm: np.ndarray = field(default_factory=lambda: np.empty(0))
     out_of_range_dp_kPa: np.ndarray = field(default_factory=lambda: np.empty(0))
     confidence: dict[str, Any] | None = None
+    metadata: dict[str, Any] = field(default_factory=dict, repr=False)
 
     @property
     def name(self) -> str:
@@ -393,6 +395,7 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
         rows_left_out=left,
         rms_residual_kPa=float(np.sqrt(np.mean(residual**2))),
         sources=[d.source for d in group],
+        metadata=merged_metadata([d.all_metadata for d in group]),
         result=result,
         q_lpm=q,
         dp_kPa=dp,
