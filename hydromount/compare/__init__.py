@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from .._callable import make_callable
 from .histories import CompareResult, compare_analyses, compare_histories, compare_timehistory
 from .records import RecordAnalysis, analyse_record
 from .sine import SineFit, fit_sine
@@ -71,6 +72,9 @@ def compare(
     if isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv":
         return compare_spectra(meas, read_sweep(predicted))
     return compare_spectra(meas, predict_sweep(meas, predicted))
+
+
+make_callable(__name__, "compare")  # hydromount.compare(measured, predicted) is compare()
 
 
 def predict_sweep(measured: Any, params: Any) -> Any:

@@ -93,6 +93,29 @@ class CompareResult:
     params_name: str | None = None
     scores: dict[str, Any] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            measured=self.measured.label,
+            params=self.params_name,
+            **{k: v for k, v in self.scores.items() if isinstance(v, float)},
+        )
+
+    def to_pandas(self):
+        """The measured window and the prediction at its samples: ``t [s]``, ``x [mm]``,
+        ``F_T [N]``, ``F_T_predicted [N]``, ``p1 [kPa]``, ``p1_predicted [kPa]``."""
+        from .._frames import frame
+
+        m = self.measured
+        cols = {"t [s]": m.t, "x [mm]": m.x * 1e3, "F_T [N]": m.F_T}
+        cols["F_T_predicted [N]"] = self.aligned["F_T"]
+        if m.p1 is not None and "p1" in self.aligned:
+            cols["p1 [kPa]"] = m.p1 / 1e3
+            cols["p1_predicted [kPa]"] = self.aligned["p1"] / 1e3
+        return frame(cols)
+
     def to_dict(self) -> dict[str, Any]:
         """The ``compare --json`` object: DESIGN.md's keys first, then the others.
 

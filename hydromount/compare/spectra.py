@@ -59,6 +59,18 @@ class SpectraResult:
     points: list[dict[str, Any]] = field(default_factory=list)
     left_out: list[dict[str, Any]] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(self, points=len(self.points), left_out=len(self.left_out))
+
+    def to_pandas(self):
+        """One row per compared point (``frequency [Hz]``, ``amplitude [mm]``, errors ...)."""
+        from .._frames import bracketed, frame
+
+        keys = list(self.points[0]) if self.points else []
+        return frame({bracketed(k): [p[k] for p in self.points] for k in keys})
+
     def _worst(self, key: str) -> dict[str, Any]:
         p = max(self.points, key=lambda q: abs(q[key]))
         return {"frequency_hz": p["frequency_hz"], "amplitude_mm": p["amplitude_mm"]}

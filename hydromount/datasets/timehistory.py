@@ -75,6 +75,29 @@ class TimeHistory:
     path: str | None = None
     rows_left_out: list[LeftOutRow] = field(default_factory=list)
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            path=self.path,
+            samples=len(self.t),
+            frequency_Hz=self.frequency_hz,
+            amplitude_mm=self.amplitude_m * 1e3,
+            signals=sorted(self.signals),
+        )
+
+    def to_pandas(self):
+        """The signals as the ``timehistory`` CSV has them: ``t [s]``, ``x [mm]``, ``F_T [N]``,
+        ``p1 [kPa]`` (absolute), ``q_i1 [lpm]``, ..."""
+        from .._frames import frame
+
+        cols = {"t [s]": self.t, "x [mm]": self.x * 1e3, "F_T [N]": self.F_T}
+        for name, (quantity, unit) in SIGNALS.items():
+            if name in self.signals:
+                cols[f"{name} [{unit}]"] = self.signals[name] / to_si(1.0, unit, quantity)
+        return frame(cols)
+
     @property
     def p1(self) -> np.ndarray | None:
         """Upper-chamber pressure, absolute [Pa], or None."""

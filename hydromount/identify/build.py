@@ -39,6 +39,29 @@ _ROLE = {
 }
 
 
+def _as_fragment(obj: Any, role: str) -> Fragment:
+    """A fit result as the fragment its ``fit ... -o`` would write; files and tables as given."""
+    from .fragments import rubber_fragment, track_fragment
+    from .rubber import RubberFit
+    from .track import TrackFit
+
+    if isinstance(obj, (str, Path, Mapping)):
+        return obj
+    if hasattr(obj, "to_fragment"):  # ComplianceFit
+        return obj.to_fragment()
+    if isinstance(obj, RubberFit):
+        return rubber_fragment(obj)
+    if isinstance(obj, TrackFit):
+        return track_fragment([obj])
+    if isinstance(obj, (list, tuple)) and obj and all(isinstance(o, TrackFit) for o in obj):
+        return track_fragment(list(obj))
+    what, fit = _ROLE[role]
+    raise InputError(
+        f"{role}: expected {what} fragment (a file written by '{fit} -o', its table, or the "
+        f"result of {fit.replace(' ', '_')}()), got {type(obj).__name__}"
+    )
+
+
 def _load(fragment: Fragment, role: str) -> tuple[dict[str, Any], str, dict[str, Any]]:
     """(data, name for errors, provenance record) of one fragment; checks its section."""
     if isinstance(fragment, Mapping):
@@ -66,10 +89,10 @@ def _load(fragment: Fragment, role: str) -> tuple[dict[str, Any], str, dict[str,
 
 
 def build_params(
-    upper: Fragment,
-    lower: Fragment,
-    track: Fragment,
-    rubber: Fragment | None = None,
+    upper: Fragment | Any,
+    lower: Fragment | Any,
+    track: Fragment | Any,
+    rubber: Fragment | Any | None = None,
     *,
     preload_N: float | None = None,
     p_atm_kPa: float | None = None,
@@ -81,10 +104,11 @@ def build_params(
 
     Parameters
     ----------
-    upper, lower, track : path or mapping
-        The fragments (files as written by ``fit compliance -o`` / ``fit track -o``, or their
-        tables as read by :func:`hydromount.datasets.read_toml`).
-    rubber : path or mapping, optional
+    upper, lower, track : path, mapping or fit result
+        The fragments (files as written by ``fit compliance -o`` / ``fit track -o``, their
+        tables as read by :func:`hydromount.datasets.read_toml`), or the fit results
+        themselves (a ``ComplianceFit``; the list of ``TrackFit`` that ``fit_track`` returns).
+    rubber : path, mapping or RubberFit, optional
         The ``fit rubber -o`` fragment; without it k_r and b_r are the paper's constants.
     preload_N : float, optional
         Static load F̄ (negative: compressive) [N].
@@ -114,7 +138,7 @@ def build_params(
     frags = {"upper": upper, "lower": lower, "track": track}
     if rubber is not None:
         frags["rubber"] = rubber
-    loaded = {role: _load(f, role) for role, f in frags.items()}
+    loaded = {role: _load(_as_fragment(f, role), role) for role, f in frags.items()}
     defaults: dict[str, Any] = {}
     options: dict[str, float] = {}
 

@@ -164,6 +164,30 @@ class ComplianceFit:
         )
 
     # ------------------------------------------------------------------ output
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            chamber=self.chamber,
+            law=self.law,
+            rows_used=self.rows_used,
+            rms_residual_kPa=self.rms_residual_kPa,
+        )
+
+    def to_pandas(self):
+        """The readings fitted: ``volume [cc]``, ``p_gauge [kPa]``, ``residual [kPa]``, ``run``."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "volume [cc]": self.volume_cc,
+                "p_gauge [kPa]": self.gauge_kPa,
+                "residual [kPa]": self.residual_kPa,
+                "run": list(self.run_labels) if self.run_labels else [""] * len(self.volume_cc),
+            }
+        )
+
     def to_dict(self) -> dict:
         """The ``fit compliance --json`` object (DESIGN.md keys first, then more)."""
         d: dict[str, Any] = {

@@ -76,6 +76,26 @@ class RubberFit:
             d["piston_area_m2"] = self.piston_area_m2
         return d
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        f = self.frequency_hz
+        return short_repr(
+            self, source=self.source, points=len(f), frequency_range_Hz=(float(f[0]), float(f[-1]))
+        )
+
+    def to_pandas(self):
+        """The table: ``frequency [Hz]``, ``k_r [N/mm]``, ``b_r [N s/m]``."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "frequency [Hz]": self.frequency_hz,
+                "k_r [N/mm]": self.stiffness_N_m / 1e3,
+                "b_r [N s/m]": self.damping_N_s_m,
+            }
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """The ``fit rubber --json`` output."""
         return {

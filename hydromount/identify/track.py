@@ -136,6 +136,24 @@ class TrackFit:
         """Δp̂(q) of the fitted law [kPa] for q [lpm]."""
         return model(self.law, self.coefficients, np.asarray(q_lpm, dtype=float))
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            name=self.name,
+            law=self.law,
+            coefficients=self.coefficients,
+            discharge_coefficient=self.discharge_coefficient,
+            rows_used=self.rows_used,
+        )
+
+    def to_pandas(self):
+        """The rows fitted: ``q [lpm]``, ``dp [kPa]``."""
+        from .._frames import frame
+
+        return frame({"q [lpm]": self.q_lpm, "dp [kPa]": self.dp_kPa})
+
     def to_dict(self) -> dict[str, Any]:
         """The ``fit track --json`` entry (keys of DESIGN.md first, then more)."""
         d: dict[str, Any] = {

@@ -143,6 +143,19 @@ class ReportResult:
     csv_path: Path
     pdf_path: Path
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self, cases=len(self.outcomes), counts=self.counts(), html=str(self.html_path)
+        )
+
+    def to_pandas(self):
+        """The ``scores.csv`` table, one row per case."""
+        import pandas as pd
+
+        return pd.read_csv(self.csv_path)
+
     def to_dict(self) -> dict[str, Any]:
         """The ``report --json`` object: counts, files and one entry per case (worst first)."""
         return {

@@ -10,6 +10,7 @@ The API that the command line, the comparator and the dynamic fit call:
 - :func:`linear_stiffness` — K*(jω) of the linearized mount.
 """
 
+from .._callable import make_callable
 from .equilibrium import EQUILIBRIUM_METHODS, Equilibrium, equilibrium
 from .fourier import Harmonics, fourier_filter
 from .kernel import default_backend
@@ -29,7 +30,38 @@ __all__ = [
     "linear_flows",
     "linear_stiffness",
     "plot_sweeps",
+    "simulate",
     "steady_state",
     "sweep",
     "track_resonance_hz",
 ]
+
+
+def simulate(params, frequency_hz: float, amplitude_mm: float, **options) -> SteadyState:
+    """The periodic steady state at one point, in the command line's units.
+
+    ``hydromount.simulate("kim-singh-1993-N", 10, 0.5)`` is ``hydromount simulate
+    kim-singh-1993-N --frequency 10 --amplitude 0.5``.
+
+    Parameters
+    ----------
+    params : MountParams, path or str
+        A parameter set, a parameter file or a built-in name.
+    frequency_hz : float
+        f [Hz].
+    amplitude_mm : float
+        X [mm] (peak).
+    **options
+        Passed to :func:`steady_state` (``harmonics``, ``samples_per_cycle``, ...).
+
+    Returns
+    -------
+    SteadyState
+        ``.to_pandas()`` gives one cycle as the ``timehistory`` CSV's columns.
+    """
+    from ..datasets import load_params
+
+    return steady_state(load_params(params), frequency_hz, amplitude_mm * 1e-3, **options)
+
+
+make_callable(__name__, "simulate")  # hydromount.simulate(params, f, X_mm) is simulate()

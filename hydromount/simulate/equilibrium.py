@@ -52,6 +52,31 @@ class Equilibrium:
     method: str
     overridden: tuple[str, ...] = ()
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            V1_cc=self.V1_m3 * 1e6,
+            V2_cc=self.V2_m3 * 1e6,
+            p_kPa=self.p_pa / 1e3,
+            x_mm=self.x_m * 1e3,
+            method=self.method,
+        )
+
+    def to_pandas(self):
+        """One row: ``V1 [cc]``, ``V2 [cc]``, ``p [kPa]`` (absolute), ``x [mm]``."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "V1 [cc]": [self.V1_m3 * 1e6],
+                "V2 [cc]": [self.V2_m3 * 1e6],
+                "p [kPa]": [self.p_pa / 1e3],
+                "x [mm]": [self.x_m * 1e3],
+            }
+        )
+
     def to_dict(self) -> dict:
         """``{"V1_cc", "V2_cc", "p_kPa"}`` (absolute pressure), the ``--json`` keys."""
         return {

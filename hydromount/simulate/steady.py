@@ -177,6 +177,23 @@ class SteadyState:
             },
         )
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            params=self.params_name,
+            frequency_Hz=self.frequency_hz,
+            amplitude_mm=self.amplitude_m * 1e3,
+            K_N_mm=self.K_N_m / 1e3,
+            phi_K_deg=float(np.degrees(self.phi_K_rad)),
+            converged=bool(self.converged),
+        )
+
+    def to_pandas(self):
+        """One steady cycle, the ``timehistory`` CSV's columns (``t [s]``, ``x [mm]``, ...)."""
+        return self.to_timehistory().to_pandas()
+
     def to_dict(self) -> dict:
         """Machine-readable results (units in the keys), as printed by ``--json``."""
         h = self.harmonics

@@ -96,6 +96,25 @@ class SweepResult:
         meta.update(self.metadata)
         return write_sweep(path, self.values, meta)
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            params=self.params_name,
+            frequencies=len(self.frequencies_hz),
+            amplitudes_mm=tuple(float(a) * 1e3 for a in self.amplitudes_m),
+            converged=f"{int(self.converged.sum())} of {self.converged.size}",
+        )
+
+    def to_pandas(self):
+        """One row per point, the ``sweep`` CSV's columns (``K [N/mm]``, ``phi_K [deg]``, ...)."""
+        from .._frames import frame
+        from ..datasets.sweepfile import SWEEP_COLUMNS
+
+        values = self.values
+        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in SWEEP_COLUMNS})
+
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""
         i, j = np.unravel_index(np.argmax(self.phi_K), self.phi_K.shape)

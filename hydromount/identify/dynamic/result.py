@@ -107,6 +107,30 @@ class DynamicFit:
         """``[{file, sha256}]`` of the measured records read from files."""
         return [{"file": t.file, "sha256": t.sha256} for t in self.targets if t.file]
 
+    def __repr__(self) -> str:
+        from ..._frames import short_repr
+
+        return short_repr(
+            self,
+            free=self.names,
+            values=tuple(float(v) for v in self.values),
+            success=self.success,
+            evaluations=self.evaluations,
+        )
+
+    def to_pandas(self):
+        """One row per free name: ``name``, ``start``, ``value``, ``stderr`` (the key's unit)."""
+        from ..._frames import frame
+
+        return frame(
+            {
+                "name": list(self.names),
+                "start": list(self.start_values),
+                "value": list(self.values),
+                "stderr": [float("nan") if s is None else s for s in self.stderr],
+            }
+        )
+
     def to_dict(self) -> dict[str, Any]:
         """The ``fit dynamic --json`` object: DESIGN's keys first, then extras.
 
