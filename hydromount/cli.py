@@ -14,7 +14,7 @@ import warnings
 from collections.abc import Sequence
 
 from . import __version__
-from .commands import compare, identify, simulate  # noqa: F401  (importing registers them)
+from .commands import compare, identify, sets, simulate  # noqa: F401  (importing registers them)
 from .commands.common import _COMMANDS, _FIT_COMMANDS, EXIT_BAD_INPUT
 from .errors import DomainError, InputError, RangeWarning
 

@@ -49,7 +49,15 @@ from .errorbars import (
     warn_identifiability,
 )
 from .evaluate import FIT_SAMPLES, FIT_SOLVER, Block, blocks_of, predict, scores_of
-from .names import check_noise, default_bounds, lmfit_name, scale_of, validate_free
+from .names import (
+    check_noise,
+    default_bounds,
+    lmfit_name,
+    scale_of,
+    start_value,
+    validate_free,
+    with_free,
+)
 from .result import DynamicFit
 from .targets import HistoryTarget, SpectrumTarget, load_targets
 
@@ -90,7 +98,7 @@ class _Problem:
     def blocks(self, values: Mapping[str, float]) -> list[Block] | None:
         self.evaluations += 1
         try:
-            p = self.params.with_values(values)
+            p = with_free(self.params, values)
             return blocks_of(predict(p, self.targets, samples_per_cycle=self.samples, **FIT_SOLVER))
         except (DomainError, InputError):
             return None
@@ -201,7 +209,7 @@ def fit_dynamic(
     base = load_params(params)
     names = validate_free(base, free)
     noise = check_noise(noise)
-    starts = np.array([base.get(n) for n in names])
+    starts = np.array([start_value(base, n) for n in names])
     bnds = {}
     for n, x0 in zip(names, starts, strict=True):
         lo, hi = (bounds or {}).get(n, default_bounds(n, x0))
@@ -241,7 +249,7 @@ def fit_dynamic(
             mini, res = _minimize(problem, res.params, max_evaluations)
             stages = 2
     x = _values(res, names, scales)
-    final = base.with_values(dict(zip(names, x, strict=True)))
+    final = with_free(base, dict(zip(names, x, strict=True)))
     preds1 = predict(final, targets, quiet=False)
     blocks1 = problem.blocks(dict(zip(names, x, strict=True)))
     e0 = np.concatenate([b.values for b in blocks1])

@@ -18,18 +18,29 @@ from ...errors import InputError
 from ...params import MountParams
 
 __all__ = [
+    "TABLE_SCALES",
     "default_bounds",
+    "free_names",
     "lmfit_name",
     "parse_bounds",
     "parse_noise",
     "scale_of",
+    "start_value",
     "unit_of",
     "validate_free",
+    "with_free",
 ]
 
 #: Keys whose values must stay strictly positive (the parameter file rejects 0).
 _POSITIVE = ("trapped_air_cc", "length_cm", "area_cm2", "density_kg_m3", "piston_area_m2",
-             "exponents", "p_atm_kPa")  # fmt: skip
+             "exponents", "p_atm_kPa", "stiffness_scale", "damping_scale")  # fmt: skip
+#: One factor on a whole tabulated rubber curve k_r(f) or b_r(f): the names a tabulated rubber
+#: is freed by (its table entries are not free one by one).
+TABLE_SCALES = {"rubber.stiffness_scale": "stiffness_N_m", "rubber.damping_scale": "damping_N_s_m"}
+#: Entries that describe a fitted law, its data or its uncertainty, not parameters to free
+#: (a key containing one of these words).
+_NOT_FREE = ("exponents", "volume_range_cc", "flow_range_lpm", "stderr", "covariance")
+_RUBBER_TABLE = ("frequency_Hz", "stiffness_N_m", "damping_N_s_m")
 #: Keys whose values must not be negative.
 _NON_NEGATIVE = ("stiffness_N_m", "damping_N_s_m", "k_kPa_per_lpm2", "linear_kPa_per_lpm",
                  "k_kPa_per_lpm_n", "exponent", "discharge_coefficient", "volume_range_cc",
@@ -107,14 +118,78 @@ def default_bounds(dotted: str, start: float) -> tuple[float, float]:
     return (-math.inf, math.inf)
 
 
+def _tabulated(params: MountParams) -> bool:
+    return params.rubber.frequency_Hz is not None
+
+
+def free_names(params: MountParams) -> list[str]:
+    """The dotted names ``fit dynamic`` can free on this parameter set.
+
+    Every numeric entry but exponents and data ranges; for a tabulated rubber, its two scale
+    factors instead of its table entries.
+    """
+    tab = _tabulated(params)
+    out = []
+    for n in params.numeric_paths():
+        parts = n.split(".")
+        if any(word in p for p in parts for word in _NOT_FREE):
+            continue
+        if tab and parts[0] == "rubber" and parts[1] in _RUBBER_TABLE:
+            continue
+        out.append(n)
+    return out + (list(TABLE_SCALES) if tab else [])
+
+
+def start_value(params: MountParams, name: str) -> float:
+    """A free name's start value (1 for a table's scale factor)."""
+    return 1.0 if name in TABLE_SCALES else params.get(name)
+
+
+def with_free(params: MountParams, values: Mapping[str, float]) -> MountParams:
+    """``params`` with the free names' values (scale factors multiply their rubber table)."""
+    rest = {k: v for k, v in values.items() if k not in TABLE_SCALES}
+    p = params.with_values(rest) if rest else params
+    scales = {TABLE_SCALES[k]: v for k, v in values.items() if k in TABLE_SCALES}
+    if not scales:
+        return p
+    d = p.to_dict()
+    for key, factor in scales.items():
+        d["rubber"][key] = [float(v) * float(factor) for v in d["rubber"][key]]
+    return MountParams.from_dict(d)
+
+
+def _not_free(params: MountParams, name: str) -> InputError:
+    parts = name.split(".")
+    tab = _tabulated(params)
+    if tab and parts[0] == "rubber" and len(parts) > 1 and parts[1] in _RUBBER_TABLE:
+        n = len(params.rubber.frequency_Hz)
+        hint = {"stiffness_N_m": "rubber.stiffness_scale", "damping_N_s_m": "rubber.damping_scale"}
+        how = (
+            f"free its scale factor '{hint[parts[1]]}' (multiplies the whole table)"
+            if parts[1] in hint
+            else "its frequencies are not fitted"
+        )
+        return InputError(f"is a table ({n} frequencies): {how}", key=name)
+    if name in TABLE_SCALES:
+        return InputError(
+            f"the rubber is not a table: free 'rubber.{TABLE_SCALES[name]}' itself", key=name
+        )
+    why = "unknown parameter"
+    if name in params.numeric_paths():
+        why = "cannot be freed (an exponent, a data range or an uncertainty of a fitted law)"
+    return InputError(f"{why}; valid names are: " + ", ".join(free_names(params)), key=name)
+
+
 def validate_free(params: MountParams, free: Sequence[str]) -> list[str]:
-    """Check the free names: known (else the error lists the valid ones), unique, non-empty."""
+    """Check the free names: ones that can be freed (else the error lists those), unique."""
     names = [n.strip() for n in free if n.strip()]
     if not names:
         raise InputError("no free parameter given (--free NAME[,NAME...])")
     seen: set[str] = set()
+    can = set(free_names(params))
     for n in names:
-        params.get(n)  # InputError listing the valid names
+        if n not in can:
+            raise _not_free(params, n)
         if n in seen:
             raise InputError("given twice as a free parameter", key=n)
         seen.add(n)
