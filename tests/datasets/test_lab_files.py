@@ -260,3 +260,51 @@ def test_overflowing_reading_is_left_out_with_its_reason(tmp_path):
         (5, "column 'k_r [N/mm]': 'inf' is not a finite number"),
         (6, "column 'k_r [N/mm]': 'nan' is not a finite number"),
     ]
+
+
+def _as_lab_exports(tmp_path, sample):
+    """One test as a European CSV export (semicolon, decimal comma) and as an xlsx workbook."""
+    lines = sample.read_text(encoding="utf-8").splitlines()
+    n_meta = sum(1 for line in lines if line.startswith("#"))
+    meta, header, rows = lines[:n_meta], lines[n_meta], lines[n_meta + 1 :]
+    csv_text = "\n".join(
+        [*meta, header.replace(",", ";"), *(r.replace(",", ";").replace(".", ",") for r in rows)]
+    )
+    csv_path = _write(tmp_path, csv_text + "\n", "export.csv")
+    table = [[cell for cell in r.split(",")] for r in rows]
+    sheet = [[float(c) if c.replace(".", "").replace("-", "").replace("e", "").isdigit() else c
+              for c in r] for r in table]  # fmt: skip
+    xlsx_path = _xlsx(tmp_path / "export.xlsx", [[m] for m in meta] + [header.split(",")] + sheet)
+    return csv_path, xlsx_path
+
+
+@pytest.mark.parametrize(
+    ("sample", "fit_name"),
+    [("compliance-upper.csv", "compliance"), ("track-N1.csv", "track"), ("rubber.csv", "rubber")],
+)
+def test_the_same_fit_from_a_csv_and_an_xlsx_of_one_test(tmp_path, sample, fit_name):
+    from pathlib import Path
+
+    import hydromount
+
+    src = Path(hydromount.__file__).parent / "datasets" / "data" / "samples" / sample
+    csv_path, xlsx_path = _as_lab_exports(tmp_path, src)
+    fit = getattr(hydromount, f"fit_{fit_name}")
+    plain, a, b = fit(src), fit(csv_path), fit(xlsx_path)
+    if fit_name == "track":
+        plain, a, b = plain[0], a[0], b[0]
+    # the three files hold the same decimal numbers, so the fits agree to rounding (1e-12)
+    for other in (a, b):
+        assert_close = np.testing.assert_allclose
+        if fit_name == "compliance":
+            assert_close(other.coefficients_kPa, plain.coefficients_kPa, rtol=1e-12)
+            assert_close(other.stderr_kPa, plain.stderr_kPa, rtol=1e-12)
+            assert other.rows_used == plain.rows_used
+        elif fit_name == "track":
+            assert_close(other.k_kPa_per_lpm2, plain.k_kPa_per_lpm2, rtol=1e-12)
+            assert_close(other.discharge_coefficient, plain.discharge_coefficient, rtol=1e-12)
+            assert other.rows_used == plain.rows_used
+            assert len(other.rows_left_out) == len(plain.rows_left_out)
+        else:
+            assert_close(other.stiffness_N_m, plain.stiffness_N_m, rtol=1e-12)
+            assert_close(other.damping_N_s_m, plain.damping_N_s_m, rtol=1e-12)

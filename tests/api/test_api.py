@@ -1,0 +1,121 @@
+"""The notebook API: top-level verbs, cheap import, fit results into build_params, DataFrames."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+import hydromount
+from hydromount.errors import InputError
+from hydromount.identify.dynamic.names import free_names, validate_free, with_free
+
+SAMPLES = Path(hydromount.__file__).parent / "datasets" / "data" / "samples"
+VERBS = ("fit_compliance", "fit_track", "fit_rubber", "build_params", "equilibrium", "simulate",
+         "sweep", "compare", "fit_dynamic", "run_report")  # fmt: skip
+
+
+def test_import_is_cheap_and_the_ten_verbs_are_there():
+    code = (
+        "import sys, hydromount; heavy = [m for m in ('scipy', 'lmfit', 'numba', 'pandas') "
+        "if m in sys.modules]; print(heavy)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+    for verb in VERBS:
+        assert callable(getattr(hydromount, verb)), verb
+    assert set(VERBS) <= set(dir(hydromount))
+
+
+@pytest.fixture(scope="module")
+def fits():
+    up = hydromount.fit_compliance(SAMPLES / "compliance-upper.csv")
+    lo = hydromount.fit_compliance([SAMPLES / "compliance-lower.csv"])
+    tr = hydromount.fit_track([SAMPLES / "track-N1.csv", SAMPLES / "track-N2.csv"])
+    rb = hydromount.fit_rubber(SAMPLES / "rubber.csv")
+    return up, lo, tr, rb
+
+
+def test_build_params_from_fit_results_equals_build_from_their_fragments(fits, tmp_path):
+    from hydromount.identify.fragments import rubber_fragment, track_fragment
+
+    up, lo, tr, rb = fits
+    a = hydromount.build_params(up, lo, tr, rb, preload_N=-1000.0)
+    b = hydromount.build_params(
+        up.to_fragment(),
+        lo.to_fragment(),
+        track_fragment(tr),
+        rubber_fragment(rb),
+        preload_N=-1000.0,
+    )
+    da, db = a.to_dict(), b.to_dict()
+    da.pop("provenance"), db.pop("provenance")
+    assert da == db
+    # the test files' metadata lines reach the mount's provenance
+    assert a.provenance["metadata"]["upper"]["specimen"] == "synthetic"
+    assert a.provenance["metadata"]["track"]["N1"]["temperature"] == "40 degC"
+    with pytest.raises(InputError, match="not an upper-chamber fragment"):
+        hydromount.build_params(lo, lo, tr)
+    with pytest.raises(InputError, match="expected a track fragment"):
+        hydromount.build_params(up, lo, 3.0)
+
+
+def test_to_pandas_columns_and_short_reprs(fits):
+    up, _lo, tr, rb = fits
+    df = up.to_pandas()
+    assert list(df.columns) == ["volume [cc]", "p_gauge [kPa]", "residual [kPa]", "run"]
+    assert len(df) == up.rows_used
+    assert_allclose(df["residual [kPa]"], up.residual_kPa, rtol=0, atol=0)
+    assert list(tr[0].to_pandas().columns) == ["q [lpm]", "dp [kPa]"]
+    assert_allclose(rb.to_pandas()["k_r [N/mm]"], rb.stiffness_N_m / 1e3, rtol=1e-15)
+    for obj in (up, tr[0], rb):
+        text = repr(obj)
+        assert len(text) < 300, text
+        assert "array(" not in text, text
+
+
+def test_simulate_and_sweep_speak_the_command_lines_units():
+    s = hydromount.simulate("kim-singh-1993-N", 10.0, 0.5, samples_per_cycle=128)
+    df = s.to_pandas()
+    assert list(df.columns[:3]) == ["t [s]", "x [mm]", "F_T [N]"]
+    # x = X sin ωt with X = 0.5 mm
+    assert_allclose(df["x [mm]"].abs().max(), 0.5, rtol=1e-3)
+    eq = hydromount.equilibrium("kim-singh-1993-N")
+    assert_allclose(eq.to_pandas()["V2 [cc]"][0], eq.V2_m3 * 1e6, rtol=1e-15)
+    assert "SteadyState(" in repr(s)
+    assert len(repr(s)) < 300
+
+
+def test_sets_command_lists_the_builtin_sets(capsys):
+    from hydromount.cli import main
+    from hydromount.datasets.paramfile import BUILTIN_SETS
+
+    assert main(["sets", "--json"]) == 0
+    sets = json.loads(capsys.readouterr().out)
+    assert [s["name"] for s in sets] == list(BUILTIN_SETS)
+    assert main(["sets"]) == 0
+    assert capsys.readouterr().out.count("\n") == len(BUILTIN_SETS)
+
+
+def test_tabulated_rubber_is_freed_by_one_scale_per_table(fits):
+    up, lo, tr, rb = fits
+    p = hydromount.build_params(up, lo, tr, rb)
+    names = free_names(p)
+    assert "rubber.stiffness_scale" in names
+    assert "rubber.damping_scale" in names
+    assert not any("exponents" in n or "stderr" in n or "covariance" in n for n in names)
+    assert not any(n.startswith("rubber.damping_N_s_m") for n in names)
+    with pytest.raises(InputError, match=r"is a table .*rubber\.damping_scale"):
+        validate_free(p, ["rubber.damping_N_s_m"])
+    with pytest.raises(InputError, match="cannot be freed"):
+        validate_free(p, ["upper_chamber.exponents.0"])
+    q = with_free(p, {"rubber.damping_scale": 1.5, "upper_chamber.trapped_air_cc": 0.03})
+    assert_allclose(q.rubber.damping_N_s_m, 1.5 * np.asarray(p.rubber.damping_N_s_m), rtol=1e-15)
+    assert_allclose(q.rubber.stiffness_N_m, p.rubber.stiffness_N_m, rtol=0)
+    assert q.upper_chamber.trapped_air_cc == 0.03
+    paper = hydromount.datasets.load_params("kim-singh-1993-N")  # constant k_r, b_r
+    with pytest.raises(InputError, match="not a table"):
+        validate_free(paper, ["rubber.damping_scale"])
