@@ -100,6 +100,24 @@ def _text(cell) -> str:
     return str(cell).strip()
 
 
+def _cell_counts(seps: np.ndarray, starts: np.ndarray, ends: np.ndarray, ncol: int):
+    """Cells of each line from the sorted separator offsets.
+
+    Fast path: when there are exactly (ncol − 1) separators per line on average and each line's
+    block of ncol − 1 consecutive separators lies inside it, every line has exactly ncol cells
+    (the blocks are disjoint and the lines ordered).  Otherwise count by bisection.
+    """
+    k = ncol - 1
+    n = len(starts)
+    if k > 0 and len(seps) == n * k and n:
+        block = seps.reshape(n, k)
+        if np.all(block[:, 0] >= starts) and np.all(block[:, -1] < ends):
+            return np.full(n, ncol)
+    elif k == 0 and len(seps) == 0:
+        return np.full(n, 1)
+    return np.searchsorted(seps, ends) - np.searchsorted(seps, starts) + 1
+
+
 class CsvCells:
     """The data section of a delimited text file, parsed on demand by pandas' C parser.
 
@@ -127,7 +145,7 @@ class CsvCells:
         self.ncol = ncol
         arr = np.frombuffer(data, dtype=np.uint8)
         seps = np.flatnonzero(arr == ord(sep))
-        self.ncells = np.searchsorted(seps, ends) - np.searchsorted(seps, starts) + 1
+        self.ncells = _cell_counts(seps, starts, ends, ncol)
         self._cache: dict[int, np.ndarray] = {}
         self._labels: dict[int, tuple[np.ndarray, list[str]]] = {}
         self.text_columns: list[int] = []  # parsed with the first numeric read (set by caller)

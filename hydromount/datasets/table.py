@@ -308,13 +308,14 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
     if raw.startswith(b"\xef\xbb\xbf"):
         raw = raw[3:]
     try:
-        raw.decode("utf-8")
+        if not raw.isascii():  # (no copy for the common case)
+            raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         line = raw.count(b"\n", 0, exc.start) + 1
         raise InputError("is not a text file (not UTF-8)", file=name, row=line) from None
     if b"\r" in raw:
         raw = raw.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
-    if not raw.strip():
+    if not raw or raw.isspace():
         raise InputError("the file is empty", file=name)
 
     pos, number = 0, 0
