@@ -314,7 +314,9 @@ def test_the_decimal_comma_example_of_docs_formats(tmp_path):
     from pathlib import Path
 
     doc = (Path(__file__).resolve().parents[2] / "docs" / "formats.md").read_text("utf-8")
-    block = next(b for b in re.findall(r"^```text\n(.*?)^```", doc, flags=re.M | re.S) if "98,7" in b)
+    block = next(
+        b for b in re.findall(r"^```text\n(.*?)^```", doc, flags=re.M | re.S) if "98,7" in b
+    )
     d = read_compliance(_write(tmp_path, block))
     np.testing.assert_allclose(d.gauge_pa, [0.0, 11550.0], atol=1e-9)  # 110.25 − 98.7 kPa
     np.testing.assert_allclose(d.volume_m3, [0.0, 1.5e-6], rtol=1e-15)
