@@ -96,7 +96,7 @@ def _subdivided(vertices: np.ndarray) -> np.ndarray:
     return vertices[owner] + frac[:, None] * seg[owner]
 
 
-def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int = 8) -> np.ndarray:
+def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int = 4) -> np.ndarray:
     """Distance of each point to a closed polyline (through ``vertices`` and back to the first).
 
     Parameters
@@ -106,7 +106,8 @@ def polyline_distance(points: np.ndarray, vertices: np.ndarray, neighbours: int 
     vertices : numpy.ndarray
         Shape (S, 2), in path order; the path is closed.
     neighbours : int, optional
-        Vertices nearest each point whose two segments are searched first, default 8.
+        Vertices nearest each point whose two segments are searched first, default 4
+        (the fastest of 2, 4, 8 on a 1M-point loop; the result does not depend on it).
 
     Returns
     -------
@@ -165,7 +166,7 @@ def loop_shape_distance(
     F_pred_loop: np.ndarray,
     x_scale_m: float,
     F_scale_n: float,
-    neighbours: int = 8,
+    neighbours: int = 4,
 ) -> float:
     """Mean distance of the measured loop's points to the predicted loop, scaled [-].
 
