@@ -119,3 +119,29 @@ def test_tabulated_rubber_is_freed_by_one_scale_per_table(fits):
     paper = hydromount.datasets.load_params("kim-singh-1993-N")  # constant k_r, b_r
     with pytest.raises(InputError, match="not a table"):
         validate_free(paper, ["rubber.damping_scale"])
+
+
+def test_compare_is_callable_and_its_frame_holds_both_sides():
+    measured = SAMPLES / "measured" / "N_10Hz_0.5mm.csv"
+    result = hydromount.compare(measured, "kim-singh-1993-N")
+    df = result.to_pandas()
+    assert list(df.columns) == [
+        "t [s]", "x [mm]", "F_T [N]", "F_T_predicted [N]", "p1 [kPa]", "p1_predicted [kPa]"
+    ]  # fmt: skip
+    assert len(df) == len(result.measured.t)
+    # the frame is the compared window, in the CSV's units
+    assert_allclose(df["x [mm]"], result.measured.x * 1e3, rtol=1e-15)
+    assert_allclose(df["F_T_predicted [N]"], result.aligned["F_T"], rtol=0)
+    assert "CompareResult(" in repr(result)
+
+
+def test_read_kind_reads_only_the_metadata(tmp_path):
+    from hydromount.datasets.table import read_kind
+
+    f = tmp_path / "s.csv"
+    f.write_text("# hydromount: sweep\nfrequency [Hz]\n" + "x\n" * 10)  # bad rows: not read
+    assert read_kind(f, ("timehistory", "sweep")) == "sweep"
+    with pytest.raises(InputError, match="this is a 'sweep' file"):
+        read_kind(f, ("timehistory",))
+    with pytest.raises(InputError, match="no such file"):
+        read_kind(tmp_path / "nope.csv", ("sweep",))
