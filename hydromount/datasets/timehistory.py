@@ -129,8 +129,9 @@ def read_timehistory(path: str | Path) -> TimeHistory:
             + ")",
             file=table.path,
         )
-    order = np.argsort(values["t"], kind="stable")
-    if np.any(np.diff(values["t"][order]) <= 0):
+    t = values["t"]
+    order = slice(None) if np.all(t[1:] > t[:-1]) else np.argsort(t, kind="stable")
+    if np.any(np.diff(t[order]) <= 0):
         raise InputError("column 't [s]': times must be distinct", file=table.path, column="t")
     frequency = table.meta_quantity("frequency", "frequency", required=True, default_unit="Hz")
     amplitude = table.meta_quantity("amplitude", "length", required=True, default_unit="mm")
