@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, LeftOutRow
-from ._cells import MAX_CELL_CHARS, CsvCells, ListCells, to_float
+from ._cells import MAX_CELL_CHARS, CsvCells, ListCells, data_cells, to_float
 from .units import UnitProblem, parse_quantity, pressure_reference, to_si
 
 __all__ = [
@@ -336,7 +336,7 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
     sep = max((",", ";", "\t"), key=lambda c: (header_text.count(c), c == ","))
     header = next(csv.reader([header_text], delimiter=sep))
     columns = header_columns(header, name, header_line)
-    cells = _data_cells(raw[pos:], header_line, sep, len(columns), name, columns)
+    cells = data_cells(raw[pos:], header_line, sep, len(columns), name, columns)
     if not len(cells):
         raise InputError("no data rows after the header", file=name, row=header_line)
     return RawTable(name, found_kind, metadata, meta_lines, columns, header_line, cells)
@@ -442,75 +442,3 @@ def header_columns(header: Sequence[str], name: str, header_line: int) -> list[C
             Column(j, cell.strip(), m.group(1).strip(), None if unit is None else unit.strip())
         )
     return columns
-
-
-_SPECIAL = np.zeros(256, dtype=bool)
-_SPECIAL[[ord(c) for c in "# \t,;\n"]] = True
-_DECIMAL_COMMA = re.compile(rb"\d,\d")
-
-
-def _data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, columns):
-    """The data section as a cell store, blank and comment lines removed, every line numbered."""
-    decimal = "," if sep != "," and _DECIMAL_COMMA.search(data) else "."
-    if b'"' in data:  # quoted cells: the csv module splits them (slower, rare in bench files)
-        rows, lines = [], []
-        for k, cells in enumerate(
-            csv.reader(data.decode("utf-8").split("\n"), delimiter=sep), start=header_line + 1
-        ):
-            if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
-                continue
-            rows.append([c.strip() for c in cells])
-            lines.append(k)
-        store = ListCells(rows, lines, decimal)
-        long_rows = [i for i, r in enumerate(rows) if sum(map(len, r)) > MAX_CELL_CHARS]
-        _check_long(store, long_rows, name, columns)
-        return store
-    starts, ends = _line_bounds(data)
-    arr = np.frombuffer(data, dtype=np.uint8)
-    first = np.full(len(starts), ord("\n"), dtype=np.uint8)
-    nonempty = ends > starts
-    first[nonempty] = arr[starts[nonempty]]
-    skip = []
-    for i in np.flatnonzero(_SPECIAL[first]):
-        text = data[starts[i] : ends[i]].decode("utf-8")
-        if not text.replace(sep, "").strip() or text.lstrip().startswith("#"):
-            skip.append(int(i))
-    numbers = np.arange(header_line + 1, header_line + 1 + len(starts))
-    if skip:
-        pieces, prev = [], 0
-        for i in skip:
-            pieces.append(data[prev : starts[i]])
-            prev = ends[i] + 1
-        pieces.append(data[prev:])
-        data = b"".join(pieces)
-        numbers = np.delete(numbers, skip)
-        starts, ends = _line_bounds(data)
-    store = CsvCells(data, numbers, starts, ends, sep, decimal, ncol)
-    store.text_columns = [c.index for c in columns if c.unit is None]
-    _check_long(store, np.flatnonzero(ends - starts > MAX_CELL_CHARS), name, columns)
-    return store
-
-
-def _line_bounds(data: bytes) -> tuple[np.ndarray, np.ndarray]:
-    arr = np.frombuffer(data, dtype=np.uint8)
-    nl = np.flatnonzero(arr == ord("\n"))
-    starts = np.concatenate(([0], nl + 1))
-    ends = np.concatenate((nl, [len(data)]))
-    if starts[-1] >= len(data):  # the file ends with a newline
-        starts, ends = starts[:-1], ends[:-1]
-    return starts, ends
-
-
-def _check_long(store, candidates, name: str, columns) -> None:
-    """A cell longer than MAX_CELL_CHARS is an error naming its line and column."""
-    for i in candidates:
-        for j, cell in enumerate(store.row_cells(int(i))):
-            if len(cell) > MAX_CELL_CHARS:
-                col = columns[j].text if j < len(columns) else f"cell {j + 1}"
-                raise InputError(
-                    f"a cell of {len(cell)} characters (at most {MAX_CELL_CHARS}): "
-                    "not a bench reading",
-                    file=name,
-                    row=int(store.lines[i]),
-                    column=col,
-                )
