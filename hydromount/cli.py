@@ -14,7 +14,12 @@ import warnings
 from collections.abc import Sequence
 
 from . import __version__
-from .commands import compare, identify, simulate  # noqa: F401  (importing registers them)
+from .commands import (  # noqa: F401  (importing registers them)
+    compare,
+    identify,
+    sets,
+    simulate,
+)
 from .commands import export as _export  # noqa: F401  (the export work: table and FMU)
 from .commands import study as _study  # noqa: F401  (registers study, tune)
 from .commands.common import _COMMANDS, _FIT_COMMANDS, EXIT_BAD_INPUT

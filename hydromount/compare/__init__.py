@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from .._callable import make_callable
 from .histories import CompareResult, compare_analyses, compare_histories, compare_timehistory
 from .records import RecordAnalysis, analyse_record
 from .sine import SineFit, fit_sine
@@ -57,10 +58,10 @@ def compare(
     CompareResult or SpectraResult
     """
     from ..datasets.sweepfile import SweepData, read_sweep
-    from ..datasets.table import read_table
+    from ..datasets.table import read_kind
 
     if isinstance(measured, (str, Path)):
-        kind = read_table(measured, ("timehistory", "sweep")).kind
+        kind = read_kind(measured, ("timehistory", "sweep"))  # the data are read once, below
     else:
         kind = "sweep" if isinstance(measured, SweepData) else "timehistory"
     if kind == "timehistory":
@@ -71,6 +72,9 @@ def compare(
     if isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv":
         return compare_spectra(meas, read_sweep(predicted))
     return compare_spectra(meas, predict_sweep(meas, predicted))
+
+
+make_callable(__name__, "compare")  # hydromount.compare(measured, predicted) is compare()
 
 
 def predict_sweep(measured: Any, params: Any) -> Any:

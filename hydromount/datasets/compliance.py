@@ -35,6 +35,7 @@ __all__ = ["CHAMBERS", "ComplianceData", "read_compliance"]
 
 #: The two chambers of the mount (#1 under the top element, #2 above the bellow).
 CHAMBERS = ("upper", "lower")
+_MAX_TUBE_M = 10.0  # a sight glass wider than this is a typo (and 1e308 m would overflow)
 _KNOWN_META = ("chamber", "tube_diameter", "p_atm", "temperature", "specimen")
 
 
@@ -68,6 +69,8 @@ class ComplianceData:
         Test temperature [K].
     specimen : str or None
         Specimen label.
+    all_metadata : dict of str to str
+        Every metadata line of the file as text, for the fit's provenance.
     metadata : dict of str to str
         Every other metadata line (e.g. ``synthetic``), as text.
     """
@@ -86,6 +89,7 @@ class ComplianceData:
     temperature_k: float | None = None
     specimen: str | None = None
     metadata: dict[str, str] = field(default_factory=dict)
+    all_metadata: dict[str, str] = field(default_factory=dict)
 
     @property
     def has_runs(self) -> bool:
@@ -144,9 +148,10 @@ def read_compliance(path: str | Path) -> ComplianceData:
     v_col = _one_of(table, ("volume", "level_drop"), "volume")
 
     tube = table.meta_quantity("tube_diameter", "length", default_unit="mm")
-    if tube is not None and not tube > 0:
+    if tube is not None and not 0 < tube < _MAX_TUBE_M:
         raise table.error(
-            f"metadata 'tube_diameter' must be positive, got '{table.meta('tube_diameter')}'",
+            f"metadata 'tube_diameter' must be positive and below {_MAX_TUBE_M:g} m (a "
+            f"sight glass), got '{table.meta('tube_diameter')}'",
             row=table.metadata_lines["tube_diameter"],
         )
     if v_col.name == "level_drop" and tube is None:
@@ -172,17 +177,14 @@ def read_compliance(path: str | Path) -> ComplianceData:
     run_col = table.find("run")
     runs = [""] * len(lines)
     if run_col is not None:
-        labels = table.text_column(run_col)
-        keep = np.ones(len(lines), dtype=bool)
-        for i, line in enumerate(lines):
-            label = labels.get(int(line), "")
-            if label == "":
-                keep[i] = False
-                left.append(LeftOutRow(int(line), f"column '{run_col.text}': empty"))
-            else:
-                runs[i] = label
+        labels = table.text_cells(run_col)[
+            np.searchsorted(table.lines, lines)
+        ]  # the kept rows' labels
+        keep = labels != ""
+        for line in lines[~keep]:
+            left.append(LeftOutRow(int(line), f"column '{run_col.text}': empty"))
         gauge, volume, lines = gauge[keep], volume[keep], lines[keep]
-        runs = [r for r, k in zip(runs, keep, strict=True) if k]
+        runs = labels[keep].tolist()
         left.sort(key=lambda r: r.row)
 
     if len(lines) == 0:
@@ -205,4 +207,5 @@ def read_compliance(path: str | Path) -> ComplianceData:
         temperature_k=temperature,
         specimen=table.meta("specimen"),
         metadata={k: v for k, v in table.metadata.items() if k not in _KNOWN_META},
+        all_metadata=dict(table.metadata),
     )
