@@ -32,7 +32,8 @@ def test_columns_and_units(table_csv):
         "frequency [Hz]", "amplitude [mm]", "K [N/mm]", "phi_K [deg]",
         "K' [N/mm]", "K'' [N/mm]", "tan_phi_K [-]",
     ]  # fmt: skip
-    cols = np.array(t.rows, float).T
+    got = t.cells.floats(list(range(7)))
+    cols = [got[j] for j in range(7)]
     f, x_mm, k, phi_deg, k1, k2, tan = cols
     phi = np.radians(phi_deg)
     # K' = K cos phi_K and K'' = K sin phi_K (SAE J1085), to the file's 10 significant digits
