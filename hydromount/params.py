@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import laws
 from ._tables import Section, drop_none, listify
 from .errors import InputError
+from .params_gas import GasParams
 
 __all__ = [
     "SCHEMA",
@@ -81,6 +82,7 @@ class Chamber:
     trapped_air_cc: float | None = None
     stderr_kPa: tuple[float, ...] | None = None
     covariance_kPa2: tuple[tuple[float, ...], ...] | None = None
+    gas: GasParams | None = None  # [upper_chamber.gas] (hydromount.params_gas)
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "chamber") -> Chamber:
@@ -105,8 +107,10 @@ class Chamber:
                     "covariance_kPa2", f"expected {len(exps)}×{len(exps)}, got {arr.shape}"
                 )
             cov = tuple(tuple(float(x) for x in row) for row in arr)
+        gas = s.raw("gas", required=False)
+        gas = None if gas is None else GasParams.from_dict(gas, file, f"{prefix}.gas")
         s.done()
-        return cls(exps, coefs, (vr[0], vr[1]), air, se, cov)
+        return cls(exps, coefs, (vr[0], vr[1]), air, se, cov, gas)
 
     def to_dict(self) -> dict:
         d = {
@@ -118,6 +122,7 @@ class Chamber:
             "covariance_kPa2": None
             if self.covariance_kPa2 is None
             else [list(r) for r in self.covariance_kPa2],
+            "gas": None if self.gas is None else self.gas.to_dict(),
         }
         return drop_none(d)
 
@@ -451,6 +456,12 @@ class MountParams:
                 "trapped air is a property of the upper chamber only (Eq. 26b)",
                 file=file,
                 key="lower_chamber.trapped_air_cc",
+            )
+        if lower.gas is not None:
+            raise InputError(
+                "gas release is modelled in the upper chamber only",
+                file=file,
+                key="lower_chamber.gas",
             )
         t = Section(s.raw("track"), "track", file)
         paths_raw = t.raw("paths")

@@ -172,7 +172,8 @@ def _run_sweep(args) -> int:
     amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
     sources = list(args.params)
     if args.compare_codes:
-        sources += [name for name in BUILTIN_SETS if name not in sources]
+        codes = ("kim-singh-1993-N", "kim-singh-1993-A")  # the paper's codes, not the extensions
+        sources += [name for name in codes if name in BUILTIN_SETS and name not in sources]
     sets = [_params(src) for src in sources]
     if args.uncertainty:
         return _run_sweep_uncertainty(args, sets, freqs, amps)

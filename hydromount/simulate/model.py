@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import laws
+from ..errors import InputError
 from ..params import MountParams
 from .equilibrium import Equilibrium, equilibrium
 
@@ -91,6 +92,11 @@ def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = No
     eq : Equilibrium, optional
         The static state; default :func:`~hydromount.simulate.equilibrium` (``paper``).
     """
+    if params.upper_chamber.gas is not None:  # never run the gas model as the paper's silently
+        raise InputError(
+            "the gas model is not simulated by this kernel yet (see docs/gas-release.md)",
+            key="upper_chamber.gas",
+        )
     eq = equilibrium(params) if eq is None else eq
     rho = params.fluid.density_kg_m3
     laws_si = [p.law_si() for p in params.track]
