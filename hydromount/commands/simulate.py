@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from ..errors import InputError
+from .cavitation import add_vapour_pressure_option, note_steady, note_sweeps
 from .common import (
     EXIT_FAILED,
     EXIT_OK,
@@ -103,6 +104,7 @@ def _add_simulate(sub):
     p.add_argument("--samples", type=int, default=512, help="samples per cycle (default 512)")
     p.add_argument("--harmonics", type=int, default=5, help="harmonics M (default 5)")
     _method_option(p)
+    add_vapour_pressure_option(p)
     p.set_defaults(handler=_run_simulate)
 
 
@@ -120,6 +122,7 @@ def _run_simulate(args) -> int:
         equilibrium_method=args.method,
     )  # fmt: skip
     data = ss.to_dict()
+    note_steady(args, params, ss, data)
     if args.output:
         th = ss.to_timehistory(cycles=args.cycles)
         data["output"] = str(write_timehistory(args.output, th))
@@ -158,6 +161,7 @@ def _add_sweep(sub):
         help="also run the paper's channel codes N and A (built-in sets) for overlay",
     )
     _method_option(p)
+    add_vapour_pressure_option(p)
     _uncertainty_options(p)
     p.set_defaults(handler=_run_sweep)  # fmt: skip
 
@@ -182,6 +186,7 @@ def _run_sweep(args) -> int:
         sweep(params, freqs, amps, progress=progress, equilibrium_method=args.method)
         for params in sets
     ]
+    note_sweeps(args, results)
     data = {"sweeps": [r.to_dict() for r in results]}
     if args.output:
         out = Path(args.output)

@@ -24,6 +24,7 @@ from typing import Any
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
+from .cavitation import cavitation_warnings
 from .render import ERROR, FAIL, PASS, write_html, write_pdf
 
 __all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
@@ -63,6 +64,7 @@ class CaseOutcome:
     inputs: dict[str, str] = field(default_factory=dict)
     params_info: dict[str, Any] = field(default_factory=dict)
     badness: float = 0.0
+    warnings: list[str] = field(default_factory=list)  # e.g. cavitation (not a failure)
 
 
 def _params_info(params: Any) -> dict[str, Any]:
@@ -112,6 +114,7 @@ def evaluate_case(case: Case) -> CaseOutcome:
         out.kind, result = _compare_case(case.measured, params)
         out.scores = flatten_scores(result.to_dict())
         out.summary = result.summary()
+        out.warnings = cavitation_warnings(result, params)
         buf = io.BytesIO()
         result.plot(buf)
         out.figures.append((f"{case.name}: measured and predicted", buf.getvalue()))

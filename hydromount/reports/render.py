@@ -41,6 +41,7 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
     rows, css, links = [], {}, {}
     for i, o in enumerate(outcomes):
         why = "; ".join(o.failures) or (o.message or "").splitlines()[0] if o.state != PASS else ""
+        why = "; ".join([why, *getattr(o, "warnings", ())]).strip("; ")
         rows.append(
             [
                 o.name,
@@ -70,6 +71,8 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
             page.preformatted(o.message)
         if o.failures:
             page.paragraph("Failed thresholds: " + "; ".join(o.failures), css="fail")
+        for warning in getattr(o, "warnings", ()):
+            page.paragraph("Warning: " + warning, css="fail")
         for alt, png in o.figures:
             page.image(png, alt)
         if o.scores:

@@ -17,6 +17,7 @@ from ..datasets.sweepfile import write_sweep
 from ..errors import RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
+from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
 from .solve import range_problems, solve_frequency
 
@@ -42,6 +43,8 @@ class SweepResult:
     tol : float
     seconds : float
         Wall time of the sweep [s].
+    vapour_pressure_pa : float
+        The cavitation threshold [Pa] (:mod:`.cavitation`; set it to change the check).
     """
 
     params_name: str | None
@@ -61,6 +64,12 @@ class SweepResult:
     seconds: float
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
+    vapour_pressure_pa: float = field(default_factory=vapour_pressure)
+
+    @property
+    def cavitation(self) -> np.ndarray:
+        """(nf, na) True where p1 reaches the vapour pressure (:func:`.cavitation.cavitates`)."""
+        return cavitates(self.p1_min, self.vapour_pressure_pa)
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -93,8 +102,11 @@ class SweepResult:
             meta["params"] = self.params_name
         meta["tol"] = f"{self.tol:g}"
         meta["converged"] = f"{int(self.converged.sum())} of {self.converged.size} points"
+        meta["vapour_pressure"] = f"{self.vapour_pressure_pa / 1e3:g} kPa"
+        meta["cavitation"] = f"{int(self.cavitation.sum())} of {self.cavitation.size} points"
         meta.update(self.metadata)
-        return write_sweep(path, self.values, meta)
+        extra = [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
+        return write_sweep(path, self.values, meta, extra)
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""
@@ -107,6 +119,8 @@ class SweepResult:
             "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
                               len(self.amplitudes_m)],
             "converged_points": int(self.converged.sum()),
+            "cavitation_points": int(self.cavitation.sum()),
+            "vapour_pressure_kPa": self.vapour_pressure_pa / 1e3,
             "max_delta_F": float(d) if np.isfinite(d := self.delta_F.max()) else None,
             "tol": self.tol,
             "peak_phi_K_deg": float(np.degrees(self.phi_K[i, j])),
@@ -241,5 +255,6 @@ def sweep(
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     return SweepResult(
-        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq
-    )
+        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
+        vapour_pressure_pa=vapour_pressure(params),
+    )  # fmt: skip

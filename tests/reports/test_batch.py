@@ -106,3 +106,29 @@ def test_bad_manifest_exit_2(tmp_path, capsys):
     bad.write_text('title = "x"\n')
     assert main(["report", str(bad), "-o", str(tmp_path / "o")]) == 2
     assert "key 'cases'" in capsys.readouterr().err
+
+
+def test_report_flags_cavitation(report, manifest, tmp_path):
+    """Code N: p1 stays above 7.4 kPa at 12 Hz, 0.5 mm (no flag in the report) and falls to
+    3.0 kPa at 15 Hz (flagged); the minima come from independent steady states."""
+    from hydromount.compare import compare
+    from hydromount.reports.cavitation import cavitation_warnings
+
+    params = builtin_params("kim-singh-1993-N")
+    assert steady_state(params, 12.0, 0.5e-3).p1_min_pa > 7.4e3
+    _code, out = report
+    assert "Warning: predicted cavitation" not in (out / "index.html").read_text()
+    assert cavitation_warnings(compare(manifest / "same.csv", params), params) == []
+    clean = steady_state(params, 15.0, 0.5e-3)
+    assert clean.p1_min_pa < 7.4e3
+    rec = as_measured(clean.to_timehistory(), cycles=4.5, sample_rate_hz=1500.0, seed=3)
+    write_timehistory(tmp_path / "m15.csv", rec)
+    (warning,) = cavitation_warnings(compare(tmp_path / "m15.csv", params), params)
+    assert warning.startswith("predicted cavitation: p1 falls to 3.0")
+    (tmp_path / "m.toml").write_text(
+        'title = "15 Hz"\n[[cases]]\nname = "n15"\nmeasured = "m15.csv"\n'
+        'params = "kim-singh-1993-N"\n'
+    )
+    assert main(["report", str(tmp_path / "m.toml"), "-o", str(tmp_path / "o")]) == 0
+    html = (tmp_path / "o/index.html").read_text()
+    assert "Warning: predicted cavitation: p1 falls to 3.0" in html
