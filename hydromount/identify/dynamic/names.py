@@ -5,7 +5,8 @@ A free parameter is addressed by its dotted path in the parameter file
 lmfit wants identifiers, so each dotted name maps one-to-one to ``upper_chamber__trapped_air_cc``
 (dots → double underscores).  Default bounds follow from what the key holds: volumes, lengths,
 areas, densities and exponents are positive, stiffness, damping and resistances non-negative;
-polynomial coefficients, the preload and the equilibrium overrides are unbounded.
+polynomial coefficients, the preload and the equilibrium overrides are unbounded.  The gas
+model's keys (``upper_chamber.gas.*``): V_l, τ_r, τ_a positive; Ba and p_v non-negative.
 """
 
 from __future__ import annotations
@@ -29,11 +30,13 @@ __all__ = [
 
 #: Keys whose values must stay strictly positive (the parameter file rejects 0).
 _POSITIVE = ("trapped_air_cc", "length_cm", "area_cm2", "density_kg_m3", "piston_area_m2",
-             "exponents", "p_atm_kPa")  # fmt: skip
+             "exponents", "p_atm_kPa", "liquid_volume_cc", "release_time_ms",
+             "absorption_time_s")  # fmt: skip
 #: Keys whose values must not be negative.
 _NON_NEGATIVE = ("stiffness_N_m", "damping_N_s_m", "k_kPa_per_lpm2", "linear_kPa_per_lpm",
                  "k_kPa_per_lpm_n", "exponent", "discharge_coefficient", "volume_range_cc",
-                 "flow_range_lpm", "stderr")  # fmt: skip
+                 "flow_range_lpm", "stderr", "bunsen_coefficient",
+                 "vapour_pressure_kPa")  # fmt: skip
 #: A strictly positive quantity may go down to this fraction of its start value.
 POSITIVE_FLOOR = 1e-3
 
@@ -42,7 +45,7 @@ _UNITS = (
     ("_kPa_per_lpm2", "kPa/lpm^2"), ("_kPa_per_lpm_n", "kPa/lpm^n"),
     ("_kPa_per_lpm", "kPa/lpm"), ("_kg_m3", "kg/m^3"), ("_N_s_m", "N s/m"), ("_N_m", "N/m"),
     ("_cm2", "cm^2"), ("_m2", "m^2"), ("_cm", "cm"), ("_cc", "cc"), ("_lpm", "lpm"),
-    ("_kPa", "kPa"), ("_Hz", "Hz"), ("_N", "N"),
+    ("_kPa", "kPa"), ("_Hz", "Hz"), ("_N", "N"), ("_ms", "ms"), ("_s", "s"),
 )  # fmt: skip
 
 
@@ -82,7 +85,8 @@ def unit_of(dotted: str) -> str:
 
 #: Scale of a parameter that starts at 0 (its finite-difference steps are 1e-3 of it).
 _ZERO_START_SCALE = {"damping_N_s_m": 100.0, "stiffness_N_m": 1e5, "linear_kPa_per_lpm": 0.1,
-                     "preload_N": 100.0, "coefficients_kPa": 1.0}  # fmt: skip
+                     "preload_N": 100.0, "coefficients_kPa": 1.0,
+                     "bunsen_coefficient": 0.02, "vapour_pressure_kPa": 7.4}  # fmt: skip
 
 
 def scale_of(dotted: str, start: float, bounds: tuple[float, float]) -> float:
