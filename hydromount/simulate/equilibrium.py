@@ -8,7 +8,8 @@ volume the piston displaces, −A_p x̄ = V̄1 + V̄2, gives
 The paper (Eq. 18) drops V̄1 ("V̄1 + V̄2 ≈ V̄2 since C1 ≪ C2"), solves for V̄2, takes p̄ from
 Eq. (16) and V̄1 from Eq. (15): ``method="paper"``.  ``method="exact"`` keeps V̄1 in the balance
 (one equation in V̄2 with V̄1 = V1(p2(V̄2))).  An ``[equilibrium]`` section of the parameter file
-overrides the computed values.
+overrides the computed values.  With ``[upper_chamber.gas]`` the free air V̄_air is compressed
+at p̄ too: V̄1 = V_wall(p̄) + V̄_air (1 − p_atm/p̄) (DESIGN.md, :mod:`hydromount.laws_gas`).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from dataclasses import dataclass
 
 from scipy.optimize import brentq
 
-from .. import laws
+from .. import laws, laws_gas
 from ..errors import DomainError
 from ..params import MountParams
 
@@ -79,6 +80,10 @@ def _upper_volume(params: MountParams, gauge_pa: float) -> float:
     """V̄1 from p̄ by Eq. (15) (positive branch), or Eq. (26b) for p̄ below p_atm [m^3]."""
     upper = params.upper_chamber
     p_atm = params.operating.p_atm_pa
+    if upper.gas is not None:  # the gas model's static state, V_wall(p̄) + V̄_air (1 − p_atm/p̄)
+        return laws_gas.static_upper_volume(
+            p_atm + gauge_pa, upper.trapped_air_m3, upper.exponents, upper.coefficients_kPa, p_atm
+        )
     if gauge_pa <= 0.0:  # the trapped-air branch, Eq. (26b), inverted
         air = upper.trapped_air_m3
         return -air * (p_atm / (p_atm + gauge_pa) - 1.0)
