@@ -27,6 +27,7 @@ coefficient; first-order release/absorption kinetics as in hydraulic-system cavi
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -87,6 +88,11 @@ def wall_onset(exponents: Sequence[float], coefficients_kpa: Sequence[float]) ->
     >>> round(wall_onset([1.0, 7 / 6], [-6.4, 29.2]) / 1e-6 * 1e4, 3)  # 1e-4 cc
     1.109
     """
+    return _wall_onset(tuple(map(float, exponents)), tuple(map(float, coefficients_kpa)))
+
+
+@functools.lru_cache(maxsize=64)
+def _wall_onset(exponents: tuple, coefficients_kpa: tuple) -> float:
     e, c = _coefficients_pa(exponents, coefficients_kpa)
     lo, hi = 0.0, 1e-12
     while _series(hi, e, c)[0] <= 0.0:
