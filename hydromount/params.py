@@ -22,10 +22,12 @@ from numpy.typing import ArrayLike, NDArray
 from . import laws
 from ._tables import Section, drop_none, listify
 from .errors import InputError
+from .params_decoupler import Decoupler
 
 __all__ = [
     "SCHEMA",
     "Chamber",
+    "Decoupler",
     "EquilibriumOverride",
     "Fluid",
     "MountParams",
@@ -405,6 +407,7 @@ _SECTIONS = (
     "rubber",
     "operating",
     "equilibrium",
+    "decoupler",
     "provenance",
 )
 
@@ -426,6 +429,7 @@ class MountParams:
     equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
+    decoupler: Decoupler | None = None  # optional [decoupler] (DESIGN.md, Model extensions)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], file: str | None = None) -> MountParams:
@@ -468,11 +472,15 @@ class MountParams:
         equilibrium = (
             EquilibriumOverride() if eq_raw is None else EquilibriumOverride.from_dict(eq_raw, file)
         )
+        dec_raw = s.raw("decoupler", required=False)
+        decoupler = None if dec_raw is None else Decoupler.from_dict(dec_raw, file)
         prov = s.raw("provenance", required=False) or {}
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        return cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        return cls(
+            fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, decoupler
+        )
 
     def to_dict(self) -> dict:
         """The parameter file as a TOML-ready table (inverse of :meth:`from_dict`)."""
@@ -487,6 +495,8 @@ class MountParams:
         d["operating"] = self.operating.to_dict()
         if not self.equilibrium.is_empty:
             d["equilibrium"] = self.equilibrium.to_dict()
+        if self.decoupler is not None:
+            d["decoupler"] = self.decoupler.to_dict()
         if self.provenance:
             d["provenance"] = copy.deepcopy(dict(self.provenance))
         return d

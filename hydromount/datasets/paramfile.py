@@ -34,6 +34,7 @@ __all__ = [
 BUILTIN_SETS = {
     "kim-singh-1993-N": "kim-singh-1993-N.toml",
     "kim-singh-1993-A": "kim-singh-1993-A.toml",
+    "kim-singh-1993-N-decoupler": "kim-singh-1993-N-decoupler.toml",  # + a decoupler (issue 8)
 }
 
 

@@ -3,7 +3,8 @@
 The simulator writes every column; a measured spectrum needs only ``frequency [Hz]``,
 ``amplitude [mm]``, ``K [N/mm]`` and ``phi_K [deg]`` (any pint unit of the right kind is read).
 Inside, values are SI: frequency [Hz], amplitude [m], K [N/m], angles [rad], F_T0 [N],
-Q_i1, Q_i2 = |q̂_i| / |ẋ̂| [m^2] (Eqs. 35–36), p1_min, p1_max absolute [Pa].
+Q_i1, Q_i2 = |q̂_i| / |ẋ̂| [m^2] (Eqs. 35–36), p1_min, p1_max absolute [Pa], and for a mount
+with a decoupler X_d, the plate's first-harmonic amplitude [m].
 """
 
 from __future__ import annotations
@@ -35,6 +36,7 @@ SWEEP_COLUMNS = tuple(
         ("phi_qi2", "deg", "angle"),
         ("p1_min", "kPa", "pressure"),
         ("p1_max", "kPa", "pressure"),
+        ("X_d", "mm", "length"),  # the decoupler plate's first harmonic (where the model has one)
     )
 )
 _REQUIRED = ("frequency", "amplitude", "K", "phi_K")

@@ -28,6 +28,7 @@ SIGNALS = {
     "q_i2": ("flow", "lpm"),
     "V1": ("volume", "cc"),
     "V2": ("volume", "cc"),
+    "x_d": ("length", "mm"),  # the decoupler plate's travel (DESIGN.md, Model extensions)
 }
 
 

@@ -1,15 +1,17 @@
 """The cycle integrator: adaptive Dormand–Prince 5(4) in phase, one source for two paths.
 
-:func:`integrate_cycles` integrates θ = ωt from 0 to 2π for each lane (an amplitude) of one
-system, with the state augmented by quadratures and, on request, the variational equations
-(see :mod:`.kernel` for the layouts).  The step size is controlled on the states and on the
-F_T quadratures, so the Fourier filter is exact to the integrator's tolerance even across the
+The function made by :func:`make_cycle` integrates θ = ωt from 0 to 2π for each lane (an
+amplitude) of one system, with the state augmented by quadratures and, on request, the
+variational equations dΦ/dθ = J Φ / ω (J from the model's right-hand side, :mod:`.rhs`; see
+:mod:`.kernel` for the layouts).  The step size is controlled on the states and on the F_T
+quadratures, so the Fourier filter is exact to the integrator's tolerance even across the
 sharp features of the trapped-air branch; the kink of p1(V1) at V1 = 0 is handled by the error
 control (steps shrink where it is crossed).
 
-The whole cycle is one function so that numba compiles it as one unit (``cache=True``).  When
-numba is absent, or ``backend="python"`` is asked for, the very same function runs
-interpreted (same formulas, same step sequence; ~100× slower).
+The cycle is one function calling the right-hand side ``_rhs`` (a global name that
+:func:`~.jit.build` binds per combination of components), so that numba compiles it as one
+unit (``cache=True``).  When numba is absent, or ``backend="python"`` is asked for, the very
+same function runs interpreted (same formulas, same step sequence; ~100× slower).
 """
 
 from __future__ import annotations
@@ -18,7 +20,22 @@ import math
 
 import numpy as np
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "integrate_cycles", "integrate_cycles_python"]
+from .jit import HAVE_NUMBA, NUMBA_ERROR
+from .spec import (
+    IC_HTAB,
+    IC_NH,
+    IC_NL,
+    IC_S,
+    N_ROWS_EXTRA,
+    SIG_F,
+    SIG_HEAD,
+    SIG_P1,
+    SIG_P2,
+    SIG_V1,
+    SIG_V2,
+)
+
+__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "make_cycle"]
 
 # Dormand–Prince 5(4) tableau
 _C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -42,345 +59,294 @@ _E1, _E3, _E4, _E5, _E6, _E7 = (
     22.0 / 525.0,
     -1.0 / 40.0,
 )
-_CC = 1e-6  # one cubic centimetre [m^3]; chamber coefficients are per cc^e
 _TWO_PI = 2.0 * math.pi
-_N_INFO_FIXED = 5  # p1, V1, V2, F, bad; then |q_j|
+_N_INFO_FIXED = 5  # p1, V1, V2, F, bad; then |h_i| of the harmonic signals
+#: Signals recorded with the states at each sample: p1, p2, V1, V2, F_T.
+N_RECORD = 5
+
+_rhs = None  # bound by jit.build to the combination's right-hand side
 
 
-def _cycle(
-    y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid, grid_n,
-    c, ue, uc, ukind, le, lc, lkind, inert, ta, tk, tn,
-    y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out, h_out,
-):  # fmt: skip
-    L, S = y0.shape
-    J = S - 1
-    NQ = 4 + 2 * M + 2 * J
-    ND = S + (S * S if want_jac else 0)  # the components the right-hand side depends on
-    NZ = ND + NQ
-    A_p = c[0]
-    k_r = c[1]
-    b_r = c[2]
-    p_atm = c[3]
-    p_bar = c[4]
-    V1b = c[5]
-    V2b = c[6]
-    air = c[7]
-    w = c[8]
-    n_ctrl = 1 + 2 * M
-    G = grid.shape[1]
-    k = np.zeros((7, NZ))
-    info = np.zeros((7, _N_INFO_FIXED + J))
-    z = np.zeros(NZ)
-    zt = np.zeros(ND)
-    zn = np.zeros(NZ)
-    sd = np.zeros(J)
-    for lane in range(L):
-        X = X_all[lane]
-        for i in range(NZ):
-            z[i] = 0.0
-        for i in range(S):
-            z[i] = y0[lane, i]
-        if want_jac:
-            for r in range(S):
-                z[S + r * S + r] = 1.0
-        for i in range(ext_out.shape[2]):
-            ext_out[lane, 0, i] = np.nan
-            ext_out[lane, 1, i] = 0.0
-        for i in range(4):
-            status_out[lane, i] = 0.0
-        theta = 0.0
-        h_free = h0[lane]
-        accepted = 0
-        rejected = 0
-        err_max = 0.0
-        sample = 0
-        next_sample = _TWO_PI
-        if n_samples > 0:
-            next_sample = _TWO_PI / n_samples
+def make_cycle(key: tuple):
+    """The cycle integrator for a layout key (see :func:`~.jit.build`)."""
+    KEY = key
+
+    def cycle(
+        y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
+        grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out,
+        h_out,
+    ):  # fmt: skip
+        _ = KEY  # part of the compiled function's cache key
+        L = y0.shape[0]
+        S = ic[IC_S]
+        NH = ic[IC_NH]
+        NL = ic[IC_NL]
+        NQ = 2 + 2 * M + 2 * NH + NL
+        ND = S + (S * S if want_jac else 0)  # the components the right-hand side depends on
+        NZ = ND + NQ
+        n_ctrl = 1 + 2 * M
+        G = grid.shape[1]
+        k = np.zeros((7, NZ))
+        info = np.zeros((7, _N_INFO_FIXED + NH + N_RECORD))
+        i_rec = _N_INFO_FIXED + NH  # where the recorded signals sit in info
+        z = np.zeros(NZ)
+        zt = np.zeros(ND)
+        zn = np.zeros(NZ)
+        f = np.zeros(S)
+        Jm = np.zeros((S + N_ROWS_EXTRA, S + 2))
+        sig = np.zeros(SIG_HEAD + NL)
+        for lane in range(L):
+            X = X_all[lane]
+            for i in range(NZ):
+                z[i] = 0.0
             for i in range(S):
-                rec_out[lane, 0, i] = z[i]
-        n_grid = grid_n[lane] if replay else 0
-        h = grid[lane, 0] if replay else min(h_free, next_sample)
-        first = True
-        failed = False
-        while True:
-            # ---- stages: st = 0 only for the first step (FSAL after), then 1..6
-            for st in range(7):
-                if st == 0 and not first:
-                    continue
-                if st == 0:
-                    th = theta
-                    for i in range(ND):
-                        zt[i] = z[i]
-                elif st == 1:
-                    th = theta + _C2 * h
-                    for i in range(ND):
-                        zt[i] = z[i] + h * _A21 * k[0, i]
-                elif st == 2:
-                    th = theta + _C3 * h
-                    for i in range(ND):
-                        zt[i] = z[i] + h * (_A31 * k[0, i] + _A32 * k[1, i])
-                elif st == 3:
-                    th = theta + _C4 * h
-                    for i in range(ND):
-                        zt[i] = z[i] + h * (_A41 * k[0, i] + _A42 * k[1, i] + _A43 * k[2, i])
-                elif st == 4:
-                    th = theta + _C5 * h
-                    for i in range(ND):
-                        zt[i] = z[i] + h * (
-                            _A51 * k[0, i] + _A52 * k[1, i] + _A53 * k[2, i] + _A54 * k[3, i]
-                        )
-                elif st == 5:
-                    th = theta + h
-                    for i in range(ND):
-                        zt[i] = z[i] + h * (
-                            _A61 * k[0, i]
-                            + _A62 * k[1, i]
-                            + _A63 * k[2, i]
-                            + _A64 * k[3, i]
-                            + _A65 * k[4, i]
-                        )
-                else:
-                    th = theta + h
-                    for i in range(NZ):
-                        zn[i] = z[i] + h * (
-                            _B1 * k[0, i]
-                            + _B3 * k[2, i]
-                            + _B4 * k[3, i]
-                            + _B5 * k[4, i]
-                            + _B6 * k[5, i]
-                        )
-                    for i in range(ND):
-                        zt[i] = zn[i]
-                # ---- the right-hand side at (th, zt) into k[st] (Eqs. 14, 19-26)
-                sn = math.sin(th)
-                cs = math.cos(th)
-                x = X * sn
-                xd = X * w * cs
-                V = zt[0]
-                V1 = V1b + V - A_p * x
-                V2 = V2b - V
-                info[st, 1] = V1
-                info[st, 2] = V2
-                if not V2 > 0.0:
-                    info[st, 4] = 1.0
-                    break
-                info[st, 4] = 0.0
-                # chamber laws, Eqs. (15)-(16): the lower one (ch = 0), then the upper one
-                p1 = 0.0
-                s1 = 0.0
-                p2 = 0.0
-                s2 = 0.0
-                for ch in range(2):
-                    if ch == 1 and not V1 > 0.0:
-                        d_air = air - V1  # the trapped-air branch, Eq. (26b)
-                        p1 = p_atm * air / d_air
-                        s1 = p_atm * air / (d_air * d_air)
+                z[i] = y0[lane, i]
+            if want_jac:
+                for r in range(S):
+                    z[S + r * S + r] = 1.0
+            for i in range(ext_out.shape[2]):
+                ext_out[lane, 0, i] = np.nan
+                ext_out[lane, 1, i] = 0.0
+            for i in range(4):
+                status_out[lane, i] = 0.0
+            theta = 0.0
+            h_free = h0[lane]
+            accepted = 0
+            rejected = 0
+            err_max = 0.0
+            sample = 0
+            next_sample = _TWO_PI
+            if n_samples > 0:
+                next_sample = _TWO_PI / n_samples
+                for i in range(S):
+                    rec_out[lane, 0, i] = z[i]
+            n_grid = grid_n[lane] if replay else 0
+            h = grid[lane, 0] if replay else min(h_free, next_sample)
+            first = True
+            failed = False
+            while True:
+                # ---- stages: st = 0 only for the first step (FSAL after), then 1..6
+                for st in range(7):
+                    if st == 0 and not first:
+                        continue
+                    if st == 0:
+                        th = theta
+                        for i in range(ND):
+                            zt[i] = z[i]
+                    elif st == 1:
+                        th = theta + _C2 * h
+                        for i in range(ND):
+                            zt[i] = z[i] + h * _A21 * k[0, i]
+                    elif st == 2:
+                        th = theta + _C3 * h
+                        for i in range(ND):
+                            zt[i] = z[i] + h * (_A31 * k[0, i] + _A32 * k[1, i])
+                    elif st == 3:
+                        th = theta + _C4 * h
+                        for i in range(ND):
+                            zt[i] = z[i] + h * (_A41 * k[0, i] + _A42 * k[1, i] + _A43 * k[2, i])
+                    elif st == 4:
+                        th = theta + _C5 * h
+                        for i in range(ND):
+                            zt[i] = z[i] + h * (
+                                _A51 * k[0, i] + _A52 * k[1, i] + _A53 * k[2, i] + _A54 * k[3, i]
+                            )
+                    elif st == 5:
+                        th = theta + h
+                        for i in range(ND):
+                            zt[i] = z[i] + h * (
+                                _A61 * k[0, i]
+                                + _A62 * k[1, i]
+                                + _A63 * k[2, i]
+                                + _A64 * k[3, i]
+                                + _A65 * k[4, i]
+                            )
+                    else:
+                        th = theta + h
+                        for i in range(NZ):
+                            zn[i] = z[i] + h * (
+                                _B1 * k[0, i]
+                                + _B3 * k[2, i]
+                                + _B4 * k[3, i]
+                                + _B5 * k[4, i]
+                                + _B6 * k[5, i]
+                            )
+                        for i in range(ND):
+                            zt[i] = zn[i]
+                    # ---- the right-hand side at (th, zt)
+                    sn = math.sin(th)
+                    cs = math.cos(th)
+                    x = X * sn
+                    xd = X * w * cs
+                    bad = _rhs(x, xd, zt, c, ic, f, Jm, want_jac, sig)
+                    info[st, 1] = sig[SIG_V1]
+                    info[st, 2] = sig[SIG_V2]
+                    if bad != 0:
+                        info[st, 4] = 1.0
                         break
-                    vv = V2 / _CC if ch == 0 else V1 / _CC
-                    ee = le if ch == 0 else ue
-                    cf = lc if ch == 0 else uc
-                    kinds = lkind if ch == 0 else ukind
-                    tot = 0.0
-                    slope = 0.0
-                    for t in range(ee.shape[0]):
-                        kind = kinds[t]
-                        if kind >= 0:  # whole or half power: products (the same in
-                            term = cf[t]  # both backends, unlike pow)
-                            for _ in range(kind // 2):
-                                term *= vv
-                            if kind % 2 == 1:
-                                term *= math.sqrt(vv)
-                        else:
-                            term = cf[t] * vv ** ee[t]
-                        tot += term
-                        slope += term * ee[t]
-                    if ch == 0:
-                        p2 = p_atm + tot
-                        s2 = slope / vv / _CC
-                    else:
-                        p1 = p_atm + tot
-                        s1 = slope / vv / _CC
-                dp = p2 - p1
-                qsum = 0.0
-                loss = 0.0
-                for j in range(J):
-                    q = zt[1 + j]
-                    aq = abs(q)
-                    if tn[j] == 2.0:
-                        drop = ta[j] * q + tk[j] * q * aq
-                        sd[j] = ta[j] + 2.0 * tk[j] * aq
-                    else:
-                        pw = aq ** tn[j]
-                        drop = ta[j] * q + (tk[j] * pw if q >= 0.0 else -tk[j] * pw)
-                        sd[j] = ta[j] + tk[j] * tn[j] * (pw / aq if aq > 0.0 else 0.0)
-                    qsum += q
-                    loss += q * drop
-                    k[st, 1 + j] = (dp - drop) / inert[j] / w
-                    info[st, _N_INFO_FIXED + j] = aq
-                k[st, 0] = qsum / w
-                if want_jac:  # dΦ/dθ = A Φ / ω, Φ row-major after the state
-                    stiff = s1 + s2
-                    for col in range(S):
-                        acc = 0.0
-                        for j in range(J):
-                            acc += zt[S + (1 + j) * S + col]
-                        k[st, S + col] = acc / w
-                        phi0 = zt[S + col]
-                        for j in range(J):
-                            k[st, S + (1 + j) * S + col] = (
-                                -stiff * phi0 - sd[j] * zt[S + (1 + j) * S + col]
-                            ) / (inert[j] * w)
-                F = k_r * x + b_r * xd + A_p * (p_bar - p1)
-                info[st, 0] = p1
-                info[st, 3] = F
-                k[st, ND] = F
-                s_m = sn
-                c_m = cs
-                for m in range(M):
-                    k[st, ND + 1 + m] = F * s_m
-                    k[st, ND + 1 + M + m] = F * c_m
-                    s_next = s_m * cs + c_m * sn
-                    c_m = c_m * cs - s_m * sn
-                    s_m = s_next
-                base = ND + 1 + 2 * M
-                for j in range(J):
-                    k[st, base + 2 * j] = zt[1 + j] * sn
-                    k[st, base + 2 * j + 1] = zt[1 + j] * cs
-                k[st, base + 2 * J] = F * xd / w
-                k[st, base + 2 * J + 1] = loss / w
-                k[st, base + 2 * J + 2] = b_r * xd * xd / w
-            # ---- a stage outside the lower law's domain: shrink the step, or fail
-            bad_v2 = 1.0
-            for st in range(7):
-                if (st > 0 or first) and info[st, 4] != 0.0 and bad_v2 > 0.0:
-                    bad_v2 = info[st, 2]
-            if bad_v2 <= 0.0 or not bad_v2 == bad_v2:
-                rejected += 1
-                h *= 0.25
-                if (first and info[0, 4] != 0.0) or h < 1e-9 or replay:
-                    status_out[lane, 0] = 1.0 if not replay else 4.0
-                    status_out[lane, 1] = theta
-                    status_out[lane, 2] = bad_v2
-                    failed = True
-                    break
-                continue
-            track_start = first
-            first = False
-            # ---- error estimate on the states and the F_T quadratures
-            err = 0.0
-            for ii in range(S + n_ctrl):
-                i = ii if ii < S else ND + ii - S
-                e = h * (
-                    _E1 * k[0, i]
-                    + _E3 * k[2, i]
-                    + _E4 * k[3, i]
-                    + _E5 * k[4, i]
-                    + _E6 * k[5, i]
-                    + _E7 * k[6, i]
-                )
-                a = atol_y[lane, ii] if ii < S else atol_f[lane]
-                r = abs(e) / (a + rtol * max(abs(z[i]), abs(zn[i])))
-                if r > err:
-                    err = r
-            if not math.isfinite(err):
-                err = 1e10
-            accept = err <= 1.0 or replay
-            for row in range(2):  # extremes: at the start point, then at each new point
-                if (row == 0 and not track_start) or (row == 1 and not accept):
-                    continue
-                r_ = 0 if row == 0 else 6
-                th_ = theta if row == 0 else theta + h
-                for col in range(6):
-                    v = info[r_, col // 2]
-                    cur = ext_out[lane, 0, col]
-                    if math.isnan(cur) or (v < cur if col % 2 == 0 else v > cur):
-                        ext_out[lane, 0, col] = v
-                        ext_out[lane, 1, col] = th_
-                for j in range(J):
-                    v = info[r_, _N_INFO_FIXED + j]
-                    if math.isnan(ext_out[lane, 0, 6 + j]) or v > ext_out[lane, 0, 6 + j]:
-                        ext_out[lane, 0, 6 + j] = v
-                        ext_out[lane, 1, 6 + j] = th_
-            clipped = h < h_free
-            if accept:
-                if err > err_max:
-                    err_max = err
-                if not replay:
-                    if accepted >= G:
-                        status_out[lane, 0] = 3.0
+                    info[st, 4] = 0.0
+                    for i in range(S):
+                        k[st, i] = f[i] / w
+                    if want_jac:  # dΦ/dθ = J Φ / ω, Φ row-major after the state
+                        for r in range(S):
+                            for col in range(S):
+                                acc = 0.0
+                                for m_ in range(S):
+                                    acc += Jm[r, m_] * zt[S + m_ * S + col]
+                                k[st, S + r * S + col] = acc / w
+                    F = sig[SIG_F]
+                    info[st, 0] = sig[SIG_P1]
+                    info[st, 3] = F
+                    info[st, i_rec] = sig[SIG_P1]
+                    info[st, i_rec + 1] = sig[SIG_P2]
+                    info[st, i_rec + 2] = sig[SIG_V1]
+                    info[st, i_rec + 3] = sig[SIG_V2]
+                    info[st, i_rec + 4] = F
+                    k[st, ND] = F
+                    s_m = sn
+                    c_m = cs
+                    for m in range(M):
+                        k[st, ND + 1 + m] = F * s_m
+                        k[st, ND + 1 + M + m] = F * c_m
+                        s_next = s_m * cs + c_m * sn
+                        c_m = c_m * cs - s_m * sn
+                        s_m = s_next
+                    base = ND + 1 + 2 * M
+                    for i in range(NH):
+                        h_i = zt[ic[IC_HTAB + i]]
+                        k[st, base + 2 * i] = h_i * sn
+                        k[st, base + 2 * i + 1] = h_i * cs
+                        info[st, _N_INFO_FIXED + i] = abs(h_i)
+                    base += 2 * NH
+                    k[st, base] = F * xd / w
+                    for i in range(NL):
+                        k[st, base + 1 + i] = sig[SIG_HEAD + i] / w
+                # ---- a stage outside the lower law's domain: shrink the step, or fail
+                bad_v2 = 1.0
+                for st in range(7):
+                    if (st > 0 or first) and info[st, 4] != 0.0 and bad_v2 > 0.0:
+                        bad_v2 = info[st, 2]
+                if bad_v2 <= 0.0 or not bad_v2 == bad_v2:
+                    rejected += 1
+                    h *= 0.25
+                    if (first and info[0, 4] != 0.0) or h < 1e-9 or replay:
+                        status_out[lane, 0] = 1.0 if not replay else 4.0
                         status_out[lane, 1] = theta
+                        status_out[lane, 2] = bad_v2
                         failed = True
                         break
-                    grid[lane, accepted] = h
-                accepted += 1
-                if replay:
-                    landed = accepted == n_grid
-                    theta = _TWO_PI if landed else theta + h
-                elif theta + h >= next_sample * (1.0 - 1e-14):
-                    theta = next_sample
-                    landed = True
-                else:
-                    theta += h
-                    landed = False
-                for i in range(NZ):
-                    z[i] = zn[i]
-                    k[0, i] = k[6, i]
-                for i in range(info.shape[1]):
-                    info[0, i] = info[6, i]
-                if landed and n_samples > 0:
-                    sample += 1
-                    for i in range(S):
-                        rec_out[lane, sample, i] = z[i]
-                if theta >= _TWO_PI * (1.0 - 1e-15):
-                    break
-                if replay:
-                    h = grid[lane, accepted]
                     continue
-                if landed:
-                    next_sample = _TWO_PI * (sample + 1) / n_samples if n_samples > 0 else _TWO_PI
-                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
-                if not clipped or h * fac > h_free:
-                    h_free = h * fac
-            else:
-                rejected += 1
-                h_free = h * max(0.2, 0.9 * err**-0.2)
-            h = min(h_free, next_sample - theta)
-            if accepted + rejected > max_steps:
-                status_out[lane, 0] = 3.0
-                status_out[lane, 1] = theta
-                failed = True
-                break
-        h_out[lane] = h_free
-        if not replay:
-            grid_n[lane] = accepted
-        for i in range(S):
-            y_out[lane, i] = z[i]
-        for i in range(NQ):
-            quad_out[lane, i] = z[ND + i]
-        if want_jac:
-            for r in range(S):
-                for col in range(S):
-                    jac_out[lane, r, col] = z[S + r * S + col]
-        steps_out[lane, 0] = accepted
-        steps_out[lane, 1] = rejected
-        status_out[lane, 3] = err_max
-        if not failed:
-            for i in range(NZ):
-                if not math.isfinite(z[i]):
-                    status_out[lane, 0] = 2.0
+                track_start = first
+                first = False
+                if track_start and n_samples > 0:
+                    for i in range(N_RECORD):
+                        rec_out[lane, 0, S + i] = info[0, i_rec + i]
+                # ---- error estimate on the states and the F_T quadratures
+                err = 0.0
+                for ii in range(S + n_ctrl):
+                    i = ii if ii < S else ND + ii - S
+                    e = h * (
+                        _E1 * k[0, i]
+                        + _E3 * k[2, i]
+                        + _E4 * k[3, i]
+                        + _E5 * k[4, i]
+                        + _E6 * k[5, i]
+                        + _E7 * k[6, i]
+                    )
+                    a = atol_y[lane, ii] if ii < S else atol_f[lane]
+                    r = abs(e) / (a + rtol * max(abs(z[i]), abs(zn[i])))
+                    if r > err:
+                        err = r
+                if not math.isfinite(err):
+                    err = 1e10
+                accept = err <= 1.0 or replay
+                for row in range(2):  # extremes: at the start point, then at each new point
+                    if (row == 0 and not track_start) or (row == 1 and not accept):
+                        continue
+                    r_ = 0 if row == 0 else 6
+                    th_ = theta if row == 0 else theta + h
+                    for col in range(6):
+                        v = info[r_, col // 2]
+                        cur = ext_out[lane, 0, col]
+                        if math.isnan(cur) or (v < cur if col % 2 == 0 else v > cur):
+                            ext_out[lane, 0, col] = v
+                            ext_out[lane, 1, col] = th_
+                    for j in range(NH):
+                        v = info[r_, _N_INFO_FIXED + j]
+                        if math.isnan(ext_out[lane, 0, 6 + j]) or v > ext_out[lane, 0, 6 + j]:
+                            ext_out[lane, 0, 6 + j] = v
+                            ext_out[lane, 1, 6 + j] = th_
+                clipped = h < h_free
+                if accept:
+                    if err > err_max:
+                        err_max = err
+                    if not replay:
+                        if accepted >= G:
+                            status_out[lane, 0] = 3.0
+                            status_out[lane, 1] = theta
+                            failed = True
+                            break
+                        grid[lane, accepted] = h
+                    accepted += 1
+                    if replay:
+                        landed = accepted == n_grid
+                        theta = _TWO_PI if landed else theta + h
+                    elif theta + h >= next_sample * (1.0 - 1e-14):
+                        theta = next_sample
+                        landed = True
+                    else:
+                        theta += h
+                        landed = False
+                    for i in range(NZ):
+                        z[i] = zn[i]
+                        k[0, i] = k[6, i]
+                    for i in range(info.shape[1]):
+                        info[0, i] = info[6, i]
+                    if landed and n_samples > 0:
+                        sample += 1
+                        for i in range(S):
+                            rec_out[lane, sample, i] = z[i]
+                        for i in range(N_RECORD):
+                            rec_out[lane, sample, S + i] = info[0, i_rec + i]
+                    if theta >= _TWO_PI * (1.0 - 1e-15):
+                        break
+                    if replay:
+                        h = grid[lane, accepted]
+                        continue
+                    if landed:
+                        next_sample = (
+                            _TWO_PI * (sample + 1) / n_samples if n_samples > 0 else _TWO_PI
+                        )
+                    fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+                    if not clipped or h * fac > h_free:
+                        h_free = h * fac
+                else:
+                    rejected += 1
+                    h_free = h * max(0.2, 0.9 * err**-0.2)
+                h = min(h_free, next_sample - theta)
+                if accepted + rejected > max_steps:
+                    status_out[lane, 0] = 3.0
                     status_out[lane, 1] = theta
+                    failed = True
+                    break
+            h_out[lane] = h_free
+            if not replay:
+                grid_n[lane] = accepted
+            for i in range(S):
+                y_out[lane, i] = z[i]
+            for i in range(NQ):
+                quad_out[lane, i] = z[ND + i]
+            if want_jac:
+                for r in range(S):
+                    for col in range(S):
+                        jac_out[lane, r, col] = z[S + r * S + col]
+            steps_out[lane, 0] = accepted
+            steps_out[lane, 1] = rejected
+            status_out[lane, 3] = err_max
+            if not failed:
+                for i in range(NZ):
+                    if not math.isfinite(z[i]):
+                        status_out[lane, 0] = 2.0
+                        status_out[lane, 1] = theta
 
-
-integrate_cycles_python = _cycle
-
-try:  # numba is optional (the ``fast`` extra)
-    import numba
-
-    integrate_cycles = numba.njit(cache=True)(_cycle)
-    HAVE_NUMBA = True
-    NUMBA_ERROR: str | None = None
-except ImportError as exc:  # pragma: no cover - exercised where numba is absent
-    integrate_cycles = _cycle
-    HAVE_NUMBA = False
-    NUMBA_ERROR = str(exc)
+    return cycle

@@ -1,21 +1,23 @@
-"""The governing equations of section 4.2 (Eqs. 14, 19–26) as plain functions.
+"""The governing equations of section 4.2 (Eqs. 14, 19–26), and the optional decoupler.
 
-States: V, the volume moved from the lower chamber (#2) to the upper chamber (#1), and the
-flows q_j of the track paths (positive #2 → #1).  The input is the stroke x(t) (up positive)
-and its velocity ẋ(t).  Then
+The equations are written once, as the components' kernel functions (:mod:`.components`,
+composed by :mod:`.rhs`); this module packs a parameter set's numbers at one frequency into a
+:class:`System` (with its :class:`~.spec.Layout`) and wraps the compiled functions for use on
+arrays.  The base model's states are V, the volume moved from the lower chamber (#2) to the
+upper chamber (#1) through the track, and the flows q_j of the track paths (positive #2 → #1);
+a decoupler adds x_d and ẋ_d.  The input is the stroke x(t) (up positive) and its velocity:
 
-    V1 = V̄1 + V − A_p x                               (Eq. 25)
-    V2 = V̄2 − V                                       (Eq. 23)
+    V1 = V̄1 + V − A_p x  (+ A_d x_d)                  (Eq. 25)
+    V2 = V̄2 − V          (− A_d x_d)                  (Eq. 23)
     dV/dt = Σ_j q_j                                   (Eq. 22)
     p1 = p_atm + p1(V1) for V1 > 0, p_atm V̄_air / (V̄_air + |V1|) for V1 ≤ 0   (Eq. 26)
     p2 = p_atm + p2(V2)                               (Eqs. 16, 24)
     I_j dq_j/dt = p2 − p1 − Δp_j(q_j)                 (Eqs. 19–20), I_j = ρ l_j / A_j (Eq. 21)
     F_T = k_r x + b_r ẋ + A_p (p̄ − p1)                (Eq. 14)
 
-:class:`System` holds the numbers of one parameter set at one frequency (k_r, b_r are taken at
-the excitation frequency), packed as arrays for the integrators in :mod:`.kernel`.  The
-functions here are vectorized: every argument may carry trailing "lane" axes (several
-amplitudes or operating points at once).
+The wrappers take arrays whose trailing axes are "lanes" (several amplitudes or operating
+points at once) and loop over them in Python: they are for tests, plots and baselines, not for
+inner loops (the cycle integrator calls the compiled right-hand side directly).
 """
 
 from __future__ import annotations
@@ -28,10 +30,25 @@ from numpy.typing import ArrayLike
 from .. import laws
 from ..params import MountParams
 from .equilibrium import Equilibrium, equilibrium
+from .jit import build, default_backend
+from .spec import (
+    N_ROWS_EXTRA,
+    SIG_F,
+    SIG_HEAD,
+    SIG_P1,
+    SIG_P2,
+    SIG_V1,
+    SIG_V2,
+    Layout,
+    pack_constants,
+)
+from .spec import layout as make_layout
 
 __all__ = [
+    "Evaluation",
     "System",
     "chamber_volumes",
+    "evaluate",
     "lower_pressure",
     "rhs",
     "system",
@@ -43,10 +60,11 @@ __all__ = [
 
 @dataclass(frozen=True)
 class System:
-    """The model's numbers at one excitation frequency, in SI.
+    """The model's numbers at one excitation frequency, in SI, with its layout.
 
     Chamber laws are kept as p − p_atm = Σ c_k v^e_k with v = V / 1 cc and c_k in [Pa] (the
-    file's kPa coefficients × 1000), which keeps the numbers well scaled.
+    file's kPa coefficients × 1000), which keeps the numbers well scaled.  ``c`` and ``ic`` are
+    the kernel's float and integer tables (:mod:`.spec`).
     """
 
     frequency_hz: float
@@ -69,6 +87,10 @@ class System:
     upper_range_m3: tuple[float, float]
     lower_range_m3: tuple[float, float]
     path_names: tuple[str, ...]
+    layout: Layout | None = None
+    c: np.ndarray | None = None
+    ic: np.ndarray | None = None
+    decoupler_area_m2: float = 0.0
 
     @property
     def omega(self) -> float:
@@ -78,6 +100,14 @@ class System:
     @property
     def n_paths(self) -> int:
         return len(self.inertance)
+
+    @property
+    def n_states(self) -> int:
+        return self.layout.n_states
+
+    def scales(self, X: ArrayLike) -> np.ndarray:
+        """Each state's natural size per amplitude, shape (L, S) (A_p X for V, …)."""
+        return self.layout.scales(np.atleast_1d(np.asarray(X, float)), self.omega, self)
 
 
 def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = None) -> System:
@@ -95,7 +125,7 @@ def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = No
     rho = params.fluid.density_kg_m3
     laws_si = [p.law_si() for p in params.track]
     up, lo = params.upper_chamber, params.lower_chamber
-    return System(
+    s = System(
         frequency_hz=float(frequency_hz),
         piston_area_m2=params.rubber.piston_area_m2,
         k_r_N_m=float(params.rubber.stiffness(frequency_hz)),
@@ -116,90 +146,164 @@ def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = No
         upper_range_m3=up.volume_range_m3,
         lower_range_m3=lo.volume_range_m3,
         path_names=tuple(p.name for p in params.track),
+        decoupler_area_m2=0.0 if params.decoupler is None else params.decoupler.area_m2,
+    )
+    lay = make_layout(params)
+    c, ic = pack_constants(params, s, lay)
+    object.__setattr__(s, "layout", lay)
+    object.__setattr__(s, "c", c)
+    object.__setattr__(s, "ic", ic)
+    return s
+
+
+def _kernel(s: System, backend: str | None = None):
+    return build(s.layout.key, backend or default_backend())
+
+
+@dataclass
+class Evaluation:
+    """The right-hand side at a set of points (the point axes last): dy/dt (states first),
+    the signals p1, p2 [Pa], V1, V2 [m^3], F_T [N], the loss rates by name [W] and, when
+    asked, the Jacobian ∂f/∂(y, x, ẋ) with the rows of ∂F_T, ∂p1, ∂p2, ∂V1, ∂V2 below."""
+
+    f: np.ndarray
+    p1: np.ndarray
+    p2: np.ndarray
+    V1: np.ndarray
+    V2: np.ndarray
+    F_T: np.ndarray
+    losses: dict
+    status: np.ndarray
+    J: np.ndarray | None = None
+
+
+def evaluate(
+    s: System,
+    state: ArrayLike,
+    x: ArrayLike,
+    xdot: ArrayLike,
+    *,
+    jacobian: bool = False,
+    backend: str | None = None,
+) -> Evaluation:
+    """The compiled right-hand side (:mod:`.rhs`) at the points ``state`` (S, ...), ``x``,
+    ``xdot`` (broadcast to the points).  A point with V2 ≤ 0 has status 1 and NaN values."""
+    y = np.asarray(state, float)
+    S = s.n_states
+    if y.shape[0] != S:
+        raise ValueError(f"state has {y.shape[0]} rows, the model {S} ({s.layout.state_names})")
+    shape = np.broadcast_shapes(y.shape[1:], np.shape(x), np.shape(xdot))
+    yy = np.broadcast_to(y.reshape(S, *y.shape[1:]), (S, *shape)).reshape(S, -1)
+    xx = np.broadcast_to(np.asarray(x, float), shape).ravel()
+    vv = np.broadcast_to(np.asarray(xdot, float), shape).ravel()
+    n = xx.size
+    NL = len(s.layout.losses)
+    f = np.full((S, n), np.nan)
+    sig_all = np.full((SIG_HEAD + NL, n), np.nan)
+    status = np.zeros(n, int)
+    jac = np.full((S + N_ROWS_EXTRA, S + 2, n), np.nan) if jacobian else None
+    kern = _kernel(s, backend)
+    fi = np.empty(S)
+    Jm = np.zeros((S + N_ROWS_EXTRA, S + 2))
+    sig = np.empty(SIG_HEAD + NL)
+    c, ic = s.c, s.ic
+    for i in range(n):
+        yi = np.ascontiguousarray(yy[:, i])
+        status[i] = kern.rhs(float(xx[i]), float(vv[i]), yi, c, ic, fi, Jm, jacobian, sig)
+        sig_all[SIG_V1, i], sig_all[SIG_V2, i] = sig[SIG_V1], sig[SIG_V2]
+        if status[i] == 0:
+            f[:, i] = fi
+            sig_all[:, i] = sig
+            if jacobian:
+                jac[..., i] = Jm
+    out_shape = shape
+
+    def r(a):
+        return a.reshape(a.shape[:-1] + out_shape)
+
+    return Evaluation(
+        f=r(f),
+        p1=r(sig_all[SIG_P1]),
+        p2=r(sig_all[SIG_P2]),
+        V1=r(sig_all[SIG_V1]),
+        V2=r(sig_all[SIG_V2]),
+        F_T=r(sig_all[SIG_F]),
+        losses={name: r(sig_all[SIG_HEAD + k]) for k, name in enumerate(s.layout.losses)},
+        status=status.reshape(out_shape),
+        J=None if jac is None else r(jac),
     )
 
 
-def _series(v_cc, exponents, coefficients_pa):
-    """Σ c_k v^e_k and its derivative d/dv, for v ≥ 0 (any shape)."""
-    v = np.asarray(v_cc, float)[..., None]
-    value = (coefficients_pa * np.power(v, exponents)).sum(axis=-1)
-    keep = exponents != 0
-    e, c = exponents[keep], coefficients_pa[keep]
-    slope = (c * e * np.power(v, e - 1.0)).sum(axis=-1) if e.size else np.zeros_like(v[..., 0])
-    return value, slope
+def _vectorized(fn, *arrays):
+    arrs = np.broadcast_arrays(*[np.asarray(a, float) for a in arrays])
+    flat = [a.ravel() for a in arrs]
+    out = [fn(*(float(a[i]) for a in flat)) for i in range(flat[0].size)] if flat else []
+    return arrs[0].shape, out
 
 
-def upper_pressure(V1_m3: ArrayLike, s: System, slope: bool = False):
+def upper_pressure(V1_m3: ArrayLike, s: System, slope: bool = False, backend: str | None = None):
     """Absolute p1 (Eqs. 15, 26a–b) [Pa]; with ``slope`` also dp1/dV1 [Pa/m^3]."""
-    v1 = np.asarray(V1_m3, float)
-    pos = v1 > 0.0
-    value, dvalue = _series(
-        np.where(pos, v1, 0.0) / laws.CC_M3, s.upper_exponents, s.upper_coefficients_pa
-    )
-    neg = np.minimum(v1, 0.0)
-    air = s.p_atm_pa * s.air_m3 / (s.air_m3 - neg)
-    p1 = np.where(pos, s.p_atm_pa + value, air)
-    if not slope:
-        return p1
-    dp1 = np.where(pos, dvalue / laws.CC_M3, s.p_atm_pa * s.air_m3 / (s.air_m3 - neg) ** 2)
-    return p1, dp1
+    fn = _kernel(s, backend).fn["upper_pressure"]
+    shape, out = _vectorized(lambda v: fn(v, s.c, s.ic), V1_m3)
+    arr = np.array(out, float).reshape(*shape, 2)
+    return (arr[..., 0], arr[..., 1]) if slope else arr[..., 0]
 
 
-def lower_pressure(V2_m3: ArrayLike, s: System, slope: bool = False):
+def lower_pressure(V2_m3: ArrayLike, s: System, slope: bool = False, backend: str | None = None):
     """Absolute p2 (Eqs. 16, 24) [Pa] for V2 > 0; with ``slope`` also dp2/dV2 [Pa/m^3]."""
-    value, dvalue = _series(
-        np.asarray(V2_m3, float) / laws.CC_M3, s.lower_exponents, s.lower_coefficients_pa
-    )
-    if not slope:
-        return s.p_atm_pa + value
-    return s.p_atm_pa + value, dvalue / laws.CC_M3
+    fn = _kernel(s, backend).fn["lower_pressure"]
+    shape, out = _vectorized(lambda v: fn(v, s.c, s.ic), V2_m3)
+    arr = np.array(out, float).reshape(*shape, 2)
+    return (arr[..., 0], arr[..., 1]) if slope else arr[..., 0]
 
 
-def chamber_volumes(V_m3: ArrayLike, x_m: ArrayLike, s: System):
-    """(V1, V2) from the transferred volume and the stroke (Eqs. 23, 25) [m^3]."""
+def chamber_volumes(V_m3: ArrayLike, x_m: ArrayLike, s: System, x_d_m: ArrayLike = 0.0):
+    """(V1, V2) from the transferred volume, the stroke and the plate's travel (Eqs. 23, 25)
+    [m^3] (the right-hand side's own volumes)."""
     V = np.asarray(V_m3, float)
-    return s.V1_bar_m3 + V - s.piston_area_m2 * np.asarray(x_m, float), s.V2_bar_m3 - V
+    y = np.zeros((s.n_states, *np.broadcast_shapes(V.shape, np.shape(x_m), np.shape(x_d_m))))
+    y[s.layout.slot("V")] = V
+    if s.layout.has("decoupler"):
+        y[s.layout.slot("x_d")] = x_d_m
+    ev = evaluate(s, y, x_m, 0.0)
+    return ev.V1, ev.V2
 
 
-def track_drops(q_m3_s: ArrayLike, s: System):
+def track_drops(q_m3_s: ArrayLike, s: System, backend: str | None = None):
     """Δp_j(q_j) of each path; ``q`` has the path axis first [Pa] (Eqs. 19–20, Table 1)."""
+    fn = _kernel(s, backend).fn["path_drop"]
     q = np.asarray(q_m3_s, float)
-    shape = (-1,) + (1,) * (q.ndim - 1)
-    a, k, n = (arr.reshape(shape) for arr in (s.track_a, s.track_k, s.track_n))
-    return a * q + k * np.sign(q) * np.abs(q) ** n
+    out = np.empty_like(q)
+    for j in range(s.n_paths):
+        a, k, n = s.track_a[j], s.track_k[j], s.track_n[j]
+        shape, vals = _vectorized(lambda v, a=a, k=k, n=n: fn(v, a, k, n)[0], q[j])
+        out[j] = np.array(vals, float).reshape(shape)
+    return out
 
 
-def transmitted_force(x_m, xdot_m_s, p1_pa, s: System):
+def transmitted_force(x_m, xdot_m_s, p1_pa, s: System, backend: str | None = None):
     """F_T = k_r x + b_r ẋ + A_p (p̄ − p1) (Eq. 14) [N]."""
-    return (
-        s.k_r_N_m * np.asarray(x_m)
-        + s.b_r_N_s_m * np.asarray(xdot_m_s)
-        + s.piston_area_m2 * (s.p_bar_pa - np.asarray(p1_pa))
-    )
+    fn = _kernel(s, backend).fn["transmitted_force"]
+    shape, out = _vectorized(lambda a, b, p: fn(a, b, p, s.c), x_m, xdot_m_s, p1_pa)
+    return np.array(out, float).reshape(shape)
 
 
 def rhs(t_s: float, state: ArrayLike, inputs: tuple, s: System) -> np.ndarray:
-    """Time derivative of the state (V, q_1, …, q_J) (Eqs. 19–26).
+    """Time derivative of the state (V, q_1, …, q_J[, x_d, ẋ_d]) (Eqs. 19–26).
 
     Parameters
     ----------
     t_s : float
         Time [s] (unused: the input carries the time dependence).
-    state : array_like, shape (1 + J, ...)
-        V [m^3] and the path flows q_j [m^3/s]; trailing axes are lanes.
+    state : array_like, shape (S, ...)
+        The state in the layout's order; trailing axes are lanes.
     inputs : (x, xdot)
         Stroke [m] and its velocity [m/s], broadcastable to the lanes.
     s : System
 
     Returns
     -------
-    numpy.ndarray, shape (1 + J, ...)
-        dV/dt [m^3/s] and dq_j/dt [m^3/s^2].
+    numpy.ndarray, shape (S, ...)
+        dV/dt [m^3/s], dq_j/dt [m^3/s^2], … (NaN where V2 ≤ 0).
     """
-    y = np.asarray(state, float)
-    V, q = y[0], y[1:]
-    V1, V2 = chamber_volumes(V, inputs[0], s)
-    dp = lower_pressure(V2, s) - upper_pressure(V1, s)
-    shape = (-1,) + (1,) * (q.ndim - 1)
-    dq = (dp - track_drops(q, s)) / s.inertance.reshape(shape)
-    return np.concatenate([q.sum(axis=0)[None], dq])
+    return evaluate(s, state, inputs[0], inputs[1]).f

@@ -53,7 +53,7 @@ class PeriodicOut:
 
     y0: np.ndarray  # (L, S) state at θ = 0 of the last cycle
     quad: np.ndarray  # (L, NQ) the last cycle's quadratures
-    extremes: np.ndarray  # (L, 2, 6 + J) the last cycle's extremes
+    extremes: np.ndarray  # (L, 2, 6 + NH) the last cycle's extremes
     cycles: np.ndarray  # (L,) cycles integrated
     delta_F: np.ndarray  # (L,) last cycle-to-cycle change of F_T (relative)
     residual: np.ndarray  # (L,) last periodicity residual (scaled)
@@ -62,16 +62,8 @@ class PeriodicOut:
     h_next: np.ndarray  # (L,) next step proposal [rad]
 
 
-def scales(X: np.ndarray, omega: float, a_p: float, n_states: int) -> np.ndarray:
-    """State scales per lane: A_p X for V [m^3], A_p X ω for the flows [m^3/s]."""
-    sc = np.empty((len(X), n_states))
-    sc[:, 0] = a_p * X
-    sc[:, 1:] = (a_p * X * omega)[:, None]
-    return sc
-
-
 def periodic_states(
-    packed: tuple,
+    system,
     X: np.ndarray,
     y_guess: np.ndarray,
     *,
@@ -88,8 +80,8 @@ def periodic_states(
 
     Parameters
     ----------
-    packed : tuple
-        :func:`~.kernel.pack` of the system.
+    system : System
+        The model at one frequency (:func:`~.model.system`), with its layout.
     X : numpy.ndarray, shape (L,)
         Amplitudes [m].
     y_guess : numpy.ndarray, shape (L, S)
@@ -109,9 +101,8 @@ def periodic_states(
     """
     X = np.asarray(X, float)
     L, S = y_guess.shape
-    c = packed[0]
-    omega, a_p = c[8], c[0]
-    scale = scales(X, omega, a_p, S)
+    lay = system.layout
+    scale = system.scales(X)  # each state's own scale (A_p X for V, A_p X ω for a flow, …)
     atol_y = rtol * scale
     atol_f = rtol * 2.0 * np.pi * np.asarray(force_scale, float)
     y = np.array(y_guess, float)
@@ -129,8 +120,8 @@ def periodic_states(
     base_r = np.full(L, np.inf)  # ... the residual there
     step = np.zeros((L, S))  # ... the step, scaled
     lam = np.ones(L)  # ... and the fraction of it being tried
-    quad = np.zeros((L, kernel.quad_layout(harmonics, S - 1)["size"]))
-    extremes = np.zeros((L, 2, 6 + S - 1))
+    quad = np.zeros((L, lay.quad_layout(harmonics)["size"]))
+    extremes = np.zeros((L, 2, 6 + len(lay.signals)))
     while not done.all():
         for adaptive in (True, False):
             lanes = np.flatnonzero(~done & (adapt == adaptive))
@@ -144,7 +135,7 @@ def periodic_states(
             # most likely be the last (residual already far below the tolerance's square root)
             jac = not np.all(resid[lanes] < JACOBIAN_RESIDUAL)
             out = kernel.cycle(
-                y[lanes], X[lanes], harmonics, packed, rtol=rtol, atol_y=atol_y[lanes],
+                y[lanes], X[lanes], harmonics, system, rtol=rtol, atol_y=atol_y[lanes],
                 atol_f=atol_f[lanes], h0=h[lanes], jacobian=jac, backend=backend,
                 grid=grid, grid_n=None if adaptive else grid_n[lanes],
             )  # fmt: skip

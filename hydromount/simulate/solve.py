@@ -18,14 +18,7 @@ from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium
 from .fourier import Harmonics
-from .model import (
-    System,
-    chamber_volumes,
-    lower_pressure,
-    system,
-    transmitted_force,
-    upper_pressure,
-)
+from .model import System, system, upper_pressure
 
 __all__ = [
     "CycleSamples",
@@ -46,8 +39,8 @@ class FrequencySolution:
     y0: np.ndarray  # (L, S) periodic state at θ = 0
     coef: np.ndarray  # (L, 1 + 2M) F_T0, a_m, b_m of F_T [N]
     Q: np.ndarray  # (L, J) complex q̂_j / (jωX)  [m^2]
-    extremes: np.ndarray  # (L, 2, 6 + J) values and phases [SI, rad]
-    energy: np.ndarray  # (L, 3): ∮F_T dx, track loss, rubber loss per cycle [J]
+    extremes: np.ndarray  # (L, 2, 6 + NH) values and phases [SI, rad]
+    energy: np.ndarray  # (L, 1 + NL): ∮F_T dx, then each loss per cycle (layout.losses) [J]
     cycles: np.ndarray
     delta_F: np.ndarray
     residual: np.ndarray
@@ -55,6 +48,15 @@ class FrequencySolution:
     steps: np.ndarray
     h_next: np.ndarray
     harmonics: int
+    first: dict = None  # signal name → (L,) complex first harmonic ŝ (s ≈ Im(ŝ e^{jθ}))
+
+    def loss_J(self, name: str) -> np.ndarray:
+        """Energy dissipated per cycle by one component (``track``, ``rubber``, …) [J]."""
+        return self.energy[:, 1 + self.system.layout.losses.index(name)]
+
+    def amplitude_of(self, signal: str) -> np.ndarray:
+        """First-harmonic amplitude of a harmonic signal (e.g. ``x_d``) [its unit]."""
+        return np.abs(self.first[signal])
 
     def harmonics_of(self, lane: int) -> Harmonics:
         """The Fourier filter of F_T (Eqs. 28–32) for one amplitude."""
@@ -110,9 +112,8 @@ def solve_frequency(
         volume and the time.
     """
     s = system(params, frequency_hz, eq)
-    packed = kernel.pack(s)
     X = np.atleast_1d(np.asarray(X, float))
-    y_guess = np.zeros((len(X), 1 + s.n_paths)) if y_guess is None else y_guess
+    y_guess = np.zeros((len(X), s.n_states)) if y_guess is None else y_guess
 
     def fail(lane, status, x_lane, cycle):
         code, theta = int(status[0]), float(status[1])
@@ -136,18 +137,23 @@ def solve_frequency(
         raise DomainError(f"the integration failed: {reason} {where}")
 
     po = periodic.periodic_states(
-        packed, X, y_guess, harmonics=harmonics, force_scale=force_scale(s, X), h0=h0, tol=tol,
+        s, X, y_guess, harmonics=harmonics, force_scale=force_scale(s, X), h0=h0, tol=tol,
         rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail,
     )  # fmt: skip
-    lay = kernel.quad_layout(harmonics, s.n_paths)
+    ql = s.layout.quad_layout(harmonics)
     quad = po.quad
     coef = periodic.series(quad, harmonics)
-    qs, qc = quad[:, lay["qsin"]] / np.pi, quad[:, lay["qcos"]] / np.pi
-    # q_j ≈ qs sin θ + qc cos θ: complex amplitude (qs + j qc) against sin θ; ẋ = Xω cos θ
-    # = Xω sin(θ + π/2), so Q_j* = (qs + j qc) / (j X ω)
-    Q = (qs + 1j * qc) / (1j * (X * s.omega)[:, None])
+    # s ≈ a sin θ + b cos θ: complex amplitude a + j b against sin θ
+    first = {
+        name: (quad[:, ql[f"{name}_sin"]] + 1j * quad[:, ql[f"{name}_cos"]]) / np.pi
+        for name in s.layout.signals
+    }
+    # ẋ = Xω cos θ = Xω sin(θ + π/2), so Q_j* = q̂_j / (j X ω)
+    Q = np.column_stack([first[f"q_i{j + 1}"] for j in range(s.n_paths)]) / (
+        1j * (X * s.omega)[:, None]
+    )
     energy = np.column_stack(
-        [quad[:, lay["work"]], quad[:, lay["track_loss"]], quad[:, lay["rubber_loss"]]]
+        [quad[:, ql["work"]]] + [quad[:, ql[f"{name}_loss"]] for name in s.layout.losses]
     )
     return FrequencySolution(
         system=s,
@@ -164,6 +170,7 @@ def solve_frequency(
         steps=po.steps,
         h_next=po.h_next,
         harmonics=harmonics,
+        first=first,
     )
 
 
@@ -213,7 +220,8 @@ def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[st
 
 @dataclass
 class CycleSamples:
-    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}."""
+    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}, and
+    the other states by name (``x_d`` [m], ``v_d`` [m/s] with a decoupler)."""
 
     t: np.ndarray
     F_T: np.ndarray
@@ -222,26 +230,31 @@ class CycleSamples:
     V1: np.ndarray
     V2: np.ndarray
     q: dict
+    states: dict
+
+    @property
+    def x_d(self) -> np.ndarray | None:
+        """The decoupler plate's travel [m] (None without one)."""
+        return self.states.get("x_d")
 
 
 def sample_cycle(sol: FrequencySolution, lane: int, n: int, rtol: float, backend=None):
-    """States at θ_i = 2π i / n over one cycle from the periodic state, and derived signals."""
+    """States at θ_i = 2π i / n over one cycle from the periodic state, and the signals the
+    right-hand side computed there."""
     s = sol.system
-    packed = kernel.pack(s)
     X = sol.X[lane : lane + 1]
-    scale = periodic.scales(X, s.omega, s.piston_area_m2, 1 + s.n_paths)
+    scale = s.scales(X)
     out = kernel.cycle(
-        sol.y0[lane : lane + 1], X, sol.harmonics, packed, rtol=rtol, atol_y=rtol * scale,
+        sol.y0[lane : lane + 1], X, sol.harmonics, s, rtol=rtol, atol_y=rtol * scale,
         atol_f=rtol * 2 * np.pi * force_scale(s, X), n_samples=n, backend=backend,
     )  # fmt: skip
     rec = out.record[0]
+    S = s.n_states
     t = np.arange(n + 1) / (n * s.frequency_hz)
-    x = X[0] * np.sin(2 * np.pi * np.arange(n + 1) / n)
-    xd = X[0] * s.omega * np.cos(2 * np.pi * np.arange(n + 1) / n)
-    V1, V2 = chamber_volumes(rec[:, 0], x, s)
-    p1 = upper_pressure(V1, s)
-    p2 = lower_pressure(V2, s)
-    F = transmitted_force(x, xd, p1, s)
-    q = {f"q_i{j + 1}": rec[:, 1 + j] for j in range(s.n_paths)}
-
-    return CycleSamples(t, F, p1, p2, V1, V2, q)
+    lay = s.layout
+    q = {f"q_i{j + 1}": rec[:, lay.slot(f"q_i{j + 1}")] for j in range(s.n_paths)}
+    states = {name: rec[:, i] for i, name in enumerate(lay.state_names)}
+    return CycleSamples(
+        t, rec[:, S + kernel.REC_F], rec[:, S + kernel.REC_P1], rec[:, S + kernel.REC_P2],
+        rec[:, S + kernel.REC_V1], rec[:, S + kernel.REC_V2], q, states,
+    )  # fmt: skip

@@ -54,11 +54,17 @@ class SteadyState:
         Accepted integrator steps of the last cycle.
     loop_area_J, track_loss_J, rubber_loss_J : float
         ∮ F_T dx over one cycle, and the energy dissipated in the track resistances and in b_r.
+    decoupler_loss_J : float
+        The energy dissipated by the decoupler plate's damping b_d (0 without one) [J].
+    X_d_m : float or None
+        The plate's first-harmonic amplitude (None without a decoupler) [m].
     t, x, F_T, p1, p2, V1, V2 : numpy.ndarray
         One steady cycle sampled at ``samples_per_cycle`` + 1 points from t = 0 to T
         (x = X sin ωt) [s, m, N, Pa, Pa, m^3, m^3].
     q : dict of str to numpy.ndarray
         Path flows over that cycle, keyed ``q_i1``, ``q_i2``, … [m^3/s].
+    x_d : numpy.ndarray or None
+        The plate's travel over that cycle (None without a decoupler) [m].
     """
 
     params_name: str | None
@@ -89,6 +95,9 @@ class SteadyState:
     preload_n: float | None = None
     path_names: tuple[str, ...] = ()
     p_atm_pa: float = laws.P_ATM_PA
+    decoupler_loss_J: float = 0.0
+    X_d_m: float | None = None
+    x_d: np.ndarray | None = None
     _resample: object = field(default=None, repr=False)
 
     # ---- the paper's frequency-response quantities (Eqs. 33-36)
@@ -136,9 +145,14 @@ class SteadyState:
         return float(np.angle(self.Q[1])) if len(self.Q) > 1 else 0.0
 
     @property
+    def dissipated_J(self) -> float:
+        """Energy dissipated per cycle: track, rubber and decoupler [J]."""
+        return self.track_loss_J + self.rubber_loss_J + self.decoupler_loss_J
+
+    @property
     def energy_balance(self) -> float:
         """(∮F_T dx − dissipation) / ∮F_T dx: zero for an exact periodic solution [-]."""
-        loss = self.track_loss_J + self.rubber_loss_J
+        loss = self.dissipated_J
         return float((self.loop_area_J - loss) / self.loop_area_J) if self.loop_area_J else 0.0
 
     # ---- outputs
@@ -160,6 +174,8 @@ class SteadyState:
                    "V2": tile(arrs.V2)}  # fmt: skip
         for name, v in arrs.q.items():
             signals[name] = tile(v)
+        if arrs.x_d is not None:
+            signals["x_d"] = tile(arrs.x_d)
         return TimeHistory(
             t=t,
             x=self.amplitude_m * np.sin(2.0 * np.pi * self.frequency_hz * t),
@@ -172,7 +188,8 @@ class SteadyState:
             source="predicted",
             metadata={
                 "params": str(self.params_name),
-                "model": "Kim & Singh (1993) Eqs. 14, 19-26",
+                "model": "Kim & Singh (1993) Eqs. 14, 19-26"
+                + (" with a decoupler" if self.x_d is not None else ""),
                 "generator": "hydromount simulate",
             },
         )
@@ -199,7 +216,7 @@ class SteadyState:
             "p1_min_kPa": self.p1_min_pa / laws.KPA_PA,
             "p1_max_kPa": self.p1_max_pa / laws.KPA_PA,
             "loop_area_J": self.loop_area_J,
-            "dissipated_J": self.track_loss_J + self.rubber_loss_J,
+            "dissipated_J": self.dissipated_J,
             "convergence": {
                 "converged": bool(self.converged),
                 "cycles": int(self.cycles),
@@ -209,6 +226,8 @@ class SteadyState:
                 "steps_per_cycle": int(self.steps_per_cycle),
             },
         }
+        if self.X_d_m is not None:
+            out["X_d_mm"] = self.X_d_m * 1e3
         for j, name in enumerate(self.path_names):
             out[f"Q_i{j + 1}_cm2"] = float(abs(self.Q[j]) * 1e4)
             out[f"phi_qi{j + 1}_deg"] = float(np.degrees(np.angle(self.Q[j])))
@@ -233,10 +252,11 @@ class SteadyState:
                 f"  Q_i{j + 1} ({name}) = {abs(self.Q[j]) * 1e4:.5g} cm^2,  "
                 f"phi_qi{j + 1} = {np.degrees(np.angle(self.Q[j])):.3f} deg"
             )
+        if self.X_d_m is not None:
+            lines.append(f"  X_d   = {self.X_d_m * 1e3:.5g} mm (decoupler plate, first harmonic)")
         lines += [
             f"  p1 min/max = {self.p1_min_pa / 1e3:.4g} / {self.p1_max_pa / 1e3:.4g} kPa (abs)",
-            f"  loop area {self.loop_area_J:.5g} J, "
-            f"dissipated {self.track_loss_J + self.rubber_loss_J:.5g} J",
+            f"  loop area {self.loop_area_J:.5g} J, dissipated {self.dissipated_J:.5g} J",
             f"  convergence: {'converged' if self.converged else 'NOT converged'} after "
             f"{self.cycles} cycles; cycle-to-cycle change of F_T {self.delta_F:.1e}, "
             f"periodicity residual {self.residual:.1e} (tol {self.tol:.0e}); "
@@ -342,6 +362,7 @@ def steady_state(
 
     arr = resample(int(samples_per_cycle))
     ext = sol.extremes[0]
+    has_dec = sol.system.layout.has("decoupler")
     return SteadyState(
         params_name=params.name,
         frequency_hz=float(frequency_hz),
@@ -371,5 +392,8 @@ def steady_state(
         preload_n=params.operating.preload_N,
         path_names=tuple(p.name for p in params.track),
         p_atm_pa=params.operating.p_atm_pa,
+        decoupler_loss_J=float(sol.loss_J("decoupler")[0]) if has_dec else 0.0,
+        X_d_m=float(sol.amplitude_of("x_d")[0]) if has_dec else None,
+        x_d=arr.x_d,
         _resample=resample,
     )

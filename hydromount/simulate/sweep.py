@@ -61,6 +61,7 @@ class SweepResult:
     seconds: float
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
+    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -84,6 +85,8 @@ class SweepResult:
             "p1_min": self.p1_min.ravel(),
             "p1_max": self.p1_max.ravel(),
         }
+        if self.X_d is not None:
+            out["X_d"] = self.X_d.ravel()
         return out
 
     def to_csv(self, path):
@@ -201,6 +204,7 @@ def sweep(
     cyc = np.empty((nf, na), int)
     dlt = np.empty((nf, na))
     steps = np.empty((nf, na), int)
+    x_d = np.empty((nf, na)) if params.decoupler is not None else None
     worst: dict[str, tuple[float, str]] = {}
     iterator = range(nf)
     bar = None
@@ -229,6 +233,8 @@ def sweep(
             pmin[i] = sol.extremes[:, 0, kernel.EXT_P1MIN]
             pmax[i] = sol.extremes[:, 0, kernel.EXT_P1MAX]
             conv[i], cyc[i], dlt[i], steps[i] = sol.converged, sol.cycles, sol.delta_F, sol.steps
+            if x_d is not None:
+                x_d[i] = sol.amplitude_of("x_d")
             for key, excess, message in range_problems(params, sol):
                 if key not in worst or excess > worst[key][0]:
                     worst[key] = (excess, message)
@@ -241,5 +247,21 @@ def sweep(
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     return SweepResult(
-        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq
+        params.name,
+        f,
+        X,
+        K,
+        phi,
+        f0,
+        Q,
+        pmin,
+        pmax,
+        conv,
+        cyc,
+        dlt,
+        steps,
+        tol,
+        seconds,
+        eq,
+        X_d=x_d,
     )

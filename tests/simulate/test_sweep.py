@@ -45,7 +45,7 @@ def test_sweep_equals_single_points(params_n):
 def test_csv_and_plot(params_n, tmp_path):
     r = sweep(params_n, [5.0, 10.0], [0.5e-3, 1e-3])
     back = read_sweep(r.to_csv(tmp_path / "s.csv"))
-    assert set(back.values) == {c[0] for c in SWEEP_COLUMNS}
+    assert set(back.values) == {c[0] for c in SWEEP_COLUMNS} - {"X_d"}  # no decoupler
     np.testing.assert_allclose(back.values["K"], r.values["K"], rtol=1e-9)
     np.testing.assert_allclose(back.values["amplitude"], [0.5e-3, 1e-3, 0.5e-3, 1e-3])
     for v in r.values.values():

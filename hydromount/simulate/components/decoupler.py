@@ -1,0 +1,104 @@
+"""The decoupler: a plate between the chambers, in parallel with the track (DESIGN.md).
+
+States x_d (up positive, toward chamber #1) and v_d = ẋ_d.  With dz(x) = x − δ for x > δ,
+x + δ for x < −δ, else 0:
+
+    V1 += A_d x_d,   V2 −= A_d x_d
+    m_d dv_d/dt = A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz(x_d)
+
+Loss rate b_d v_d² (the centring spring and the stops are elastic).  Section of ``c``:
+``[A_d, m_d, b_d, k_d, k_s, δ]`` (SI).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..jit import kernel_function
+from ..spec import IC_DEC, IC_IXD, IC_L_DEC, SIG_HEAD, Component, State
+
+__all__ = ["COMPONENT", "decoupler_terms", "decoupler_volumes", "stop_travel"]
+
+D_AREA, D_MASS, D_DAMP, D_STIFF, D_STOP, D_GAP = range(6)
+
+
+@kernel_function
+def stop_travel(xp, gap):
+    """dz(x_d) [m] and ddz/dx_d [-]: the travel beyond the stops (with no gap the plate
+    is always on a stop)."""
+    if gap == 0.0:
+        return xp, 1.0
+    if xp > gap:
+        return xp - gap, 1.0
+    if xp < -gap:
+        return xp + gap, 1.0
+    return 0.0, 0.0
+
+
+@kernel_function
+def decoupler_volumes(V1, V2, y, c, ic, J, jac, r_v1, r_v2):
+    """V1 + A_d x_d and V2 − A_d x_d; with ``jac`` their gradients' x_d column."""
+    i = ic[IC_IXD]
+    a_d = c[ic[IC_DEC] + D_AREA]
+    if jac:
+        J[r_v1, i] += a_d
+        J[r_v2, i] -= a_d
+    return V1 + a_d * y[i], V2 - a_d * y[i]
+
+
+@kernel_function
+def decoupler_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
+    """f_xd = v_d and f_vd = (A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz)/m_d; their rows of
+    J; the loss rate b_d v_d² into ``sig``."""
+    i = ic[IC_IXD]
+    o = ic[IC_DEC]
+    a_d, m_d, b_d = c[o + D_AREA], c[o + D_MASS], c[o + D_DAMP]
+    k_d, k_s = c[o + D_STIFF], c[o + D_STOP]
+    xp = y[i]
+    vd = y[i + 1]
+    dz, ddz = stop_travel(xp, c[o + D_GAP])
+    f[i] = vd
+    f[i + 1] = (a_d * dp - b_d * vd - k_d * xp - k_s * dz) / m_d
+    sig[SIG_HEAD + ic[IC_L_DEC]] = b_d * vd * vd
+    if jac:
+        for col in range(ncol):
+            J[i, col] = 0.0
+            J[i + 1, col] = a_d * (J[r_p2, col] - J[r_p1, col]) / m_d
+        J[i, i + 1] = 1.0
+        J[i + 1, i] -= (k_d + k_s * ddz) / m_d
+        J[i + 1, i + 1] -= b_d / m_d
+
+
+def _states(params):
+    a_d = params.decoupler.area_m2
+
+    def stroke(X, omega, s):
+        return s.piston_area_m2 * X / a_d
+
+    def velocity(X, omega, s):
+        return s.piston_area_m2 * X * omega / a_d
+
+    return (State("x_d", "m", stroke), State("v_d", "m/s", velocity))
+
+
+def _pack(params, system):
+    d = params.decoupler
+    sec = np.empty(6)
+    sec[D_AREA] = d.area_m2
+    sec[D_MASS] = d.mass_kg
+    sec[D_DAMP] = d.damping_N_s_m
+    sec[D_STIFF] = d.stiffness_N_m
+    sec[D_STOP] = d.stop_stiffness_N_m
+    sec[D_GAP] = d.gap_m
+    return [(IC_DEC, sec)]
+
+
+COMPONENT = Component(
+    name="decoupler",
+    states=_states,
+    signals=lambda params: ("x_d",),
+    losses=("decoupler",),
+    pack=_pack,
+    loss_slot=IC_L_DEC,
+    active=lambda params: getattr(params, "decoupler", None) is not None,
+)

@@ -1,0 +1,137 @@
+"""Compile the model once per combination of components: the kernel-function registry.
+
+Kernel functions are plain scalar Python functions marked with :func:`kernel_function`.  For
+the ``numba`` backend each is copied with its global names re-bound to the compiled copies of
+the others and handed to ``numba.njit``; for the ``python`` backend the very same functions run
+interpreted.  The right-hand side (:mod:`.rhs`) and the cycle integrator (:mod:`.kernel_dopri`)
+are closures over the combination's key (which optional components are present, and a hash of
+the kernel sources), so numba's on-disk cache holds one entry per combination and a changed
+source file is never served stale.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import os
+import types
+from pathlib import Path
+
+__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "build", "kernel_function", "source_hash"]
+
+_REGISTRY: dict[str, types.FunctionType] = {}
+
+
+def kernel_function(fn):
+    """Mark a scalar function as part of the compiled model (its name must be unique)."""
+    name = fn.__name__
+    if name in _REGISTRY and _REGISTRY[name] is not fn:
+        other = _REGISTRY[name]
+        if (other.__module__, other.__qualname__) != (fn.__module__, fn.__qualname__):
+            raise ValueError(f"two kernel functions are named {name!r}")
+    _REGISTRY[name] = fn
+    return fn
+
+
+def _numba():
+    try:
+        import numba
+    except ImportError as exc:  # pragma: no cover - exercised where numba is absent
+        return None, str(exc)
+    return numba, None
+
+
+def _have_numba() -> tuple[bool, str | None]:
+    import importlib.util
+
+    ok = importlib.util.find_spec("numba") is not None
+    return ok, None if ok else "No module named 'numba'"
+
+
+HAVE_NUMBA, NUMBA_ERROR = _have_numba()
+
+
+def _rebind(fn: types.FunctionType, namespace: dict) -> types.FunctionType:
+    """A copy of ``fn`` whose global names resolve in ``namespace`` first."""
+    g = dict(fn.__globals__)
+    g.update(namespace)
+    out = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
+    out.__qualname__ = fn.__qualname__
+    out.__module__ = fn.__module__
+    out.__doc__ = fn.__doc__
+    return out
+
+
+@functools.cache
+def _compiled_namespace() -> dict:
+    """Every registered kernel function compiled (lazily, at first call) by numba."""
+    numba, err = _numba()
+    if numba is None:  # pragma: no cover
+        raise ImportError(f"numba is not available: {err}")
+    from . import components  # noqa: F401  (registers the kernel functions)
+
+    ns: dict = {}
+    copies = []
+    for name, fn in _REGISTRY.items():
+        g = dict(fn.__globals__)
+        clone = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
+        clone.__qualname__ = fn.__qualname__
+        clone.__module__ = fn.__module__
+        copies.append(g)
+        ns[name] = numba.njit(cache=False, error_model="numpy")(clone)
+    for g in copies:
+        g.update(ns)
+    return ns
+
+
+@functools.cache
+def source_hash() -> int:
+    """A hash of the kernel's source files (part of the compiled functions' cache key)."""
+    here = Path(__file__).resolve().parent
+    files = sorted([*here.glob("components/*.py"), here / "rhs.py", here / "kernel_dopri.py",
+                    here / "spec.py", here / "jit.py"])  # fmt: skip
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.read_bytes())
+    return int(h.hexdigest()[:15], 16)
+
+
+class Kernel:
+    """The compiled (or interpreted) model of one combination: ``rhs`` and ``cycle``, and the
+    kernel functions by name (``fn``), for the wrappers in :mod:`.model`."""
+
+    def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict) -> None:
+        self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
+
+
+@functools.cache
+def build(key: tuple, backend: str) -> Kernel:
+    """The right-hand side and the cycle integrator for a layout key, on a backend."""
+    from . import (
+        components,  # noqa: F401
+        kernel_dopri,
+        rhs,
+    )
+
+    full = (*key, source_hash())
+    rhs_py = rhs.make_rhs(full)
+    cycle_py = kernel_dopri.make_cycle(full)
+    if backend == "python":
+        fn = dict(_REGISTRY)
+        return Kernel(key, backend, rhs_py, _rebind(cycle_py, {"_rhs": rhs_py}), fn)
+    numba, err = _numba()
+    if numba is None:  # pragma: no cover
+        raise ImportError(f"numba is not available: {err}")
+    ns = _compiled_namespace()
+    rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns))
+    cycle_nb = numba.njit(cache=True, error_model="numpy")(
+        _rebind(cycle_py, {**ns, "_rhs": rhs_nb})
+    )
+    return Kernel(key, backend, rhs_nb, cycle_nb, ns)
+
+
+def default_backend() -> str:
+    """``numba`` when installed (and not disabled by HYDROMOUNT_NO_NUMBA), else ``python``."""
+    if os.environ.get("HYDROMOUNT_NO_NUMBA", "").strip() not in ("", "0"):
+        return "python"
+    return "numba" if HAVE_NUMBA else "python"
