@@ -15,8 +15,11 @@ from hydromount.simulate.model import evaluate, system
 from hydromount.simulate.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2, layout
 
 GAS = "kim-singh-1993-N-gas"
-OFF = {"upper_chamber.gas.release_time_ms": 1e15, "upper_chamber.gas.absorption_time_s": 1e12,
-       "upper_chamber.gas.vapour_pressure_kPa": 0.0}  # fmt: skip  (τ → ∞, p_v = 0)
+OFF = {
+    "upper_chamber.gas.release_time_ms": 1e15,
+    "upper_chamber.gas.absorption_time_s": 1e12,
+    "upper_chamber.gas.vapour_pressure_kPa": 0.0,
+}  # fmt: skip  (τ → ∞, p_v = 0)
 
 
 @pytest.fixture(scope="module")
