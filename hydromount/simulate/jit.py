@@ -51,12 +51,17 @@ def _have_numba() -> tuple[bool, str | None]:
 HAVE_NUMBA, NUMBA_ERROR = _have_numba()
 
 
-def _rebind(fn: types.FunctionType, namespace: dict) -> types.FunctionType:
-    """A copy of ``fn`` whose global names resolve in ``namespace`` first."""
+def _rebind(fn: types.FunctionType, namespace: dict, suffix: str = "") -> types.FunctionType:
+    """A copy of ``fn`` whose global names resolve in ``namespace`` first.
+
+    ``suffix`` makes the qualified name (and so numba's symbol and cache-file names) unique per
+    combination: two cached closures of one qualified name would share a symbol, and the
+    second one loaded would call the first one's code.
+    """
     g = dict(fn.__globals__)
     g.update(namespace)
-    out = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
-    out.__qualname__ = fn.__qualname__
+    out = types.FunctionType(fn.__code__, g, fn.__name__ + suffix, fn.__defaults__, fn.__closure__)
+    out.__qualname__ = fn.__qualname__ + suffix
     out.__module__ = fn.__module__
     out.__doc__ = fn.__doc__
     return out
@@ -114,6 +119,7 @@ def build(key: tuple, backend: str) -> Kernel:
     )
 
     full = (*key, source_hash())
+    tag = "_" + "".join(str(int(k)) for k in key)
     rhs_py = rhs.make_rhs(full)
     cycle_py = kernel_dopri.make_cycle(full)
     if backend == "python":
@@ -123,9 +129,9 @@ def build(key: tuple, backend: str) -> Kernel:
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
     ns = _compiled_namespace()
-    rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns))
+    rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns, tag))
     cycle_nb = numba.njit(cache=True, error_model="numpy")(
-        _rebind(cycle_py, {**ns, "_rhs": rhs_nb})
+        _rebind(cycle_py, {**ns, "_rhs": rhs_nb}, tag)
     )
     return Kernel(key, backend, rhs_nb, cycle_nb, ns)
 
