@@ -29,11 +29,11 @@ __all__ = [
 
 #: Keys whose values must stay strictly positive (the parameter file rejects 0).
 _POSITIVE = ("trapped_air_cc", "length_cm", "area_cm2", "density_kg_m3", "piston_area_m2",
-             "exponents", "p_atm_kPa")  # fmt: skip
+             "exponents", "p_atm_kPa", "mass_g")  # fmt: skip
 #: Keys whose values must not be negative.
 _NON_NEGATIVE = ("stiffness_N_m", "damping_N_s_m", "k_kPa_per_lpm2", "linear_kPa_per_lpm",
                  "k_kPa_per_lpm_n", "exponent", "discharge_coefficient", "volume_range_cc",
-                 "flow_range_lpm", "stderr")  # fmt: skip
+                 "flow_range_lpm", "stderr", "gap_mm")  # fmt: skip
 #: A strictly positive quantity may go down to this fraction of its start value.
 POSITIVE_FLOOR = 1e-3
 
@@ -42,7 +42,7 @@ _UNITS = (
     ("_kPa_per_lpm2", "kPa/lpm^2"), ("_kPa_per_lpm_n", "kPa/lpm^n"),
     ("_kPa_per_lpm", "kPa/lpm"), ("_kg_m3", "kg/m^3"), ("_N_s_m", "N s/m"), ("_N_m", "N/m"),
     ("_cm2", "cm^2"), ("_m2", "m^2"), ("_cm", "cm"), ("_cc", "cc"), ("_lpm", "lpm"),
-    ("_kPa", "kPa"), ("_Hz", "Hz"), ("_N", "N"),
+    ("_kPa", "kPa"), ("_Hz", "Hz"), ("_N", "N"), ("_mm", "mm"), ("_g", "g"),
 )  # fmt: skip
 
 
@@ -82,7 +82,7 @@ def unit_of(dotted: str) -> str:
 
 #: Scale of a parameter that starts at 0 (its finite-difference steps are 1e-3 of it).
 _ZERO_START_SCALE = {"damping_N_s_m": 100.0, "stiffness_N_m": 1e5, "linear_kPa_per_lpm": 0.1,
-                     "preload_N": 100.0, "coefficients_kPa": 1.0}  # fmt: skip
+                     "preload_N": 100.0, "coefficients_kPa": 1.0, "gap_mm": 0.1}  # fmt: skip
 
 
 def scale_of(dotted: str, start: float, bounds: tuple[float, float]) -> float:
