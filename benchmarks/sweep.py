@@ -1,20 +1,25 @@
-"""Speed and accuracy of the frequency-amplitude map (issue 3): hydromount against solve_ivp.
+"""Speed and accuracy of the frequency-amplitude map (issues 3, 8): hydromount against solve_ivp.
 
 Runs, in one process:
 
 1. hydromount's map: 50 frequencies 1–50 Hz × 10 amplitudes 0.1–1.0 mm, channel code N
-   (``hydromount.simulate.sweep``), several times; the median wall time.  The numba JIT cost
-   is measured apart: in a child process with an empty cache (compile) and here (cache load).
+   (``hydromount.simulate.sweep``), several times; the median wall time, and the right-hand-side
+   evaluations per point (with and without the variational equations).  The cold start is
+   measured apart, in child processes: ``import hydromount.simulate``, and the first
+   ``hydromount sweep`` with an empty numba cache (whole process), then with the cache filled.
 2. The baseline written the obvious way: ``scipy.integrate.solve_ivp(method="LSODA",
    rtol=1e-6)`` from rest for 12 cycles, the last 4 kept, sampled at 256 points per cycle and
-   filtered by least squares (hydromount.simulate.fourier_filter).  It is timed on a subset of
-   the map points and scaled to the 500 points (printed as such).
+   filtered by least squares (hydromount.simulate.fourier_filter), with the model's equations
+   written in numpy here (as the simulator had them before issue 8, so that the baseline's
+   cost does not move with the library's wrappers).  It is timed on a subset of the map
+   points and scaled to the 500 points (printed as such).
 3. A tight reference on 11 map points: LSODA at rtol = 1e-10 from rest, with the Fourier
    integrals of F_T integrated as extra states (no sampling error), cycle after cycle until its
    own K changes by less than 1e-10 from one cycle to the next.
 
 Prints both wall times, their ratio, and the largest |ΔK|/K and |Δφ_K| of each method against
-the reference.  Usage: ``python benchmarks/sweep.py [--repeat N] [--quick]``.
+the reference; then the same map for ``kim-singh-1993-N-decoupler``.  Usage:
+``python benchmarks/sweep.py [--repeat N] [--quick]``.
 """
 
 from __future__ import annotations
@@ -32,10 +37,11 @@ from scipy.integrate import solve_ivp
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from hydromount import laws
 from hydromount.datasets import load_params
 from hydromount.simulate import fourier_filter, sweep
 from hydromount.simulate.kernel import default_backend
-from hydromount.simulate.model import rhs, system, transmitted_force, upper_pressure
+from hydromount.simulate.model import system
 
 FREQS = np.linspace(1.0, 50.0, 50)
 AMPS = np.linspace(0.1e-3, 1.0e-3, 10)
@@ -50,6 +56,36 @@ REF_POINTS = [
 #: The baseline's timing subset: 10 frequencies × 2 amplitudes, plus the reference points.
 BASE_FREQS = [1.0, 5.0, 8.0, 10.0, 12.0, 15.0, 22.0, 30.0, 35.0, 50.0]
 BASE_AMPS = [0.3e-3, 1e-3]
+
+
+def _series(v_cc, exponents, coefficients_pa):
+    v = np.asarray(v_cc, float)[..., None]
+    return (coefficients_pa * np.power(v, exponents)).sum(axis=-1)
+
+
+def upper_pressure(V1, s):
+    """p1 of Eqs. (15), (26) in numpy (the baseline's own copy of the equations)."""
+    v1 = np.asarray(V1, float)
+    pos = v1 > 0.0
+    value = _series(np.where(pos, v1, 0.0) / laws.CC_M3, s.upper_exponents,
+                    s.upper_coefficients_pa)  # fmt: skip
+    air = s.p_atm_pa * s.air_m3 / (s.air_m3 - np.minimum(v1, 0.0))
+    return np.where(pos, s.p_atm_pa + value, air)
+
+
+def transmitted_force(x, xd, p1, s):
+    return s.k_r_N_m * x + s.b_r_N_s_m * xd + s.piston_area_m2 * (s.p_bar_pa - p1)
+
+
+def rhs(t, y, inputs, s):
+    """dV/dt, dq_j/dt (Eqs. 19-26) in numpy, as the simulator had them before issue 8."""
+    V, q = y[0], y[1:]
+    V1 = s.V1_bar_m3 + V - s.piston_area_m2 * inputs[0]
+    V2 = s.V2_bar_m3 - V
+    p2 = s.p_atm_pa + _series(V2 / laws.CC_M3, s.lower_exponents, s.lower_coefficients_pa)
+    dp = p2 - upper_pressure(V1, s)
+    drop = s.track_a * q + s.track_k * np.sign(q) * np.abs(q) ** s.track_n
+    return np.concatenate([[q.sum()], (dp - drop) / s.inertance])
 
 
 def _fun(s, X, with_quad):
@@ -104,25 +140,31 @@ def reference_point(params, f, X, max_cycles=80):
     return k, phi, max_cycles
 
 
-def jit_compile_seconds() -> float | None:
-    """Compile time of the kernel in a child process with an empty numba cache."""
-    if default_backend() != "numba":
-        return None
-    code = (
-        "import time, numpy as np;"
-        "from hydromount.datasets import load_params;"
-        "from hydromount.simulate import steady_state;"
-        "p = load_params('kim-singh-1993-N'); t = time.perf_counter();"
-        "steady_state(p, 50.0, 1e-4, samples_per_cycle=16);"
-        "print(time.perf_counter() - t)"
-    )
+def _child(code: str, cache: str | None = None) -> tuple[float, str]:
+    env = dict(os.environ)
+    if cache is not None:
+        env["NUMBA_CACHE_DIR"] = cache
+    root = str(Path(__file__).resolve().parents[1])
+    env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
+    t0 = time.perf_counter()
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                         check=True, cwd=root)  # fmt: skip
+    return time.perf_counter() - t0, out.stdout
+
+
+def cold_start() -> dict:
+    """Whole-process times of ``import hydromount.simulate`` and of the first ``hydromount
+    sweep`` (10 x 10 points) with an empty numba cache, then with the cache it filled."""
+    imp = "import time; t = time.perf_counter(); import hydromount.simulate; "
+    imp += "print(time.perf_counter() - t)"
+    cmd = ("from hydromount.cli import main; main(['sweep', 'kim-singh-1993-N', '--frequency', "
+           "'5:50:10', '--amplitude', '0.1:1:10', '--json'])")  # fmt: skip
+    out = {}
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        root = str(Path(__file__).resolve().parents[1])
-        env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
-        out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                             text=True, check=True, cwd=root)  # fmt: skip
-    return float(out.stdout.strip().splitlines()[-1])
+        out["import_s"] = min(float(_child(imp, cache)[1].split()[-1]) for _ in range(3))
+        out["first_sweep_s"] = _child(cmd, cache)[0]
+        out["cached_sweep_s"] = _child(cmd, cache)[0]
+    return out
 
 
 def main() -> None:
@@ -133,13 +175,13 @@ def main() -> None:
     params = load_params("kim-singh-1993-N")
     print(f"hydromount backend: {default_backend()}; machine: {os.cpu_count()} cores")
 
-    compile_s = jit_compile_seconds()
-    t0 = time.perf_counter()
+    print(f"load average at start: {os.getloadavg()[0]:.2f}")
+    cold = cold_start()
+    print(f"cold start (child processes): import hydromount.simulate {cold['import_s']:.2f} s; "
+          f"first `hydromount sweep` (10 x 10 points) with an empty numba cache "
+          f"{cold['first_sweep_s']:.1f} s whole-process, with the cache "
+          f"{cold['cached_sweep_s']:.1f} s")  # fmt: skip
     sweep(params, [50.0], [1e-4])
-    first_s = time.perf_counter() - t0
-    if compile_s is not None:
-        print(f"numba JIT: compile {compile_s:.2f} s (empty cache, child process); "
-              f"first call here {first_s:.2f} s (cache load)")  # fmt: skip
 
     times = []
     for _ in range(args.repeat):
@@ -151,6 +193,11 @@ def main() -> None:
           f"(min {min(times):.3f}, max {max(times):.3f}); {res.converged.sum()} of 500 converged "
           f"(tol {res.tol:g}); mean cycles/point {res.cycles.mean():.2f}, "
           f"mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
+    ev = res.evaluations.reshape(-1, 2)
+    print(
+        f"right-hand-side evaluations per point: {ev.sum(1).mean():.0f} "
+        f"({ev[:, 0].mean():.0f} plain, {ev[:, 1].mean():.0f} with the variational equations)"
+    )
 
     base_pts = [(f, x) for f in BASE_FREQS for x in BASE_AMPS]
     base_pts += [p for p in REF_POINTS if p not in base_pts]
@@ -190,9 +237,26 @@ def main() -> None:
     print(f"max deviation from the reference on {len(ref_pts)} points: hydromount |dK|/K = "
           f"{max(dk_hm):.1e}, |dphi_K| = {max(dp_hm):.1e} deg; baseline |dK|/K = {max(dk_b):.1e}, "
           f"|dphi_K| = {max(dp_b):.1e} deg")  # fmt: skip
-    ok = t_hm < 1.0 and t_base / t_hm >= 30 and max(dk_hm) <= 1e-4 and max(dp_hm) <= 0.01
-    print(f"targets (map < 1 s, >= 30x, |dK|/K <= 1e-4, |dphi| <= 0.01 deg): "
+    ok = t_base / t_hm >= 700 and max(dk_hm) <= 1e-5 and max(dp_hm) <= 0.005
+    print(f"targets (>= 700x, |dK|/K <= 1e-5, |dphi| <= 0.005 deg): "
           f"{'met' if ok else 'NOT met'}")  # fmt: skip
+    cold_ok = cold["first_sweep_s"] <= 10.0 and cold["import_s"] <= 0.5
+    print(f"cold-start targets (first sweep <= 10 s, import <= 0.5 s): "
+          f"{'met' if cold_ok else 'NOT met'}")  # fmt: skip
+
+    dec = load_params("kim-singh-1993-N-decoupler")
+    sweep(dec, [50.0], [1e-4])  # compile (or load) the decoupler's kernel
+    t0 = time.perf_counter()
+    rd = sweep(dec, FREQS, AMPS)
+    t_dec = time.perf_counter() - t0
+    evd = rd.evaluations.reshape(-1, 2)
+    print(f"kim-singh-1993-N-decoupler map 50 x 10: {t_dec:.2f} s; {rd.converged.sum()} of 500 "
+          f"converged; mean cycles/point {rd.cycles.mean():.2f}, mean steps/cycle "
+          f"{rd.steps.mean():.0f}, evaluations per point {evd.sum(1).mean():.0f}; peak loss "
+          f"angle at 1 mm {np.degrees(rd.peak_loss_angle()[1]):.1f} deg at "
+          f"{rd.peak_loss_angle()[0]:g} Hz (code N: {np.degrees(res.peak_loss_angle()[1]):.1f} "
+          f"deg at {res.peak_loss_angle()[0]:g} Hz)")  # fmt: skip
+    print(f"load average at end: {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

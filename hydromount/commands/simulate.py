@@ -165,14 +165,14 @@ def _add_sweep(sub):
 def _run_sweep(args) -> int:
     from pathlib import Path
 
-    from ..datasets import BUILTIN_SETS
+    from ..datasets.paramfile import PAPER_SETS
     from ..simulate import plot_sweeps, sweep
 
     freqs = _range(args.frequency, "--frequency")
     amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
     sources = list(args.params)
     if args.compare_codes:
-        sources += [name for name in BUILTIN_SETS if name not in sources]
+        sources += [name for name in PAPER_SETS if name not in sources]
     sets = [_params(src) for src in sources]
     if args.uncertainty:
         return _run_sweep_uncertainty(args, sets, freqs, amps)

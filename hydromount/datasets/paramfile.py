@@ -23,6 +23,7 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 __all__ = [
     "BUILTIN_SETS",
+    "PAPER_SETS",
     "builtin_params",
     "load_params",
     "read_toml",
@@ -36,6 +37,8 @@ BUILTIN_SETS = {
     "kim-singh-1993-A": "kim-singh-1993-A.toml",
     "kim-singh-1993-N-decoupler": "kim-singh-1993-N-decoupler.toml",  # + a decoupler (issue 8)
 }
+#: The paper's own channel codes among them (``sweep --compare-codes``, Fig. 10).
+PAPER_SETS = ("kim-singh-1993-N", "kim-singh-1993-A")
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:

@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
-
 from .. import laws
 from ..errors import DomainError
 from ..params import MountParams
@@ -24,6 +22,13 @@ from ..params import MountParams
 __all__ = ["EQUILIBRIUM_METHODS", "Equilibrium", "equilibrium"]
 
 EQUILIBRIUM_METHODS = ("paper", "exact")
+
+
+def brentq(*args, **kwargs):
+    """scipy's brentq, imported where it is used (scipy.optimize costs ~0.8 s to import)."""
+    from scipy.optimize import brentq as _brentq
+
+    return _brentq(*args, **kwargs)
 
 
 @dataclass(frozen=True)

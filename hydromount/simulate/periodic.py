@@ -60,6 +60,10 @@ class PeriodicOut:
     converged: np.ndarray  # (L,) bool
     steps: np.ndarray  # (L,) accepted steps of the last cycle
     h_next: np.ndarray  # (L,) next step proposal [rad]
+    matrix: np.ndarray | None = None  # (L, S, S) Newton's last matrix Φ − I (scaled)
+    #: (L, 2) right-hand-side evaluations over all cycles: without, and with the variational
+    #: equations
+    evaluations: np.ndarray | None = None
 
 
 def periodic_states(
@@ -75,6 +79,7 @@ def periodic_states(
     max_cycles: int = 60,
     backend: str | None = None,
     on_failure=None,
+    matrix: np.ndarray | None = None,
 ) -> PeriodicOut:
     """Periodic steady states for the lanes ``X`` of one system (one frequency).
 
@@ -98,6 +103,19 @@ def periodic_states(
         Kernel backend.
     on_failure : callable(lane, status_row, X_lane, cycle)
         Called (and expected to raise) when a lane leaves a law's domain.
+    matrix : numpy.ndarray, shape (L, S, S), optional
+        Newton's matrix Φ − I (scaled) to start from, e.g. ``out.matrix`` of the neighbouring
+        frequency (NaN rows: none); default: the monodromy matrix of the first cycle.
+
+    Notes
+    -----
+    Newton's matrix is the monodromy matrix of the variational equations only where it is
+    needed: on the first cycle (unless ``matrix`` is given), and after a step that failed to
+    reduce the residual.  Between those, the matrix is kept and improved by Broyden's rank-one
+    update from each cycle's change of state and residual, so most cycles integrate the state
+    and the quadratures alone (3 of 4 on the benchmark map).  Carrying the matrix from one
+    frequency to the next instead was measured slower: Broyden's updates from an old matrix
+    converge linearly and cost more cycles than the one variational cycle saves.
     """
     X = np.asarray(X, float)
     L, S = y_guess.shape
@@ -120,102 +138,157 @@ def periodic_states(
     base_r = np.full(L, np.inf)  # ... the residual there
     step = np.zeros((L, S))  # ... the step, scaled
     lam = np.ones(L)  # ... and the fraction of it being tried
+    B = np.full((L, S, S), np.nan) if matrix is None else np.array(matrix, float)
+    have_B = np.isfinite(B).all(axis=(1, 2))
+    fresh = np.zeros(L, bool)  # the matrix is this point's own monodromy matrix
+    step_fresh = np.zeros(L, bool)  # ... and was when the step under test was taken
+    want_jac = ~have_B  # integrate the variational equations on the next cycle
+    last_y = np.full((L, S), np.nan)  # the previous cycle's start and residual (scaled),
+    last_r = np.full((L, S), np.nan)  # for Broyden's update
     quad = np.zeros((L, lay.quad_layout(harmonics)["size"]))
     extremes = np.zeros((L, 2, 6 + len(lay.signals)))
+    evaluations = np.zeros((L, 2), np.int64)
     while not done.all():
         for adaptive in (True, False):
-            lanes = np.flatnonzero(~done & (adapt == adaptive))
-            if lanes.size == 0:
-                continue
-            grid = None
-            if not adaptive:
-                width = int(grid_n[lanes].max())
-                grid = np.stack([grids[lane][:width] for lane in lanes])
-            # the monodromy matrix is needed for Newton's step only: not on a cycle that will
-            # most likely be the last (residual already far below the tolerance's square root)
-            jac = not np.all(resid[lanes] < JACOBIAN_RESIDUAL)
-            out = kernel.cycle(
-                y[lanes], X[lanes], harmonics, system, rtol=rtol, atol_y=atol_y[lanes],
-                atol_f=atol_f[lanes], h0=h[lanes], jacobian=jac, backend=backend,
-                grid=grid, grid_n=None if adaptive else grid_n[lanes],
-            )  # fmt: skip
-            cycles[lanes] += 1
-            code = out.status[:, 0]
-            if adaptive:
-                grid_n[lanes] = out.grid_n
-                for i, lane in enumerate(lanes):
-                    grids[lane] = out.grid[i]  # the full row: the stack above pads
-                h[lanes] = out.h_next
-            # a replayed step that left the domain: adapt again from the same y
-            again = (code == kernel.STATUS_READAPT) & (not adaptive)
-            adapt[lanes[again]] = True
-            keep = ~again
-            for i in np.flatnonzero(keep & (code != kernel.STATUS_OK)):
-                if on_failure is not None:
-                    on_failure(lanes[i], out.status[i], X[lanes[i]], int(cycles[lanes[i]]))
-            lanes, out_i = lanes[keep], np.flatnonzero(keep)
-            if lanes.size == 0:
-                continue
-            coef = series(out.quad[out_i], harmonics)
-            d = coef - prev[lanes]
-            f1 = np.hypot(coef[:, 1], coef[:, 1 + harmonics])
-            f1 = np.where(f1 > 0, f1, 1.0)
-            change = np.abs(d[:, 0]) + np.hypot(d[:, 1 : 1 + harmonics], d[:, 1 + harmonics :]).sum(
-                1
-            )
-            delta[lanes] = np.where(np.isfinite(change), change / f1, np.inf)
-            prev[lanes] = coef
-            y_end = out.y_end[out_i]
-            r = (y_end - y[lanes]) / scale[lanes]
-            resid[lanes] = np.abs(r).max(axis=1)
-            steps[lanes] = out.steps[out_i, 0]
-            quad[lanes] = out.quad[out_i]
-            extremes[lanes] = out.extremes[out_i]
-            finished = ((delta[lanes] < tol) & (resid[lanes] < tol)) | (cycles[lanes] >= max_cycles)
-            done[lanes[finished]] = True
-            go = ~finished
-            lanes, y_end, r = lanes[go], y_end[go], r[go]
-            err_max = out.status[out_i[go], 3]
-            jac_m = None if out.jac is None else out.jac[out_i[go]]
-            # adapt the grid again while the orbit still moves, or when the grid no longer
-            # meets the tolerance on it; otherwise replay it (a smooth, deterministic map)
-            adapt[lanes] = (resid[lanes] > READAPT_RESIDUAL) | (
-                (not adaptive) & (err_max > REPLAY_ERROR)
-            )
-            prev[lanes[adapt[lanes]]] = np.nan
-            # Newton's step did not reduce the residual: halve it (a line search), and after
-            # a few halvings fall back on the plain map y <- P(y)
-            worse = resid[lanes] > (1.0 - 0.1 * lam[lanes]) * base_r[lanes]
-            halve = worse & (lam[lanes] > 1.0 / 16.0)
-            hl = lanes[halve]
-            lam[hl] *= 0.5
-            y[hl] = base_y[hl] + lam[hl, None] * step[hl] * scale[hl]
-            if jac_m is None:  # a cycle without the matrix: the plain map
-                newton, ok = None, np.zeros(len(lanes), bool)
-            else:
-                newton = _newton_steps(r, jac_m, scale[lanes])
-                size = np.abs(np.where(np.isfinite(newton), newton, np.inf)).max(axis=1)
-                ok = ~worse & (size <= 10.0)
-            plain = (worse & ~halve) | (~worse & ~ok)
-            pl = lanes[plain]
-            y[pl] = y_end[plain]
-            base_r[pl] = np.inf
-            lam[pl] = 1.0
-            nl = lanes[ok]
-            if nl.size:
-                base_y[nl] = y[nl]
-                base_r[nl] = resid[nl]
-                step[nl] = newton[ok]
-                lam[nl] = 1.0
-                y[nl] = y[nl] + newton[ok] * scale[nl]
+            for jac in (True, False):
+                group = ~done & (adapt == adaptive)
+                # not on a cycle that will most likely be the last (residual already far
+                # below the tolerance's square root)
+                group &= (want_jac & (resid >= JACOBIAN_RESIDUAL)) == jac
+                lanes = np.flatnonzero(group)
+                if lanes.size:
+                    _cycle_lanes(locals())
     conv = (delta < tol) & (resid < tol)
-    return PeriodicOut(y, quad, extremes, cycles, delta, resid, conv, steps, h)
+    out = PeriodicOut(y, quad, extremes, cycles, delta, resid, conv, steps, h)
+    out.matrix = B
+    out.evaluations = evaluations
+    return out
 
 
-def _newton_steps(r, phi, scale):
-    """Newton's steps (Φ − I) Δ = −r on P(y) − y = 0 in scaled variables, per lane (NaN rows
-    where the matrix is singular)."""
-    a = phi * scale[:, None, :] / scale[:, :, None] - np.eye(r.shape[1])
+def _cycle_lanes(v: dict) -> None:
+    """One cycle for ``v["lanes"]`` of :func:`periodic_states` (its local variables), and the
+    next start state of each (Newton's step, a line-search step, or the plain map)."""
+    lanes, adaptive, jac = v["lanes"], v["adaptive"], v["jac"]
+    y, X, h, scale = v["y"], v["X"], v["h"], v["scale"]
+    grids, grid_n, adapt, cycles = v["grids"], v["grid_n"], v["adapt"], v["cycles"]
+    harmonics, tol, prev = v["harmonics"], v["tol"], v["prev"]
+    delta, resid, done, steps = v["delta"], v["resid"], v["done"], v["steps"]
+    B, have_B, fresh, want_jac = v["B"], v["have_B"], v["fresh"], v["want_jac"]
+    step_fresh = v["step_fresh"]
+    last_y, last_r = v["last_y"], v["last_r"]
+    base_y, base_r, step, lam = v["base_y"], v["base_r"], v["step"], v["lam"]
+    grid = None
+    if not adaptive:
+        width = int(grid_n[lanes].max())
+        grid = np.stack([grids[lane][:width] for lane in lanes])
+    out = kernel.cycle(
+        y[lanes], X[lanes], harmonics, v["system"], rtol=v["rtol"], atol_y=v["atol_y"][lanes],
+        atol_f=v["atol_f"][lanes], h0=h[lanes], jacobian=jac, backend=v["backend"],
+        grid=grid, grid_n=None if adaptive else grid_n[lanes],
+    )  # fmt: skip
+    cycles[lanes] += 1
+    # Dormand-Prince with FSAL: 6 evaluations per step, one more for the first
+    v["evaluations"][lanes, int(jac)] += 6 * out.steps.sum(axis=1).astype(np.int64) + 1
+    code = out.status[:, 0]
+    if adaptive:
+        grid_n[lanes] = out.grid_n
+        for i, lane in enumerate(lanes):
+            grids[lane] = out.grid[i]  # the full row: the stack above pads
+        h[lanes] = out.h_next
+    # a replayed step that left the domain: adapt again from the same y
+    again = (code == kernel.STATUS_READAPT) & (not adaptive)
+    adapt[lanes[again]] = True
+    keep = ~again
+    for i in np.flatnonzero(keep & (code != kernel.STATUS_OK)):
+        if v["on_failure"] is not None:
+            v["on_failure"](lanes[i], out.status[i], X[lanes[i]], int(cycles[lanes[i]]))
+    lanes, out_i = lanes[keep], np.flatnonzero(keep)
+    if lanes.size == 0:
+        return
+    coef = series(out.quad[out_i], harmonics)
+    d = coef - prev[lanes]
+    f1 = np.hypot(coef[:, 1], coef[:, 1 + harmonics])
+    f1 = np.where(f1 > 0, f1, 1.0)
+    change = np.abs(d[:, 0]) + np.hypot(d[:, 1 : 1 + harmonics], d[:, 1 + harmonics :]).sum(1)
+    delta[lanes] = np.where(np.isfinite(change), change / f1, np.inf)
+    prev[lanes] = coef
+    y_end = out.y_end[out_i]
+    r = (y_end - y[lanes]) / scale[lanes]
+    resid[lanes] = np.abs(r).max(axis=1)
+    steps[lanes] = out.steps[out_i, 0]
+    v["quad"][lanes] = out.quad[out_i]
+    v["extremes"][lanes] = out.extremes[out_i]
+    # Newton's matrix: the monodromy matrix where it was integrated, else Broyden's update
+    ys = y[lanes] / scale[lanes]
+    if jac:
+        phi = out.jac[out_i]
+        B[lanes] = phi * scale[lanes, None, :] / scale[lanes, :, None] - np.eye(r.shape[1])
+        have_B[lanes] = True
+        fresh[lanes] = True
+    else:
+        ds = ys - last_y[lanes]
+        dr = r - last_r[lanes]
+        ss = (ds * ds).sum(axis=1)
+        upd = have_B[lanes] & np.isfinite(ss) & (ss > 0)
+        if upd.any():
+            li = lanes[upd]
+            bs = np.einsum("lij,lj->li", B[li], ds[upd])
+            B[li] += (dr[upd] - bs)[:, :, None] * ds[upd][:, None, :] / ss[upd][:, None, None]
+            fresh[li] = False
+    last_y[lanes] = ys
+    last_r[lanes] = r
+    want_jac[lanes] = False
+    finished = ((delta[lanes] < tol) & (resid[lanes] < tol)) | (cycles[lanes] >= v["max_cycles"])
+    done[lanes[finished]] = True
+    go = ~finished
+    lanes, y_end, r = lanes[go], y_end[go], r[go]
+    err_max = out.status[out_i[go], 3]
+    # adapt the grid again while the orbit still moves, or when the grid no longer meets the
+    # tolerance on it; otherwise replay it (a smooth, deterministic map)
+    adapt[lanes] = (resid[lanes] > READAPT_RESIDUAL) | ((not adaptive) & (err_max > REPLAY_ERROR))
+    prev[lanes[adapt[lanes]]] = np.nan
+    # the step did not reduce the residual: with a kept or updated matrix, go back and take the
+    # monodromy matrix there; with a fresh one, halve the step (a line search), and after a few
+    # halvings fall back on the plain map y <- P(y)
+    worse = resid[lanes] > (1.0 - 0.1 * lam[lanes]) * base_r[lanes]
+    redo = worse & ~step_fresh[lanes] & (resid[lanes] >= JACOBIAN_RESIDUAL)
+    rl = lanes[redo]
+    y[rl] = base_y[rl]
+    want_jac[rl] = True
+    have_B[rl] = False
+    base_r[rl] = np.inf
+    last_y[rl] = np.nan
+    worse &= ~redo
+    halve = worse & (lam[lanes] > 1.0 / 16.0)
+    hl = lanes[halve]
+    lam[hl] *= 0.5
+    y[hl] = base_y[hl] + lam[hl, None] * step[hl] * scale[hl]
+    usable = have_B[lanes] & ~redo
+    newton = np.full_like(r, np.nan)
+    if usable.any():
+        newton[usable] = _newton_steps(r[usable], B[lanes[usable]])
+    size = np.abs(np.where(np.isfinite(newton), newton, np.inf)).max(axis=1)
+    ok = ~worse & ~redo & usable & (size <= 10.0)
+    plain = (worse & ~halve) | (~worse & ~redo & ~ok)
+    pl = lanes[plain]
+    y[pl] = y_end[plain]
+    base_r[pl] = np.inf
+    lam[pl] = 1.0
+    # a lane without a matrix that took the plain map: integrate one on the next cycle
+    want_jac[pl] = ~have_B[pl] | fresh[pl]
+    nl = lanes[ok]
+    if nl.size:
+        base_y[nl] = y[nl]
+        base_r[nl] = resid[nl]
+        step[nl] = newton[ok]
+        step_fresh[nl] = fresh[nl]
+        lam[nl] = 1.0
+        y[nl] = y[nl] + newton[ok] * scale[nl]
+
+
+def _newton_steps(r, a):
+    """Newton's steps (Φ − I) Δ = −r on P(y) − y = 0 in scaled variables, per lane, for the
+    matrices ``a`` = Φ − I (NaN rows where a matrix is singular)."""
     try:
         return np.linalg.solve(a, -r[..., None])[..., 0]
     except np.linalg.LinAlgError:

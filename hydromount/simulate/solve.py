@@ -49,6 +49,8 @@ class FrequencySolution:
     h_next: np.ndarray
     harmonics: int
     first: dict = None  # signal name → (L,) complex first harmonic ŝ (s ≈ Im(ŝ e^{jθ}))
+    matrix: np.ndarray | None = None  # (L, S, S) Newton's last matrix (for the continuation)
+    evaluations: np.ndarray | None = None  # (L, 2) rhs evaluations: plain, variational
 
     def loss_J(self, name: str) -> np.ndarray:
         """Energy dissipated per cycle by one component (``track``, ``rubber``, …) [J]."""
@@ -102,8 +104,12 @@ def solve_frequency(
     rtol: float = periodic.DEFAULT_RTOL,
     max_cycles: int = 60,
     backend: str | None = None,
+    matrix: np.ndarray | None = None,
 ) -> FrequencySolution:
     """Periodic steady states at ``frequency_hz`` for the amplitudes ``X`` [m].
+
+    ``y_guess``, ``h0`` and ``matrix`` (Newton's matrix per lane, ``FrequencySolution.matrix``)
+    carry a neighbouring frequency's solution into this one (the sweep's continuation).
 
     Raises
     ------
@@ -138,7 +144,7 @@ def solve_frequency(
 
     po = periodic.periodic_states(
         s, X, y_guess, harmonics=harmonics, force_scale=force_scale(s, X), h0=h0, tol=tol,
-        rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail,
+        rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail, matrix=matrix,
     )  # fmt: skip
     ql = s.layout.quad_layout(harmonics)
     quad = po.quad
@@ -171,6 +177,8 @@ def solve_frequency(
         h_next=po.h_next,
         harmonics=harmonics,
         first=first,
+        matrix=po.matrix,
+        evaluations=po.evaluations,
     )
 
 

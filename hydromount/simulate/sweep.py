@@ -2,7 +2,7 @@
 
 All amplitudes of one frequency are integrated together (one compiled call per cycle), and
 each frequency starts from the periodic states of the previous ones (continuation with a
-linear predictor in frequency), so a point usually needs three or four cycles.
+polynomial predictor in frequency), so a point usually needs three or four cycles.
 """
 
 from __future__ import annotations
@@ -62,6 +62,7 @@ class SweepResult:
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
     X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
+    evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -140,6 +141,24 @@ class SweepResult:
         return plot_sweeps([self, *others], path, labels=labels)
 
 
+#: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
+PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46)
+
+
+def _predict(f_prev, ys, f_next):
+    """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones."""
+    if not ys:
+        return None
+    out = np.zeros_like(ys[-1])
+    for k, (fk, yk) in enumerate(zip(f_prev, ys, strict=True)):
+        w = 1.0
+        for m, fm in enumerate(f_prev):
+            if m != k:
+                w *= (f_next - fm) / (fk - fm)
+        out += w * yk
+    return out
+
+
 def plot_sweeps(results, path=None, labels=None):
     """Overlay several sweeps (e.g. channel codes N and A, Fig. 10) on one K/φ_K figure."""
     from .plots import plot_sweep_results
@@ -205,6 +224,7 @@ def sweep(
     dlt = np.empty((nf, na))
     steps = np.empty((nf, na), int)
     x_d = np.empty((nf, na)) if params.decoupler is not None else None
+    evals = np.zeros((nf, na, 2), np.int64)
     worst: dict[str, tuple[float, str]] = {}
     iterator = range(nf)
     bar = None
@@ -217,17 +237,12 @@ def sweep(
     h = None
     try:
         for i in iterator:
-            guess = None
-            if len(ys) >= 2:  # linear predictor in frequency
-                w = (f[i] - f[i - 1]) / (f[i - 1] - f[i - 2])
-                guess = ys[-1] + w * (ys[-1] - ys[-2])
-            elif ys:
-                guess = ys[-1]
+            guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
             sol = solve_frequency(
                 params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
                 rtol=rtol, max_cycles=max_cycles, backend=backend,
             )  # fmt: skip
-            ys = [*ys[-1:], sol.y0]
+            ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
             h = sol.h_next
             K[i], phi[i], f0[i], Q[i] = sol.K, sol.phi_K, sol.coef[:, 0], sol.Q
             pmin[i] = sol.extremes[:, 0, kernel.EXT_P1MIN]
@@ -235,6 +250,7 @@ def sweep(
             conv[i], cyc[i], dlt[i], steps[i] = sol.converged, sol.cycles, sol.delta_F, sol.steps
             if x_d is not None:
                 x_d[i] = sol.amplitude_of("x_d")
+            evals[i] = sol.evaluations
             for key, excess, message in range_problems(params, sol):
                 if key not in worst or excess > worst[key][0]:
                     worst[key] = (excess, message)
@@ -264,4 +280,5 @@ def sweep(
         seconds,
         eq,
         X_d=x_d,
+        evaluations=evals,
     )
