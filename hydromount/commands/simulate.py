@@ -169,15 +169,14 @@ def _add_sweep(sub):
 def _run_sweep(args) -> int:
     from pathlib import Path
 
-    from ..datasets import BUILTIN_SETS
+    from ..datasets.paramfile import PAPER_SETS
     from ..simulate import plot_sweeps, sweep
 
     freqs = _range(args.frequency, "--frequency")
     amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
     sources = list(args.params)
     if args.compare_codes:
-        codes = ("kim-singh-1993-N", "kim-singh-1993-A")  # the paper's codes, not the extensions
-        sources += [name for name in codes if name in BUILTIN_SETS and name not in sources]
+        sources += [name for name in PAPER_SETS if name not in sources]
     sets = [_params(src) for src in sources]
     if args.uncertainty:
         return _run_sweep_uncertainty(args, sets, freqs, amps)
