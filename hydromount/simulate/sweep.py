@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..datasets.sweepfile import write_sweep
-from ..errors import RangeWarning
+from ..errors import DomainError, RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
 from .cavitation import cavitates, vapour_pressure
@@ -256,10 +256,18 @@ def sweep(
     try:
         for i in iterator:
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            sol = solve_frequency(
-                params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                rtol=rtol, max_cycles=max_cycles, backend=backend,
-            )  # fmt: skip
+            try:
+                sol = solve_frequency(
+                    params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend,
+                )  # fmt: skip
+            except DomainError:  # a far extrapolation (coarse map) left the laws' domain
+                if len(ys) < 2:
+                    raise
+                sol = solve_frequency(
+                    params, eq, f[i], X, y_guess=ys[-1], h0=h, harmonics=harmonics, tol=tol,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend,
+                )  # fmt: skip
             ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
             h = sol.h_next
             K[i], phi[i], f0[i], Q[i] = sol.K, sol.phi_K, sol.coef[:, 0], sol.Q

@@ -26,6 +26,7 @@ class ReferenceCycle:
     n: np.ndarray
     cycles: int
     drift: float  # relative change of the state over the last cycle
+    drifts: list  # ... over each cycle
 
     @property
     def loop_area_J(self) -> float:
@@ -73,10 +74,12 @@ def reference_cycle(params, frequency_hz, amplitude_m, cycles=40, samples=2001):
     period = 1.0 / frequency_hz
     y = np.array([0.0, air, *np.zeros(len(inert))])
     atol = [1e-13, 1e-14, *[1e-11] * len(inert)]
+    drifts = []
     for _ in range(cycles):
         sol = solve_ivp(rhs, (0, period), y, method="LSODA", rtol=1e-9, atol=atol,
                         max_step=period / 400, dense_output=True)  # fmt: skip
         drift = float(np.max(np.abs(sol.y[:2, -1] - y[:2]) / np.array([a_p * X, air + 1e-9])))
+        drifts.append(drift)
         y = sol.y[:, -1]
     t = np.linspace(0, period, samples)
     Y = sol.sol(t)
@@ -85,4 +88,4 @@ def reference_cycle(params, frequency_hz, amplitude_m, cycles=40, samples=2001):
         [p1_of(eq.V1_m3 + V - a_p * xi, n) for V, n, xi in zip(Y[0], Y[1], x, strict=True)]
     )
     F = k_r * x + b_r * X * w * np.cos(w * t) + a_p * (eq.p_pa - p1)
-    return ReferenceCycle(t, x, F, p1, Y[1], cycles, drift)
+    return ReferenceCycle(t, x, F, p1, Y[1], cycles, drift, drifts)
