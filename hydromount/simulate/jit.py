@@ -83,7 +83,7 @@ def _compiled_namespace() -> dict:
         clone.__qualname__ = fn.__qualname__
         clone.__module__ = fn.__module__
         copies.append(g)
-        ns[name] = numba.njit(cache=False, error_model="numpy")(clone)
+        ns[name] = numba.njit(cache=False, error_model="numpy", inline="always")(clone)
     for g in copies:
         g.update(ns)
     return ns
@@ -130,8 +130,11 @@ def build(key: tuple, backend: str) -> Kernel:
         raise ImportError(f"numba is not available: {err}")
     ns = _compiled_namespace()
     rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns, tag))
+    # inside the cycle the right-hand side (and each kernel function) is inlined: straight-line
+    # code with no calls in the hot loop
+    rhs_in = numba.njit(error_model="numpy", inline="always")(_rebind(rhs_py, ns, tag + "i"))
     cycle_nb = numba.njit(cache=True, error_model="numpy")(
-        _rebind(cycle_py, {**ns, "_rhs": rhs_nb}, tag)
+        _rebind(cycle_py, {**ns, "_rhs": rhs_in}, tag)
     )
     return Kernel(key, backend, rhs_nb, cycle_nb, ns)
 

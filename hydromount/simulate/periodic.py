@@ -80,6 +80,7 @@ def periodic_states(
     backend: str | None = None,
     on_failure=None,
     matrix: np.ndarray | None = None,
+    reuse: bool = False,
 ) -> PeriodicOut:
     """Periodic steady states for the lanes ``X`` of one system (one frequency).
 
@@ -106,14 +107,18 @@ def periodic_states(
     matrix : numpy.ndarray, shape (L, S, S), optional
         Newton's matrix Φ − I (scaled) to start from, e.g. ``out.matrix`` of the neighbouring
         frequency (NaN rows: none); default: the monodromy matrix of the first cycle.
+    reuse : bool, optional
+        Keep Newton's matrix between cycles (see the notes; the sweep does).  Default: a
+        monodromy matrix on every cycle until the residual is below 1e-9 (the steady state at
+        one point, whose numbers are then those of the simulator before issue 8).
 
     Notes
     -----
-    Newton's matrix is the monodromy matrix of the variational equations only where it is
-    needed: on the first cycle (unless ``matrix`` is given), and after a step that failed to
-    reduce the residual.  Between those, the matrix is kept and improved by Broyden's rank-one
-    update from each cycle's change of state and residual, so most cycles integrate the state
-    and the quadratures alone (3 of 4 on the benchmark map).  Carrying the matrix from one
+    With ``reuse``, Newton's matrix is the monodromy matrix of the variational equations only
+    where it is needed: on the first cycle (unless ``matrix`` is given), and after a step that
+    failed to reduce the residual.  Between those, the matrix is kept and improved by Broyden's
+    rank-one update from each cycle's change of state and residual, so most cycles integrate the
+    state and the quadratures alone (3 of 4 on the benchmark map).  Carrying the matrix from one
     frequency to the next instead was measured slower: Broyden's updates from an old matrix
     converge linearly and cost more cycles than the one variational cycle saves.
     """
@@ -225,7 +230,7 @@ def _cycle_lanes(v: dict) -> None:
         B[lanes] = phi * scale[lanes, None, :] / scale[lanes, :, None] - np.eye(r.shape[1])
         have_B[lanes] = True
         fresh[lanes] = True
-    else:
+    elif v["reuse"]:
         ds = ys - last_y[lanes]
         dr = r - last_r[lanes]
         ss = (ds * ds).sum(axis=1)
@@ -237,7 +242,9 @@ def _cycle_lanes(v: dict) -> None:
             fresh[li] = False
     last_y[lanes] = ys
     last_r[lanes] = r
-    want_jac[lanes] = False
+    want_jac[lanes] = not v["reuse"]
+    if not jac and not v["reuse"]:  # without the matrix: the plain map (no Broyden)
+        have_B[lanes] = False
     finished = ((delta[lanes] < tol) & (resid[lanes] < tol)) | (cycles[lanes] >= v["max_cycles"])
     done[lanes[finished]] = True
     go = ~finished

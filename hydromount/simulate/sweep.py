@@ -240,7 +240,7 @@ def sweep(
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
             sol = solve_frequency(
                 params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                rtol=rtol, max_cycles=max_cycles, backend=backend,
+                rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
             )  # fmt: skip
             ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
             h = sol.h_next
