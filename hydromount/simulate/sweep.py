@@ -259,14 +259,14 @@ def sweep(
             try:
                 sol = solve_frequency(
                     params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                    rtol=rtol, max_cycles=max_cycles, backend=backend,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
                 )  # fmt: skip
             except DomainError:  # a far extrapolation (coarse map) left the laws' domain
                 if len(ys) < 2:
                     raise
                 sol = solve_frequency(
                     params, eq, f[i], X, y_guess=ys[-1], h0=h, harmonics=harmonics, tol=tol,
-                    rtol=rtol, max_cycles=max_cycles, backend=backend,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
                 )  # fmt: skip
             ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
             h = sol.h_next
