@@ -106,7 +106,7 @@ def test_floor_holds_on_a_wide_map(gas_set):
 def test_energy_balance_and_newton_carries_n(gas_set):
     """∮F_T dx = track + rubber + gas losses, and Newton's method (carrying n) finds the orbit
     in a few cycles although absorption is slow (τ_a = 7.5 and 750 periods at 15 Hz; measured:
-    5 and 13 cycles at tol 1e-10; plain time stepping, test below, needs ~45 with τ_a = 50 s)."""
+    7 and 8 cycles at tol 1e-10; plain time stepping, test below, needs ~45 with τ_a = 50 s)."""
     for tau_a in (0.5, 50.0):
         p = gas_set.with_values({"upper_chamber.gas.absorption_time_s": tau_a})
         ss = steady_state(p, 15.0, 0.5e-3, rtol=1e-10, tol=1e-10)
