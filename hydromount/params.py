@@ -22,10 +22,13 @@ from numpy.typing import ArrayLike, NDArray
 from . import laws
 from ._tables import Section, drop_none, listify
 from .errors import InputError
+from .params_decoupler import Decoupler
+from .params_gas import GasParams
 
 __all__ = [
     "SCHEMA",
     "Chamber",
+    "Decoupler",
     "EquilibriumOverride",
     "Fluid",
     "MountParams",
@@ -81,6 +84,7 @@ class Chamber:
     trapped_air_cc: float | None = None
     stderr_kPa: tuple[float, ...] | None = None
     covariance_kPa2: tuple[tuple[float, ...], ...] | None = None
+    gas: GasParams | None = None  # [upper_chamber.gas] (hydromount.params_gas)
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "chamber") -> Chamber:
@@ -105,8 +109,10 @@ class Chamber:
                     "covariance_kPa2", f"expected {len(exps)}×{len(exps)}, got {arr.shape}"
                 )
             cov = tuple(tuple(float(x) for x in row) for row in arr)
+        gas = s.raw("gas", required=False)
+        gas = None if gas is None else GasParams.from_dict(gas, file, f"{prefix}.gas")
         s.done()
-        return cls(exps, coefs, (vr[0], vr[1]), air, se, cov)
+        return cls(exps, coefs, (vr[0], vr[1]), air, se, cov, gas)
 
     def to_dict(self) -> dict:
         d = {
@@ -118,6 +124,7 @@ class Chamber:
             "covariance_kPa2": None
             if self.covariance_kPa2 is None
             else [list(r) for r in self.covariance_kPa2],
+            "gas": None if self.gas is None else self.gas.to_dict(),
         }
         return drop_none(d)
 
@@ -405,6 +412,7 @@ _SECTIONS = (
     "rubber",
     "operating",
     "equilibrium",
+    "decoupler",
     "provenance",
 )
 
@@ -426,6 +434,7 @@ class MountParams:
     equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
+    decoupler: Decoupler | None = None  # optional [decoupler] (DESIGN.md, Model extensions)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], file: str | None = None) -> MountParams:
@@ -452,6 +461,12 @@ class MountParams:
                 file=file,
                 key="lower_chamber.trapped_air_cc",
             )
+        if lower.gas is not None:
+            raise InputError(
+                "gas release is modelled in the upper chamber only",
+                file=file,
+                key="lower_chamber.gas",
+            )
         t = Section(s.raw("track"), "track", file)
         paths_raw = t.raw("paths")
         t.done()
@@ -468,11 +483,15 @@ class MountParams:
         equilibrium = (
             EquilibriumOverride() if eq_raw is None else EquilibriumOverride.from_dict(eq_raw, file)
         )
+        dec_raw = s.raw("decoupler", required=False)
+        decoupler = None if dec_raw is None else Decoupler.from_dict(dec_raw, file)
         prov = s.raw("provenance", required=False) or {}
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        return cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        return cls(
+            fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, decoupler
+        )
 
     def to_dict(self) -> dict:
         """The parameter file as a TOML-ready table (inverse of :meth:`from_dict`)."""
@@ -487,6 +506,8 @@ class MountParams:
         d["operating"] = self.operating.to_dict()
         if not self.equilibrium.is_empty:
             d["equilibrium"] = self.equilibrium.to_dict()
+        if self.decoupler is not None:
+            d["decoupler"] = self.decoupler.to_dict()
         if self.provenance:
             d["provenance"] = copy.deepcopy(dict(self.provenance))
         return d

@@ -25,6 +25,7 @@ from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
 from ..execute import atomic_path, run_tasks
+from .cavitation import cavitation_warnings
 from .overview import case_points
 from .render import ERROR, FAIL, PASS, keep_figure, write_html, write_pdf
 
@@ -68,6 +69,7 @@ class CaseOutcome:
     inputs: dict[str, str] = field(default_factory=dict)
     params_info: dict[str, Any] = field(default_factory=dict)
     badness: float = 0.0
+    warnings: list[str] = field(default_factory=list)  # e.g. cavitation (not a failure)
 
 
 def _params_info(params: Any) -> dict[str, Any]:
@@ -120,6 +122,7 @@ def evaluate_case(case: Case) -> CaseOutcome:
         out.scores = flatten_scores(scores)
         out.points = case_points(scores)
         out.summary = result.summary()
+        out.warnings = cavitation_warnings(result, params)
         keep_figure(out, f"{case.name}: measured and predicted", result.plot())
         use, unknown = case.applicable(out.scores)
         if unknown:

@@ -2,7 +2,7 @@
 
 All amplitudes of one frequency are integrated together (one compiled call per cycle), and
 each frequency starts from the periodic states of the previous ones (continuation with a
-linear predictor in frequency), so a point usually needs three or four cycles.
+polynomial predictor in frequency), so a point usually needs three or four cycles.
 """
 
 from __future__ import annotations
@@ -14,9 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..datasets.sweepfile import write_sweep
-from ..errors import RangeWarning
+from ..errors import DomainError, RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
+from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
 from .solve import range_problems, solve_frequency
 
@@ -42,6 +43,8 @@ class SweepResult:
     tol : float
     seconds : float
         Wall time of the sweep [s].
+    vapour_pressure_pa : float
+        The cavitation threshold [Pa] (:mod:`.cavitation`; set it to change the check).
     """
 
     params_name: str | None
@@ -61,6 +64,15 @@ class SweepResult:
     seconds: float
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
+    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
+    evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
+    gas_mean: np.ndarray | None = None  # (nf, na) the gas model's mean free air [m^3]
+    vapour_pressure_pa: float = field(default_factory=vapour_pressure)
+
+    @property
+    def cavitation(self) -> np.ndarray:
+        """(nf, na) True where p1 reaches the vapour pressure (:func:`.cavitation.cavitates`)."""
+        return cavitates(self.p1_min, self.vapour_pressure_pa)
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -84,6 +96,10 @@ class SweepResult:
             "p1_min": self.p1_min.ravel(),
             "p1_max": self.p1_max.ravel(),
         }
+        if self.X_d is not None:
+            out["X_d"] = self.X_d.ravel()
+        if self.gas_mean is not None:
+            out["gas_mean"] = self.gas_mean.ravel()
         return out
 
     def to_csv(self, path):
@@ -93,8 +109,11 @@ class SweepResult:
             meta["params"] = self.params_name
         meta["tol"] = f"{self.tol:g}"
         meta["converged"] = f"{int(self.converged.sum())} of {self.converged.size} points"
+        meta["vapour_pressure"] = f"{self.vapour_pressure_pa / 1e3:g} kPa"
+        meta["cavitation"] = f"{int(self.cavitation.sum())} of {self.cavitation.size} points"
         meta.update(self.metadata)
-        return write_sweep(path, self.values, meta)
+        extra = [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
+        return write_sweep(path, self.values, meta, extra)
 
     def __repr__(self) -> str:
         from .._frames import short_repr
@@ -126,6 +145,8 @@ class SweepResult:
             "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
                               len(self.amplitudes_m)],
             "converged_points": int(self.converged.sum()),
+            "cavitation_points": int(self.cavitation.sum()),
+            "vapour_pressure_kPa": self.vapour_pressure_pa / 1e3,
             "max_delta_F": float(d) if np.isfinite(d := self.delta_F.max()) else None,
             "tol": self.tol,
             "peak_phi_K_deg": float(np.degrees(self.phi_K[i, j])),
@@ -154,6 +175,24 @@ class SweepResult:
     def plot(self, path=None, others=(), labels=None):
         """K(ω) and φ_K(ω) per amplitude (Figs. 9–10); ``others`` overlays more sweeps."""
         return plot_sweeps([self, *others], path, labels=labels)
+
+
+#: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
+PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46)
+
+
+def _predict(f_prev, ys, f_next):
+    """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones."""
+    if not ys:
+        return None
+    out = np.zeros_like(ys[-1])
+    for k, (fk, yk) in enumerate(zip(f_prev, ys, strict=True)):
+        w = 1.0
+        for m, fm in enumerate(f_prev):
+            if m != k:
+                w *= (f_next - fm) / (fk - fm)
+        out += w * yk
+    return out
 
 
 def plot_sweeps(results, path=None, labels=None):
@@ -220,6 +259,9 @@ def sweep(
     cyc = np.empty((nf, na), int)
     dlt = np.empty((nf, na))
     steps = np.empty((nf, na), int)
+    x_d = np.empty((nf, na)) if params.decoupler is not None else None
+    evals = np.zeros((nf, na, 2), np.int64)
+    gas = np.empty((nf, na)) if params.upper_chamber.gas is not None else None
     worst: dict[str, tuple[float, str]] = {}
     iterator = range(nf)
     bar = None
@@ -232,22 +274,30 @@ def sweep(
     h = None
     try:
         for i in iterator:
-            guess = None
-            if len(ys) >= 2:  # linear predictor in frequency
-                w = (f[i] - f[i - 1]) / (f[i - 1] - f[i - 2])
-                guess = ys[-1] + w * (ys[-1] - ys[-2])
-            elif ys:
-                guess = ys[-1]
-            sol = solve_frequency(
-                params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                rtol=rtol, max_cycles=max_cycles, backend=backend,
-            )  # fmt: skip
-            ys = [*ys[-1:], sol.y0]
+            guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
+            try:
+                sol = solve_frequency(
+                    params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
+                )  # fmt: skip
+            except DomainError:  # a far extrapolation (coarse map) left the laws' domain
+                if len(ys) < 2:
+                    raise
+                sol = solve_frequency(
+                    params, eq, f[i], X, y_guess=ys[-1], h0=h, harmonics=harmonics, tol=tol,
+                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
+                )  # fmt: skip
+            ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
             h = sol.h_next
             K[i], phi[i], f0[i], Q[i] = sol.K, sol.phi_K, sol.coef[:, 0], sol.Q
             pmin[i] = sol.extremes[:, 0, kernel.EXT_P1MIN]
             pmax[i] = sol.extremes[:, 0, kernel.EXT_P1MAX]
             conv[i], cyc[i], dlt[i], steps[i] = sol.converged, sol.cycles, sol.delta_F, sol.steps
+            if x_d is not None:
+                x_d[i] = sol.amplitude_of("x_d")
+            evals[i] = sol.evaluations
+            if gas is not None:
+                gas[i] = sol.gas_mean_m3()
             for key, excess, message in range_problems(params, sol):
                 if key not in worst or excess > worst[key][0]:
                     worst[key] = (excess, message)
@@ -260,5 +310,24 @@ def sweep(
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     return SweepResult(
-        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq
+        params.name,
+        f,
+        X,
+        K,
+        phi,
+        f0,
+        Q,
+        pmin,
+        pmax,
+        conv,
+        cyc,
+        dlt,
+        steps,
+        tol,
+        seconds,
+        eq,
+        X_d=x_d,
+        evaluations=evals,
+        gas_mean=gas,
+        vapour_pressure_pa=vapour_pressure(params),
     )

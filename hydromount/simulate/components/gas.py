@@ -1,0 +1,139 @@
+"""The gas in the upper chamber: released and absorbed air, the vapour floor (DESIGN.md).
+
+State dn = n − V̄_air, the free air (as its volume at p_atm) above its static amount, so that the
+static state is dn = 0 like every other state.  The chamber law of the base model is replaced by
+the consistent relation of :mod:`hydromount.laws_gas`, solved for p1 by Newton's method:
+
+    V1 = V_wall(p1) + V̄_air − p_atm n / p1,   p1 ← max(p1, p_v)
+    dn/dt = D / τ,  D = N − n − V_l Ba p1 / p_atm,  τ = τ_r (D > 0), τ_a (D ≤ 0); 0 at n = 0, D ≤ 0
+
+Loss rate −p_atm ln(p1 / p_atm) dn/dt: with it the energy balance closes (∮ p1 dV1 =
+p_atm ∮ n d ln p1 over a cycle; the wall and the vapour volume store no energy).  A second
+integrated rate, ``gas_volume``, is n itself (not a loss): ∫ n dt gives the cycle's mean free
+air.  Section of ``c``: ``[V_l Ba / p_atm (m^3/Pa), N (m^3), 1/τ_r, 1/τ_a (1/s), p_v (Pa),
+V0 (cc)]``, V0 the volume where Eq. (15)'s rising branch crosses p_atm.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ... import laws_gas
+from ..jit import kernel_function
+from ..spec import C_AIR, C_PATM, IC_GAS, IC_IN, IC_L_GAS, IC_UPPER, SIG_HEAD, Component, State
+from .chambers import CC, chamber_series
+
+__all__ = ["COMPONENT", "gas_pressure", "gas_terms"]
+
+G_VLBA, G_TOTAL, G_RELEASE, G_ABSORB, G_PV, G_V0 = range(6)
+#: Most Newton iterations of the chamber law (it converges in 3–6 from the upper bracket).
+_NEWTON = 60
+
+
+@kernel_function
+def gas_pressure(V1, y, c, ic):
+    """p1 [Pa] from V1 and n (the consistent law, then the floor), dp1/dV1 and dp1/dn
+    [Pa/m^3] (zero on the floor)."""
+    o = ic[IC_GAS]
+    u = ic[IC_UPPER]
+    p_atm = c[C_PATM]
+    n = (c[C_AIR] + y[ic[IC_IN]]) / CC
+    n = max(n, 0.0)
+    t = (V1 - c[C_AIR]) / CC
+    v0 = c[o + G_V0]
+    if t <= -n:  # below p_atm: the wall is rigid, the free air alone (Eq. 26b for n = V̄_air)
+        if t < 0.0:
+            p, dpt, dpn = -p_atm * n / t, p_atm * n / (t * t), -p_atm / t
+        else:
+            p, dpt, dpn = 0.0, 0.0, 0.0
+    elif t <= v0 - n:  # the jump of V_wall at p_atm (1e-4 cc for Eq. 15)
+        p, dpt, dpn = p_atm, 0.0, 0.0
+    else:  # above p_atm: w = V_wall(p1) in [V0, T + n], h(w) = w − p_atm n / p(w) − T = 0
+        lo = max(v0, 1e-300)
+        hi = t + n
+        w = hi
+        for _ in range(_NEWTON):
+            g, dg = chamber_series(w, c, u)
+            p = p_atm + g
+            h = w - p_atm * n / p - t
+            dh = 1.0 + p_atm * n * dg / (p * p)
+            if h > 0.0:
+                hi = w
+            else:
+                lo = w
+            w_new = w - h / dh if dh > 0.0 else 0.5 * (lo + hi)
+            if not lo < w_new < hi:
+                w_new = 0.5 * (lo + hi)
+            done = abs(w_new - w) <= 1e-14 * (1.0 + w)
+            w = w_new
+            if done:
+                break
+        g, dg = chamber_series(w, c, u)
+        p = p_atm + g
+        dh = 1.0 + p_atm * n * dg / (p * p)
+        dpt, dpn = dg / dh, dg * (p_atm / p) / dh
+    if p < c[o + G_PV]:  # the vapour floor: a vapour cavity takes up the rest of V1
+        return c[o + G_PV], 0.0, 0.0
+    return p, dpt / CC, dpn / CC
+
+
+@kernel_function
+def gas_terms(p1, y, c, ic, f, J, jac, sig, r_p1, ncol):
+    """dn/dt = D/τ and its row of J (from the row of p1, row ``r_p1``); the loss rate
+    −p_atm ln(p1/p_atm) dn/dt into ``sig``."""
+    i = ic[IC_IN]
+    o = ic[IC_GAS]
+    n = c[C_AIR] + y[i]
+    d = c[o + G_TOTAL] - n - c[o + G_VLBA] * p1
+    if d > 0.0:
+        inv = c[o + G_RELEASE]
+    elif n <= 0.0:  # nothing left to absorb
+        inv = 0.0
+    else:
+        inv = c[o + G_ABSORB]
+    rate = d * inv
+    f[i] = rate
+    loss = 0.0
+    if rate != 0.0:
+        loss = -c[C_PATM] * math.log(max(p1, 1e-300) / c[C_PATM]) * rate
+    sig[SIG_HEAD + ic[IC_L_GAS]] = loss
+    sig[SIG_HEAD + ic[IC_L_GAS] + 1] = n  # not a loss: ∫ n dt, for the cycle's mean free air
+    if jac:
+        for col in range(ncol):
+            J[i, col] = -inv * c[o + G_VLBA] * J[r_p1, col]
+        J[i, i] -= inv
+
+
+def _states(params):
+    def volume(X, omega, s):
+        return s.piston_area_m2 * X
+
+    return (State("dn", "m^3", volume),)
+
+
+def _pack(params, system):
+    up = params.upper_chamber
+    gas = up.gas
+    p_atm = system.p_atm_pa
+    sec = np.empty(6)
+    sec[G_VLBA] = gas.liquid_volume_m3 * gas.bunsen_coefficient / p_atm
+    sec[G_TOTAL] = laws_gas.total_air(
+        system.air_m3, gas.liquid_volume_m3, gas.bunsen_coefficient, system.p_bar_pa, p_atm
+    )
+    sec[G_RELEASE] = 1.0 / gas.release_time_s
+    sec[G_ABSORB] = 1.0 / gas.absorption_time_s
+    sec[G_PV] = gas.vapour_pressure_pa
+    sec[G_V0] = laws_gas.wall_onset(up.exponents, up.coefficients_kPa) / CC
+    return [(IC_GAS, sec)]
+
+
+COMPONENT = Component(
+    name="gas",
+    states=_states,
+    losses=("gas", "gas_volume"),  # the second integrates n itself (the mean, not a loss)
+    pack=_pack,
+    loss_slot=IC_L_GAS,
+    active=lambda params: params.upper_chamber.gas is not None,
+)
