@@ -132,7 +132,7 @@ class SweepResult:
         from ..datasets.sweepfile import SWEEP_COLUMNS
 
         values = self.values
-        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in SWEEP_COLUMNS})
+        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in SWEEP_COLUMNS if n in values})
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""

@@ -76,8 +76,9 @@ def run_variant(task: tuple[MountParams, Variant, np.ndarray, np.ndarray]) -> Va
             return VariantRun(variant.index, variant.key, cols, [why] * n,
                               time.perf_counter() - t0, [], why)  # fmt: skip
     values = result.values
-    cols = {
-        h: np.asarray(values[name], float) * scale
+    n = len(f_hz) * len(x_m)
+    cols = {  # a column the model does not have (X_d without a decoupler, gas_mean) is empty
+        h: np.asarray(values[name], float).ravel() * scale if name in values else np.full(n, np.nan)
         for h, (name, _u, _q, scale) in zip(SWEEP_HEADERS, SWEEP_COLUMNS, strict=True)
     }
     status = ["ok" if c else "not-converged" for c in result.converged.ravel()]

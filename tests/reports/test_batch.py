@@ -117,7 +117,7 @@ def test_report_flags_cavitation(report, manifest, tmp_path):
     params = builtin_params("kim-singh-1993-N")
     assert steady_state(params, 12.0, 0.5e-3).p1_min_pa > 7.4e3
     _code, out = report
-    assert "Warning: predicted cavitation" not in (out / "index.html").read_text()
+    assert "predicted cavitation" not in (out / "index.html").read_text()
     assert cavitation_warnings(compare(manifest / "same.csv", params), params) == []
     clean = steady_state(params, 15.0, 0.5e-3)
     assert clean.p1_min_pa < 7.4e3
@@ -131,4 +131,4 @@ def test_report_flags_cavitation(report, manifest, tmp_path):
     )
     assert main(["report", str(tmp_path / "m.toml"), "-o", str(tmp_path / "o")]) == 0
     html = (tmp_path / "o/index.html").read_text()
-    assert "Warning: predicted cavitation: p1 falls to 3.0" in html
+    assert "Flags (not failures): predicted cavitation: p1 falls to 3.0" in html
