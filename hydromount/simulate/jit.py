@@ -124,7 +124,8 @@ def build(key: tuple, backend: str) -> Kernel:
     cycle_py = kernel_dopri.make_cycle(full)
     if backend == "python":
         fn = dict(_REGISTRY)
-        return Kernel(key, backend, rhs_py, _rebind(cycle_py, {"_rhs": rhs_py}), fn)
+        cycle = _rebind(cycle_py, {"_rhs": rhs_py, "_rhs_jac": rhs_py})
+        return Kernel(key, backend, rhs_py, cycle, fn)
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
@@ -132,10 +133,12 @@ def build(key: tuple, backend: str) -> Kernel:
     rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns, tag))
     # inside the cycle the right-hand side (and each kernel function) is inlined: straight-line
     # code with no calls in the hot loop
-    rhs_in = numba.njit(error_model="numpy", inline="always")(_rebind(rhs_py, ns, tag + "i"))
-    cycle_nb = numba.njit(cache=True, error_model="numpy")(
-        _rebind(cycle_py, {**ns, "_rhs": rhs_in}, tag)
-    )
+    inline = {}
+    for name, with_jac in (("_rhs", False), ("_rhs_jac", True)):
+        inline[name] = numba.njit(error_model="numpy", inline="always")(
+            _rebind(rhs.make_rhs(full, with_jac), ns, tag + name)
+        )
+    cycle_nb = numba.njit(cache=True, error_model="numpy")(_rebind(cycle_py, {**ns, **inline}, tag))
     return Kernel(key, backend, rhs_nb, cycle_nb, ns)
 
 

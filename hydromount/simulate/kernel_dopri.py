@@ -64,7 +64,8 @@ _N_INFO_FIXED = 5  # p1, V1, V2, F, bad; then |h_i| of the harmonic signals
 #: Signals recorded with the states at each sample: p1, p2, V1, V2, F_T.
 N_RECORD = 5
 
-_rhs = None  # bound by jit.build to the combination's right-hand side
+_rhs = _rhs_jac = None  # bound by jit.build to the combination's right-hand side (without,
+# and with the Jacobian)
 
 
 def make_cycle(key: tuple):
@@ -178,7 +179,10 @@ def make_cycle(key: tuple):
                     cs = math.cos(th)
                     x = X * sn
                     xd = X * w * cs
-                    bad = _rhs(x, xd, zt, c, ic, f, Jm, want_jac, sig)
+                    if want_jac:
+                        bad = _rhs_jac(x, xd, zt, c, ic, f, Jm, True, sig)
+                    else:
+                        bad = _rhs(x, xd, zt, c, ic, f, Jm, False, sig)
                     info[st, 1] = sig[SIG_V1]
                     info[st, 2] = sig[SIG_V2]
                     if bad != 0:
@@ -197,11 +201,12 @@ def make_cycle(key: tuple):
                     F = sig[SIG_F]
                     info[st, 0] = sig[SIG_P1]
                     info[st, 3] = F
-                    info[st, i_rec] = sig[SIG_P1]
-                    info[st, i_rec + 1] = sig[SIG_P2]
-                    info[st, i_rec + 2] = sig[SIG_V1]
-                    info[st, i_rec + 3] = sig[SIG_V2]
-                    info[st, i_rec + 4] = F
+                    if n_samples > 0:
+                        info[st, i_rec] = sig[SIG_P1]
+                        info[st, i_rec + 1] = sig[SIG_P2]
+                        info[st, i_rec + 2] = sig[SIG_V1]
+                        info[st, i_rec + 3] = sig[SIG_V2]
+                        info[st, i_rec + 4] = F
                     k[st, ND] = F
                     s_m = sn
                     c_m = cs

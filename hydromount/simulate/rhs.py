@@ -38,13 +38,21 @@ from .spec import (
 __all__ = ["make_rhs"]
 
 
-def make_rhs(key: tuple):
-    """The right-hand side for a layout key ``(decoupler, …, source hash)``."""
+def make_rhs(key: tuple, with_jacobian: bool | None = None):
+    """The right-hand side for a layout key ``(decoupler, …, source hash)``.
+
+    ``with_jacobian`` fixes the ``jac`` argument (the cycle integrator calls a copy without
+    and a copy with the Jacobian, each straight-line code); None leaves it to the caller.
+    """
     DEC = bool(key[0])
     KEY = key
+    FIXED = with_jacobian is not None
+    JAC = bool(with_jacobian)
 
     def rhs(x, xd, y, c, ic, f, J, jac, sig):
         _ = KEY  # part of the compiled function's cache key
+        if FIXED:
+            jac = JAC
         S = ic[IC_S]
         ncol = S + 2
         r_f, r_p1, r_p2, r_v1, r_v2 = S + R_F, S + R_P1, S + R_P2, S + R_V1, S + R_V2
@@ -61,8 +69,8 @@ def make_rhs(key: tuple):
         if not V2 > 0.0:
             return 1
         # ---- the chamber pressures (Eqs. 15-16, 26)
-        p2, s2 = lower_pressure(V2, c, ic)
-        p1, s1 = upper_pressure(V1, c, ic)
+        p2, s2 = lower_pressure(V2, c, ic, jac)
+        p1, s1 = upper_pressure(V1, c, ic, jac)
         if jac:
             for col in range(ncol):
                 J[r_p1, col] = s1 * J[r_v1, col]

@@ -26,8 +26,9 @@ CC = 1e-6  # one cubic centimetre [m^3]: the laws' coefficients are per cc^e
 
 
 @kernel_function
-def chamber_series(v_cc, c, o):
-    """Σ c_k v^e_k [Pa] and its slope d/dv [Pa per cc] for v > 0, section at ``o``."""
+def chamber_series(v_cc, c, o, jac):
+    """Σ c_k v^e_k [Pa] and, with ``jac``, its slope d/dv [Pa per cc] (else 0) for v > 0,
+    section at ``o``."""
     n = int(c[o])
     tot = 0.0
     slope = 0.0
@@ -44,23 +45,26 @@ def chamber_series(v_cc, c, o):
             term = c[o + 1 + n + t] * v_cc**e
         tot += term
         slope += term * e
+    if not jac:
+        return tot, 0.0
     return tot, slope / v_cc
 
 
 @kernel_function
-def upper_pressure(V1, c, ic):
-    """Absolute p1 [Pa] and dp1/dV1 [Pa/m^3] (Eqs. 15, 26a–b)."""
+def upper_pressure(V1, c, ic, jac=True):
+    """Absolute p1 [Pa] and dp1/dV1 [Pa/m^3] (Eqs. 15, 26a–b); the slope only with ``jac``."""
     if not V1 > 0.0:  # the trapped-air branch, Eq. (26b)
         d_air = c[C_AIR] - V1
         return c[C_PATM] * c[C_AIR] / d_air, c[C_PATM] * c[C_AIR] / (d_air * d_air)
-    tot, slope = chamber_series(V1 / CC, c, ic[IC_UPPER])
+    tot, slope = chamber_series(V1 / CC, c, ic[IC_UPPER], jac)
     return c[C_PATM] + tot, slope / CC
 
 
 @kernel_function
-def lower_pressure(V2, c, ic):
-    """Absolute p2 [Pa] and dp2/dV2 [Pa/m^3] for V2 > 0 (Eqs. 16, 24)."""
-    tot, slope = chamber_series(V2 / CC, c, ic[IC_LOWER])
+def lower_pressure(V2, c, ic, jac=True):
+    """Absolute p2 [Pa] and dp2/dV2 [Pa/m^3] for V2 > 0 (Eqs. 16, 24); the slope only with
+    ``jac``."""
+    tot, slope = chamber_series(V2 / CC, c, ic[IC_LOWER], jac)
     return c[C_PATM] + tot, slope / CC
 
 
