@@ -68,9 +68,12 @@ _rhs = _rhs_jac = None  # bound by jit.build to the combination's right-hand sid
 # and with the Jacobian)
 
 
-def make_cycle(key: tuple):
-    """The cycle integrator for a layout key (see :func:`~.jit.build`)."""
-    KEY = key
+def make_cycle(key: tuple, ic_const: tuple | None = None):
+    """The cycle integrator for a layout key (see :func:`~.jit.build`); ``ic_const`` fixes the
+    integer table (see :func:`~.rhs.make_rhs`)."""
+    KEY = (key, ic_const)
+    CONST = ic_const is not None
+    ICT = tuple(int(i) for i in ic_const) if CONST else (0,)
 
     def cycle(
         y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
@@ -78,6 +81,8 @@ def make_cycle(key: tuple):
         h_out,
     ):  # fmt: skip
         _ = KEY  # part of the compiled function's cache key
+        if CONST:
+            ic = ICT
         L = y0.shape[0]
         S = ic[IC_S]
         NH = ic[IC_NH]

@@ -38,21 +38,27 @@ from .spec import (
 __all__ = ["make_rhs"]
 
 
-def make_rhs(key: tuple, with_jacobian: bool | None = None):
+def make_rhs(key: tuple, with_jacobian: bool | None = None, ic_const: tuple | None = None):
     """The right-hand side for a layout key ``(decoupler, …, source hash)``.
 
     ``with_jacobian`` fixes the ``jac`` argument (the cycle integrator calls a copy without
     and a copy with the Jacobian, each straight-line code); None leaves it to the caller.
+    ``ic_const`` fixes the integer table (every slot a constant for the compiler; the ``ic``
+    argument is then ignored).
     """
     DEC = bool(key[0])
-    KEY = key
+    KEY = (key, ic_const)
     FIXED = with_jacobian is not None
     JAC = bool(with_jacobian)
+    CONST = ic_const is not None
+    ICT = tuple(int(i) for i in ic_const) if CONST else (0,)
 
     def rhs(x, xd, y, c, ic, f, J, jac, sig):
         _ = KEY  # part of the compiled function's cache key
         if FIXED:
             jac = JAC
+        if CONST:
+            ic = ICT
         S = ic[IC_S]
         ncol = S + 2
         r_f, r_p1, r_p2, r_v1, r_v2 = S + R_F, S + R_P1, S + R_P2, S + R_V1, S + R_V2
