@@ -150,7 +150,10 @@ def build(key: tuple, backend: str) -> Kernel:
         itag = tag + "_" + hashlib.sha256(repr(ic).encode()).hexdigest()[:12]
         inline = {}
         for name, with_jac in (("_rhs", False), ("_rhs_jac", True)):
-            inline[name] = numba.njit(error_model="numpy", inline="always")(
+            # the plain copy is inlined (most stages); the Jacobian copy is called (28 % of
+            # the stages on a sweep), which halves what numba compiles
+            how = "never" if with_jac else "always"
+            inline[name] = numba.njit(error_model="numpy", inline=how)(
                 _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
             )
         cycle = kernel_dopri.make_cycle(full, ic)

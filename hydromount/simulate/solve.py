@@ -87,7 +87,8 @@ class FrequencySolution:
 
 def force_scale(s: System, X: np.ndarray) -> np.ndarray:
     """A scale of F_T's amplitude, (k_r + A_p^2 dp1/dV1) X, for the quadratures' tolerance [N]."""
-    _p1, s1 = upper_pressure(max(s.V1_bar_m3, 0.0), s, slope=True)
+    # one value: the interpreted kernel function (the same source; nothing to compile)
+    _p1, s1 = upper_pressure(max(s.V1_bar_m3, 0.0), s, slope=True, backend="python")
     return (s.k_r_N_m + s.piston_area_m2**2 * float(s1)) * X
 
 
