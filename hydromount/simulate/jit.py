@@ -105,8 +105,20 @@ class Kernel:
     """The compiled (or interpreted) model of one combination: ``rhs`` and ``cycle``, and the
     kernel functions by name (``fn``), for the wrappers in :mod:`.model`."""
 
-    def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict) -> None:
+    def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict, special=None) -> None:
         self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
+        self._special = special
+        self._cycles: dict = {}
+
+    def cycle_for(self, ic) -> object:
+        """The cycle integrator specialized for one integer table (numba: its slots and sizes
+        are then constants, ~10 % faster; compiled and cached once per model structure)."""
+        if self._special is None:
+            return self.cycle
+        k = tuple(int(i) for i in ic)
+        if k not in self._cycles:
+            self._cycles[k] = self._special(k)
+        return self._cycles[k]
 
 
 @functools.cache
@@ -124,7 +136,8 @@ def build(key: tuple, backend: str) -> Kernel:
     cycle_py = kernel_dopri.make_cycle(full)
     if backend == "python":
         fn = dict(_REGISTRY)
-        return Kernel(key, backend, rhs_py, _rebind(cycle_py, {"_rhs": rhs_py}), fn)
+        cycle = _rebind(cycle_py, {"_rhs": rhs_py, "_rhs_jac": rhs_py})
+        return Kernel(key, backend, rhs_py, cycle, fn)
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
@@ -132,11 +145,21 @@ def build(key: tuple, backend: str) -> Kernel:
     rhs_nb = numba.njit(cache=True, error_model="numpy")(_rebind(rhs_py, ns, tag))
     # inside the cycle the right-hand side (and each kernel function) is inlined: straight-line
     # code with no calls in the hot loop
-    rhs_in = numba.njit(error_model="numpy", inline="always")(_rebind(rhs_py, ns, tag + "i"))
-    cycle_nb = numba.njit(cache=True, error_model="numpy")(
-        _rebind(cycle_py, {**ns, "_rhs": rhs_in}, tag)
-    )
-    return Kernel(key, backend, rhs_nb, cycle_nb, ns)
+
+    def special(ic):
+        itag = tag + "_" + hashlib.sha256(repr(ic).encode()).hexdigest()[:12]
+        inline = {}
+        for name, with_jac in (("_rhs", False), ("_rhs_jac", True)):
+            # the plain copy is inlined (most stages); the Jacobian copy is called (28 % of
+            # the stages on a sweep), which halves what numba compiles
+            how = "never" if with_jac else "always"
+            inline[name] = numba.njit(error_model="numpy", inline=how)(
+                _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
+            )
+        cycle = kernel_dopri.make_cycle(full, ic)
+        return numba.njit(cache=True, error_model="numpy")(_rebind(cycle, {**ns, **inline}, itag))
+
+    return Kernel(key, backend, rhs_nb, None, ns, special)
 
 
 def default_backend() -> str:
