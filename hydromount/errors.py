@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from os import PathLike
 
 __all__ = [
+    "ConvergenceWarning",
     "DomainError",
     "IdentifiabilityWarning",
     "InputError",
@@ -70,6 +71,10 @@ class DomainError(RuntimeError):
 
 class RangeWarning(UserWarning):
     """The simulated state left the data range a law was fitted on."""
+
+
+class ConvergenceWarning(RuntimeWarning):
+    """A periodic steady state (or a sweep point) did not meet its tolerance; says which."""
 
 
 class IdentifiabilityWarning(UserWarning):

@@ -19,11 +19,11 @@ from .common import (
 
 # --------------------------------------------------------------------------- simulate
 # (owned by the simulate work: equilibrium, simulate, sweep)
-def _positive(text: str, what: str) -> float:
+def _positive(text: str, what: str, forms: str = "") -> float:
     try:
         value = float(text)
     except ValueError:
-        raise InputError(f"{what}: expected a number, got {text!r}") from None
+        raise InputError(f"{what}: expected a number{forms}, got {text!r}") from None
     if not value > 0 or value != value or value == float("inf"):
         raise InputError(f"{what}: expected a positive number, got {text!r}")
     return value
@@ -37,7 +37,7 @@ def _range(text: str, what: str) -> list[float]:
         parts = text.split(":")
         if len(parts) != 3:
             raise InputError(f"{what}: expected LO:HI:N, got {text!r}")
-        lo, hi = _positive(parts[0], what), _positive(parts[1], what)
+        lo, hi = _positive(parts[0], what, _FORMS), _positive(parts[1], what, _FORMS)
         try:
             n = int(parts[2])
         except ValueError:
@@ -47,7 +47,12 @@ def _range(text: str, what: str) -> list[float]:
         if n < 1 or (n > 1 and not hi > lo):
             raise InputError(f"{what}: expected LO < HI and N ≥ 1 in LO:HI:N, got {text!r}")
         return [float(v) for v in np.linspace(lo, hi, n)]
-    return [_positive(v, what) for v in text.split(",") if v.strip()] or [_positive("", what)]
+    return [_positive(v, what, _FORMS) for v in text.split(",") if v.strip()] or [
+        _positive("", what, _FORMS)
+    ]
+
+
+_FORMS = " (a range is LO:HI:N, e.g. 1:50:50; a list is 1,2,5)"
 
 
 def _method_option(p: argparse.ArgumentParser) -> None:
@@ -153,6 +158,12 @@ def _add_sweep(sub):
     )
     p.add_argument("--plot", metavar="FILE.png", help="draw K(f) and phi_K(f)")
     p.add_argument(
+        "--strict",
+        action="store_true",
+        help="exit 1 if any point is not 'ok' (default: keep the map, flag the points in the "
+        "status column, count them on stderr, exit 0)",
+    )
+    p.add_argument(
         "--compare-codes",
         action="store_true",
         help="also run the paper's channel codes N and A (built-in sets) for overlay",
@@ -199,7 +210,14 @@ def _run_sweep(args) -> int:
         data["plot"] = str(plot_sweeps(results, args.plot, labels=labels))
         _note(f"wrote {data['plot']}")
     _emit(args, "\n".join(r.summary() for r in results), data)
-    return EXIT_OK if all(r.converged.all() for r in results) else EXIT_FAILED
+    for r in results:  # the counts of each status, on stderr (DESIGN.md)
+        counts = r.status_counts()
+        _note(
+            f"sweep of {r.params_name or 'mount'}: "
+            + ", ".join(f"{n} {k}" for k, n in counts.items())
+        )
+    all_ok = all(r.status_counts()["ok"] == r.K.size for r in results)
+    return EXIT_OK if all_ok or not args.strict else EXIT_FAILED
 
 
 def _uncertainty_options(p: argparse.ArgumentParser) -> None:

@@ -86,4 +86,5 @@ def predict_sweep(measured: Any, params: Any) -> Any:
     freqs = sorted(set(measured.values["frequency"].tolist()))
     amps = sorted(set(measured.values["amplitude"].tolist()))
     name = p.name or str(params)
-    return SweepData(dict(sweep(p, freqs, amps).values), {"params": name}, f"{name} (simulated)")
+    values = sweep(p, freqs, amps, on_failure="raise").values  # a failed point: DomainError
+    return SweepData(dict(values), {"params": name}, f"{name} (simulated)")

@@ -11,6 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+from .atomic import atomic_path
 
 __all__ = ["save_figure"]
 
@@ -25,11 +26,10 @@ def save_figure(fig: Any, path: Any, dpi: int = 120) -> Any:
     """
     if isinstance(path, (str, Path)):
         p = Path(path)
+        fmt = p.suffix.lstrip(".").lower() or None
         try:
-            p.parent.mkdir(parents=True, exist_ok=True)
-            fig.savefig(p, dpi=dpi)
-        except OSError as exc:
-            raise InputError(f"cannot write the figure: {exc.strerror or exc}", file=p) from None
+            with atomic_path(p) as tmp:  # complete or not at all (Ctrl-C, full device)
+                fig.savefig(tmp, dpi=dpi, format=fmt)
         except ValueError as exc:  # an unknown format such as FILE.xyz
             raise InputError(f"cannot write the figure: {exc}", file=p) from None
         return p

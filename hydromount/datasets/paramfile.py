@@ -15,6 +15,7 @@ import tomli_w
 
 from ..errors import InputError
 from ..params import MountParams
+from .atomic import atomic_write
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -56,8 +57,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 def write_toml(data: dict[str, Any], path: str | Path) -> Path:
     """Write a table as TOML (parent folders are made); returns the path."""
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    with p.open("wb") as fh:
+    with atomic_write(p, "wb") as fh:
         tomli_w.dump(data, fh)
     return p
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, LeftOutRow
+from .atomic import atomic_write
 from .table import read_table
 from .units import to_si
 
@@ -62,6 +63,13 @@ def read_sweep(path: str | Path) -> SweepData:
         if col is not None:
             spec[name] = (col, quantity)
     values, _lines, left = table.numeric(spec)
+    status = table.text_column(table.find("status"))
+    left = [  # a point the simulator flagged 'failed: …' has no K: say so, not "empty"
+        LeftOutRow(r.row, f"status {status[r.row]}")
+        if status.get(r.row, "").startswith("failed")
+        else r
+        for r in left
+    ]
     if len(values["frequency"]) == 0:
         raise InputError(f"no usable rows ({len(left)} left out)", file=table.path)
     return SweepData(values, dict(table.metadata), table.path, left)
@@ -72,24 +80,44 @@ def write_sweep(
     values: Mapping[str, np.ndarray],
     metadata: Mapping[str, str] | None = None,
     extra: Sequence[tuple[str, str, float, np.ndarray]] = (),
+    status: Sequence[str] | None = None,
 ) -> Path:
     """Write SI sweep values (names of ``SWEEP_COLUMNS``; missing ones are left out) as CSV.
 
     ``extra`` appends more columns after DESIGN's, each ``(name, unit, SI → unit scale,
     SI values)``, e.g. the uncertainty band ``K_std [N/mm]``; read_sweep ignores them.
+    ``status`` (one per row: ``ok``, ``not-converged``, ``failed: …``) is the last column; a
+    NaN value (a failed point) is written as an empty cell.  The file appears complete or
+    not at all (:func:`~hydromount.datasets.atomic.atomic_write`).
     """
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
     cols = [(n, u, s) for n, u, _q, s in SWEEP_COLUMNS if n in values]
     arrays = [np.asarray(values[n], dtype=float) * s for n, _u, s in cols]
     for name, unit, scale, v in extra:
         cols.append((name, unit, scale))
         arrays.append(np.asarray(v, dtype=float) * scale)
     data = np.column_stack(arrays)
-    with p.open("w", encoding="utf-8", newline="\n") as fh:
+    header = [f"{n} [{u}]" for n, u, _s in cols]
+    if status is not None:
+        if len(status) != len(data):
+            raise ValueError(f"{len(status)} status entries for {len(data)} rows")
+        header.append("status")
+    with atomic_write(p) as fh:
         fh.write("# hydromount: sweep\n")
         for k, v in (metadata or {}).items():
             fh.write(f"# {k}: {v}\n")
-        fh.write(",".join(f"{n} [{u}]" for n, u, _s in cols) + "\n")
-        np.savetxt(fh, data, delimiter=",", fmt="%.10g")
+        fh.write(",".join(header) + "\n")
+        for r, row in enumerate(data):
+            cells = ["" if not np.isfinite(v) else f"{v:.10g}" for v in row]
+            if status is not None:
+                cells.append(_text_cell(str(status[r])))
+            fh.write(",".join(cells) + "\n")
     return p
+
+
+def _text_cell(text: str) -> str:
+    """One CSV text cell: quoted when it holds a comma or a quote (csv module rules)."""
+    text = " ".join(text.split())
+    if any(c in text for c in ',"'):
+        return '"' + text.replace('"', '""') + '"'
+    return text

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, LeftOutRow
+from .atomic import atomic_write
 from .table import read_table
 from .units import to_si
 
@@ -147,7 +148,6 @@ def write_timehistory(
     ``[lpm]``, volumes ``[cc]``; 10 significant digits.
     """
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
     meta = {
         "frequency": f"{history.frequency_hz:.10g} Hz",
         "amplitude": f"{history.amplitude_m * 1e3:.10g} mm",
@@ -169,7 +169,7 @@ def write_timehistory(
         if name in history.signals:
             cols.append((name, unit, quantity, history.signals[name]))
     data = np.column_stack([np.asarray(v, dtype=float) / to_si(1.0, u, q) for _n, u, q, v in cols])
-    with p.open("w", encoding="utf-8", newline="\n") as fh:
+    with atomic_write(p) as fh:
         fh.write("# hydromount: timehistory\n")
         for k, v in meta.items():
             fh.write(f"# {k}: {v}\n")

@@ -21,6 +21,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
+from ..datasets.atomic import atomic_write
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
@@ -270,7 +271,7 @@ def _cell(value: Any) -> str:
 
 def _write_scores_csv(path: Path, outcomes: list[CaseOutcome]) -> Path:
     names = _score_names(outcomes)
-    with path.open("w", newline="", encoding="utf-8") as fh:
+    with atomic_write(path, newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(["case", "state", "kind", "measured", "params", *names, "failures", "message"])
         for o in outcomes:

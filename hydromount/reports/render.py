@@ -8,6 +8,7 @@ from typing import Any
 
 import tomli_w
 
+from ..datasets.atomic import atomic_path, atomic_write
 from ..datasets.manifest import Manifest
 from ..datasets.provenance import now_iso
 from .html import Page
@@ -116,7 +117,8 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
         hashes.update(o.inputs)
     page.table(["input file", "sha256"], sorted(hashes.items()))
     page.table(["package", "version"], list(versions.items()))
-    path.write_text(page.render(), encoding="utf-8")
+    with atomic_write(path) as fh:
+        fh.write(page.render())
     return path
 
 
@@ -129,7 +131,7 @@ def write_pdf(path: Path, manifest: Manifest, outcomes: list) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib.backends.backend_pdf import PdfPages
 
-    with PdfPages(path) as pdf:
+    with atomic_path(path) as tmp, PdfPages(tmp) as pdf:
         fig = plt.figure(figsize=(8.27, 11.69))
         lines = [manifest.title, ""] + [
             f"{o.state.upper():5s}  {o.name}"

@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import laws
 from ..datasets.timehistory import TimeHistory
-from ..errors import RangeWarning
+from ..errors import ConvergenceWarning, RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium, equilibrium
@@ -331,6 +331,15 @@ def steady_state(
         params, eq, frequency_hz, np.array([amplitude_m]), harmonics=harmonics, tol=tol,
         rtol=rtol, max_cycles=max_cycles, backend=backend,
     )  # fmt: skip
+    if not sol.converged[0]:
+        warnings.warn(
+            f"the steady state at f = {frequency_hz:g} Hz, X = {amplitude_m * 1e3:g} mm did not "
+            f"converge to tol {tol:.0e} in {int(sol.cycles[0])} cycles (cycle-to-cycle change "
+            f"of F_T {float(sol.delta_F[0]):.1e}, periodicity residual "
+            f"{float(sol.residual[0]):.1e}); its K and phi_K are those of the last cycle",
+            ConvergenceWarning,
+            stacklevel=2,
+        )
     seen = set()
     for key, _excess, message in range_problems(params, sol):
         if key not in seen:

@@ -14,13 +14,25 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..datasets.sweepfile import write_sweep
-from ..errors import RangeWarning
+from ..errors import ConvergenceWarning, DomainError, RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium, equilibrium
 from .solve import range_problems, solve_frequency
 
-__all__ = ["SweepResult", "plot_sweeps", "sweep"]
+__all__ = [
+    "STATUS_FAILED",
+    "STATUS_NOT_CONVERGED",
+    "STATUS_OK",
+    "SweepResult",
+    "plot_sweeps",
+    "sweep",
+]
+
+#: The ``status`` of a sweep point (DESIGN.md): met the tolerance; integrated but did not meet
+#: it in ``max_cycles`` (K and φ_K are those of the last cycle); no result (followed by the
+#: reason, e.g. ``failed: the lower chamber law ... V2 = -0.3 cc ...``; K and φ_K are NaN).
+STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
 
 
 @dataclass
@@ -39,6 +51,9 @@ class SweepResult:
     converged, cycles, delta_F, steps : numpy.ndarray, shape (nf, na)
         Convergence per point: met ``tol``, cycles integrated, last cycle-to-cycle change of
         F_T, accepted steps of the last cycle.
+    status : numpy.ndarray of str, shape (nf, na)
+        ``ok``, ``not-converged`` or ``failed: <reason>`` per point (a failed point's K, φ_K,
+        F_T0, Q, p1 are NaN).
     tol : float
     seconds : float
         Wall time of the sweep [s].
@@ -61,6 +76,16 @@ class SweepResult:
     seconds: float
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
+    status: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        if self.status is None:
+            self.status = np.where(self.converged, STATUS_OK, STATUS_NOT_CONVERGED).astype(object)
+
+    def status_counts(self) -> dict[str, int]:
+        """How many points are ``ok``, ``not-converged`` and ``failed``."""
+        kinds = [str(v).split(":")[0] for v in self.status.ravel()]
+        return {k: kinds.count(k) for k in (STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED)}
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -93,12 +118,13 @@ class SweepResult:
             meta["params"] = self.params_name
         meta["tol"] = f"{self.tol:g}"
         meta["converged"] = f"{int(self.converged.sum())} of {self.converged.size} points"
+        meta["status"] = ", ".join(f"{n} {k}" for k, n in self.status_counts().items())
         meta.update(self.metadata)
-        return write_sweep(path, self.values, meta)
+        return write_sweep(path, self.values, meta, status=list(self.status.ravel()))
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""
-        i, j = np.unravel_index(np.argmax(self.phi_K), self.phi_K.shape)
+        i, j = _argmax(self.phi_K)
         return {
             "params": self.params_name,
             "points": int(self.K.size),
@@ -107,18 +133,32 @@ class SweepResult:
             "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
                               len(self.amplitudes_m)],
             "converged_points": int(self.converged.sum()),
-            "max_delta_F": float(d) if np.isfinite(d := self.delta_F.max()) else None,
+            "status": self.status_counts(),
+            "failed": [
+                {"frequency_Hz": float(self.frequencies_hz[i]),
+                 "amplitude_mm": float(self.amplitudes_m[j] * 1e3),
+                 "status": str(self.status[i, j])}
+                for i, j in zip(*np.nonzero(self.failed), strict=True)
+            ],
+            "max_delta_F": _finite_max(self.delta_F),
             "tol": self.tol,
-            "peak_phi_K_deg": float(np.degrees(self.phi_K[i, j])),
+            "peak_phi_K_deg": _finite_max(np.degrees(self.phi_K)),
             "peak_phi_K_frequency_Hz": float(self.frequencies_hz[i]),
             "peak_phi_K_amplitude_mm": float(self.amplitudes_m[j] * 1e3),
             "seconds": self.seconds,
         }  # fmt: skip
 
+    @property
+    def failed(self) -> np.ndarray:
+        """(nf, na) bool: points without a result (status ``failed: …``)."""
+        return np.array([str(v).startswith(STATUS_FAILED) for v in self.status.ravel()]).reshape(
+            self.status.shape
+        )
+
     def peak_loss_angle(self, amplitude_index: int = -1) -> tuple[float, float]:
         """(f̂_φ [Hz], φ̂_K [rad]) of one amplitude's curve: the peak loss angle and where."""
         col = self.phi_K[:, amplitude_index]
-        i = int(np.argmax(col))
+        i = int(np.nanargmax(col)) if np.isfinite(col).any() else 0
         return float(self.frequencies_hz[i]), float(col[i])
 
     def summary(self) -> str:
@@ -127,14 +167,34 @@ class SweepResult:
             f"sweep of {self.params_name or 'mount'}: {d['points']} points "
             f"({len(self.frequencies_hz)} frequencies × {len(self.amplitudes_m)} amplitudes) in "
             f"{self.seconds:.2f} s; {d['converged_points']} converged (tol {self.tol:.0e}, "
-            f"largest cycle-to-cycle change of F_T {self.delta_F.max():.1e}); peak loss angle "
-            f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
-            f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
+            f"largest cycle-to-cycle change of F_T {d['max_delta_F'] or np.nan:.1e}); "
+            + ", ".join(f"{n} {k}" for k, n in d["status"].items())
+            + "; peak loss angle "
+            + (
+                f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
+                f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
+                if d["peak_phi_K_deg"] is not None
+                else "none (no point has a result)"
+            )
         )
 
     def plot(self, path=None, others=(), labels=None):
         """K(ω) and φ_K(ω) per amplitude (Figs. 9–10); ``others`` overlays more sweeps."""
         return plot_sweeps([self, *others], path, labels=labels)
+
+
+def _finite_max(a: np.ndarray) -> float | None:
+    """The largest finite entry, or None (failed points are NaN)."""
+    finite = np.asarray(a)[np.isfinite(a)]
+    return float(finite.max()) if finite.size else None
+
+
+def _argmax(a: np.ndarray) -> tuple[int, int]:
+    """Index of the largest finite entry (failed points are NaN); (0, 0) if there is none."""
+    if not np.isfinite(a).any():
+        return 0, 0
+    i, j = np.unravel_index(np.nanargmax(a), a.shape)
+    return int(i), int(j)
 
 
 def plot_sweeps(results, path=None, labels=None):
@@ -156,6 +216,7 @@ def sweep(
     max_cycles: int = 60,
     equilibrium_method: str = "paper",
     backend: str | None = None,
+    on_failure: str = "flag",
 ) -> SweepResult:
     """Steady states over a frequency × amplitude map.
 
@@ -171,6 +232,10 @@ def sweep(
         Show a tqdm progress bar on stderr (the CLI turns it on for a terminal only).
     harmonics, tol, rtol, max_cycles, equilibrium_method, backend
         As for :func:`~hydromount.simulate.steady_state`.
+    on_failure : {"flag", "raise"}, optional
+        A point whose integration fails (V2 leaves its domain, the step control gives up):
+        ``"flag"`` (default) keeps the rest of the map and marks the point ``failed: …`` in
+        ``status``; ``"raise"`` raises the :class:`DomainError` (what a fit wants).
 
     Returns
     -------
@@ -179,30 +244,38 @@ def sweep(
     Raises
     ------
     DomainError
-        A state leaves a law's domain (V2 ≤ 0).
+        No static equilibrium; with ``on_failure="raise"``, a point's state leaves a law's
+        domain (V2 ≤ 0).
 
     Warns
     -----
     RangeWarning
         Once per law whose fitted range the map leaves (with the worst point).
+    ConvergenceWarning
+        Once if points did not converge (how many, and the worst), once if points failed
+        (how many, and the first reason).
     """
     f = np.sort(np.unique(np.asarray(frequencies_hz, float)))
     X = np.asarray(amplitudes_m, float).ravel()
-    if f.size == 0 or X.size == 0 or not (f > 0).all() or not (X > 0).all():
-        raise ValueError("frequencies and amplitudes must be non-empty and positive")
+    if f.size == 0 or X.size == 0 or not (np.isfinite(f).all() and np.isfinite(X).all()):
+        raise ValueError("frequencies and amplitudes must be non-empty and finite")
+    if not ((f > 0).all() and (X > 0).all()):
+        raise ValueError("frequencies and amplitudes must be positive")
+    if on_failure not in ("flag", "raise"):
+        raise ValueError(f"on_failure must be 'flag' or 'raise', got {on_failure!r}")
     eq = equilibrium(params, equilibrium_method)
     nf, na, J = len(f), len(X), len(params.track)
-    K = np.empty((nf, na))
-    phi = np.empty((nf, na))
-    f0 = np.empty((nf, na))
-    Q = np.empty((nf, na, J), complex)
-    pmin, pmax = np.empty((nf, na)), np.empty((nf, na))
-    conv = np.empty((nf, na), bool)
-    cyc = np.empty((nf, na), int)
-    dlt = np.empty((nf, na))
-    steps = np.empty((nf, na), int)
+    K = np.full((nf, na), np.nan)
+    phi = np.full((nf, na), np.nan)
+    f0 = np.full((nf, na), np.nan)
+    Q = np.full((nf, na, J), np.nan, complex)
+    pmin, pmax = np.full((nf, na), np.nan), np.full((nf, na), np.nan)
+    conv = np.zeros((nf, na), bool)
+    cyc = np.zeros((nf, na), int)
+    dlt = np.full((nf, na), np.nan)
+    steps = np.zeros((nf, na), int)
+    status = np.full((nf, na), STATUS_OK, dtype=object)
     worst: dict[str, tuple[float, str]] = {}
-    iterator = range(nf)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -211,27 +284,39 @@ def sweep(
     t0 = time.perf_counter()
     ys: list[np.ndarray] = []
     h = None
+    solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend)
     try:
-        for i in iterator:
+        for i in range(nf):
             guess = None
             if len(ys) >= 2:  # linear predictor in frequency
                 w = (f[i] - f[i - 1]) / (f[i - 1] - f[i - 2])
                 guess = ys[-1] + w * (ys[-1] - ys[-2])
             elif ys:
                 guess = ys[-1]
-            sol = solve_frequency(
-                params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                rtol=rtol, max_cycles=max_cycles, backend=backend,
-            )  # fmt: skip
-            ys = [*ys[-1:], sol.y0]
-            h = sol.h_next
-            K[i], phi[i], f0[i], Q[i] = sol.K, sol.phi_K, sol.coef[:, 0], sol.Q
-            pmin[i] = sol.extremes[:, 0, kernel.EXT_P1MIN]
-            pmax[i] = sol.extremes[:, 0, kernel.EXT_P1MAX]
-            conv[i], cyc[i], dlt[i], steps[i] = sol.converged, sol.cycles, sol.delta_F, sol.steps
-            for key, excess, message in range_problems(params, sol):
-                if key not in worst or excess > worst[key][0]:
-                    worst[key] = (excess, message)
+            parts = _solve_points(params, eq, f[i], X, guess, h, on_failure, solver)
+            y_next = np.zeros((na, 1 + J)) if guess is None else np.array(guess, float)
+            h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+            for lanes, sol, reason in parts:
+                if sol is None:  # a failed point: no result; the next frequency starts afresh
+                    status[i, lanes] = f"{STATUS_FAILED}: {reason}"
+                    continue
+                y_next[lanes], h_next[lanes] = sol.y0, sol.h_next
+                K[i, lanes], phi[i, lanes], f0[i, lanes], Q[i, lanes] = (
+                    sol.K,
+                    sol.phi_K,
+                    sol.coef[:, 0],
+                    sol.Q,
+                )
+                pmin[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MIN]
+                pmax[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MAX]
+                conv[i, lanes], cyc[i, lanes] = sol.converged, sol.cycles
+                dlt[i, lanes], steps[i, lanes] = sol.delta_F, sol.steps
+                status[i, lanes] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
+                for key, excess, message in range_problems(params, sol):
+                    if key not in worst or excess > worst[key][0]:
+                        worst[key] = (excess, message)
+            ys = [*ys[-1:], y_next]
+            h = h_next
             if bar is not None:
                 bar.update(1)
     finally:
@@ -240,6 +325,76 @@ def sweep(
     seconds = time.perf_counter() - t0
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
-    return SweepResult(
-        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq
-    )
+    result = SweepResult(
+        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
+        status=status,
+    )  # fmt: skip
+    _warn_status(result)
+    return result
+
+
+def _solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
+    """One frequency's points: ``[(lanes, solution or None, reason), ...]``.
+
+    All amplitudes are integrated together; if that fails, each alone, so that one point
+    that leaves a law's domain does not take the others with it.
+    """
+    lanes = np.arange(len(X))
+    if len(X) > 1:
+        try:
+            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h, **solver)
+            return [(lanes, sol, None)]
+        except _POINT_ERRORS:
+            if on_failure == "raise":
+                raise
+    out = []
+    for j in lanes:
+        one = slice(j, j + 1)
+        try:
+            sol = solve_frequency(
+                params, eq, frequency_hz, X[one], y_guess=None if guess is None else guess[one],
+                h0=None if h is None else h[one], **solver,
+            )  # fmt: skip
+            out.append((lanes[one], sol, None))
+        except _POINT_ERRORS as exc:
+            if on_failure == "raise":
+                raise
+            text = str(exc) if isinstance(exc, DomainError) else f"{type(exc).__name__}: {exc}"
+            out.append((lanes[one], None, " ".join(text.split())))
+    return out
+
+
+#: What one point's integration can raise without the rest of the map being wrong.
+_POINT_ERRORS = (DomainError, ArithmeticError, ValueError, np.linalg.LinAlgError)
+
+
+def _warn_status(result: SweepResult) -> None:
+    """ConvergenceWarnings for the points that did not converge and those that failed."""
+    st = result.status
+    bad = (st == STATUS_NOT_CONVERGED) & np.isfinite(result.delta_F)
+    n_nc = int((st == STATUS_NOT_CONVERGED).sum())
+    if n_nc:
+        where = ""
+        if bad.any():
+            i, j = np.unravel_index(np.argmax(np.where(bad, result.delta_F, -np.inf)), st.shape)
+            where = (
+                f"; worst at f = {result.frequencies_hz[i]:g} Hz, X = "
+                f"{result.amplitudes_m[j] * 1e3:g} mm (cycle-to-cycle change of F_T "
+                f"{result.delta_F[i, j]:.1e} after {result.cycles[i, j]} cycles)"
+            )
+        warnings.warn(
+            f"{n_nc} of {st.size} sweep points did not converge to tol {result.tol:.0e}{where}; "
+            "their status is 'not-converged'",
+            ConvergenceWarning,
+            stacklevel=3,
+        )
+    failed = result.failed
+    if failed.any():
+        i, j = np.argwhere(failed)[0]
+        warnings.warn(
+            f"{int(failed.sum())} of {st.size} sweep points failed (K and phi_K left empty); "
+            f"the first, f = {result.frequencies_hz[i]:g} Hz, X = "
+            f"{result.amplitudes_m[j] * 1e3:g} mm: {str(st[i, j])[len(STATUS_FAILED) + 2 :]}",
+            ConvergenceWarning,
+            stacklevel=3,
+        )

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from ..covariance import RecordedCovariance, recorded_covariance
-from ..errors import DomainError, InputError, RangeWarning
+from ..errors import ConvergenceWarning, DomainError, InputError, RangeWarning
 from ..params import MountParams
 from .sweep import SweepResult, sweep
 
@@ -157,7 +157,8 @@ def _ratio_range(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
 def _sweep_at(params, values, freqs, amps, kw):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RangeWarning)
-        return sweep(params.with_values(values), freqs, amps, **kw)
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        return sweep(params.with_values(values), freqs, amps, on_failure="raise", **kw)
 
 
 def sweep_uncertainty(
@@ -206,7 +207,7 @@ def sweep_uncertainty(
         for n in names:
             params.get(n)
         rec = RecordedCovariance(list(names), cov, {n: "given" for n in names})
-    nominal = sweep(params, frequencies_hz, amplitudes_m, **sweep_kw)
+    nominal = sweep(params, frequencies_hz, amplitudes_m, on_failure="raise", **sweep_kw)
     f, X = nominal.frequencies_hz, nominal.amplitudes_m
     theta = np.array([params.get(n) for n in rec.names])
     root = _root(rec.matrix)

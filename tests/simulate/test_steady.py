@@ -157,7 +157,10 @@ def test_equilibrium_method_option(params_n):
 def test_not_converged_is_reported(params_n):
     import json
 
-    ss = steady_state(params_n, 15.0, 0.5e-3, max_cycles=2)
+    from hydromount.errors import ConvergenceWarning
+
+    with pytest.warns(ConvergenceWarning, match=r"f = 15 Hz, X = 0.5 mm did not converge"):
+        ss = steady_state(params_n, 15.0, 0.5e-3, max_cycles=2)
     assert not ss.converged
     assert ss.cycles == 2
     d = json.loads(json.dumps(ss.to_dict(), allow_nan=False))

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import laws
+from ..atomic import atomic_write
 from ..units import to_si
 
 __all__ = ["PAPER_LAWS", "ComplianceTruth", "write_compliance_csv"]
@@ -209,9 +210,8 @@ def write_compliance_csv(
     offset_kpa = p_atm_kPa if pressure == "p_abs" else 0.0
 
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
     law = " ".join(f"{c:+.6g} V^{e:.6g}" for e, c in zip(exps, coefs, strict=True)).lstrip("+")
-    with p.open("w", encoding="utf-8", newline="\n") as fh:
+    with atomic_write(p) as fh:
         fh.write("# hydromount: compliance\n")
         fh.write(f"# chamber: {chamber}\n")
         if volume == "level_drop":

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import atomic_write
+
 __all__ = ["rubber_truth", "write_rubber_csv"]
 
 
@@ -65,8 +67,7 @@ def write_rubber_csv(
     else:
         raise ValueError(f"unknown form {form!r}: expected 'K, phi' or 'k_r, b_r'")
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    with p.open("w", encoding="utf-8", newline="\n") as fh:
+    with atomic_write(p) as fh:
         fh.write("# hydromount: rubber\n")
         if piston_area_m2 is not None:
             fh.write(f"# piston_area: {piston_area_m2:.10g} m^2\n")

@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import laws
+from ..atomic import atomic_write
 from ..units import to_si
 
 __all__ = [
@@ -200,7 +201,6 @@ def write_track_csv(
         A permutation of the rows (for row-order tests).
     """
     p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
     q = readings.q_m3_s / to_si(1.0, q_unit, "flow")
     dp = readings.dp_pa / to_si(1.0, dp_unit, "pressure")
     idx = np.arange(len(q)) if order is None else np.asarray(order)
@@ -219,7 +219,7 @@ def write_track_csv(
         "noise": ", ".join(f"{k} = {v:g}" for k, v in readings.noise.items()),
         **(extra_metadata or {}),
     }
-    with p.open("w", encoding="utf-8", newline="\n") as fh:
+    with atomic_write(p) as fh:
         fh.write("# hydromount: track\n")
         for k, v in meta.items():
             fh.write(f"# {k}: {v}\n")

@@ -31,7 +31,7 @@ from ...compare import (
 )
 from ...compare.align import align_prediction, on_phase
 from ...datasets.sweepfile import SweepData
-from ...errors import RangeWarning
+from ...errors import ConvergenceWarning, RangeWarning
 from ...params import MountParams
 from ...simulate import SteadyState, equilibrium, fourier_filter, steady_state, sweep
 from ...simulate.steady import DEFAULT_SAMPLES
@@ -175,7 +175,7 @@ def excitation_derivatives(
 def _predict_spectrum(params: MountParams, t: SpectrumTarget, kw) -> Prediction:
     cols: dict[str, list[np.ndarray]] = {"frequency": [], "amplitude": [], "K": [], "phi_K": []}
     for amp, freqs in t.groups:
-        v = sweep(params, freqs, [amp], **kw).values
+        v = sweep(params, freqs, [amp], on_failure="raise", **kw).values
         for k in cols:
             cols[k].append(v[k])
     data = SweepData({k: np.concatenate(v) for k, v in cols.items()}, path="<predicted>")
@@ -201,6 +201,7 @@ def predict(
     with warnings.catch_warnings():
         if quiet:
             warnings.simplefilter("ignore", RangeWarning)
+            warnings.simplefilter("ignore", ConvergenceWarning)
         eq = equilibrium(params)
         return [
             _predict_history(params, eq, t, samples_per_cycle, solver)

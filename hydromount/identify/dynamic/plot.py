@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from ...compare.align import loop_polyline
+from ...datasets.figures import save_figure
 
 if TYPE_CHECKING:
     from .result import DynamicFit
@@ -69,7 +70,7 @@ def plot_fit(fit: DynamicFit, path: Any = None):
                  fontsize=9)  # fmt: skip
     fig.tight_layout()
     if path is not None:
-        fig.savefig(path, dpi=110)
+        save_figure(fig, path, dpi=110)
         plt.close(fig)
         return path
     return fig
