@@ -472,7 +472,11 @@ class MountParams:
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        return cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        out = cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        from .plausibility import check_params  # (plausibility reads MountParams' fields)
+
+        check_params(out, file)
+        return out
 
     def to_dict(self) -> dict:
         """The parameter file as a TOML-ready table (inverse of :meth:`from_dict`)."""

@@ -144,9 +144,10 @@ def read_compliance(path: str | Path) -> ComplianceData:
     v_col = _one_of(table, ("volume", "level_drop"), "volume")
 
     tube = table.meta_quantity("tube_diameter", "length", default_unit="mm")
-    if tube is not None and not tube > 0:
+    if tube is not None and not 0 < tube <= 1.0:  # a sight glass, not 1e308 m (overflow)
         raise table.error(
-            f"metadata 'tube_diameter' must be positive, got '{table.meta('tube_diameter')}'",
+            f"metadata 'tube_diameter' must be positive and at most 1 m (a sight-glass tube), "
+            f"got '{table.meta('tube_diameter')}'",
             row=table.metadata_lines["tube_diameter"],
         )
     if v_col.name == "level_drop" and tube is None:

@@ -71,6 +71,11 @@ def read_rubber(path: str | Path) -> RubberData:
     """
     table = read_table(path, "rubber")
     f_col = table.require("frequency")
+    both = [table.find(n) for n in ("k_r", "b_r", "K", "phi")]
+    if any(both[:2]) and any(both[2:]):  # two descriptions of one rubber: which is meant?
+        raise table.error(
+            "has both (k_r, b_r) and (K, phi) columns; give one pair", row=table.header_line
+        )
     if table.find("k_r") is not None or table.find("b_r") is not None:
         form = "k_r, b_r"
         required = {

@@ -307,7 +307,12 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
             Column(j, cell.strip(), m.group(1).strip(), None if unit is None else unit.strip())
         )
     table = RawTable(name, found_kind, metadata, meta_lines, columns, header_line)
-    for k, cells in enumerate(reader, start=header_line + 1):
+    try:
+        rows = list(reader)
+    except csv.Error as exc:  # e.g. a cell over the csv module's field limit (128 kB)
+        line = header_line + reader.line_num - 1
+        raise InputError(f"not readable as CSV: {exc}", file=name, row=line) from None
+    for k, cells in enumerate(rows, start=header_line + 1):
         if not any(c.strip() for c in cells):
             continue
         if cells and cells[0].lstrip().startswith("#"):

@@ -23,6 +23,7 @@ import numpy as np
 from ..datasets.compliance import ComplianceData
 from ..errors import InputError, LeftOutRow
 from ..laws import CC_M3, KPA_PA
+from ..plausibility import check_compliance
 from .compliance_result import ComplianceFit, RunSpread
 from .exponents import _check_exponents, _term, format_exponent, parse_exponents
 from .regression import RankDeficient, linear_least_squares
@@ -97,6 +98,8 @@ def fit_compliance(
     datasets = [data] if isinstance(data, ComplianceData) else list(data)
     if not datasets:
         raise InputError("no compliance data to fit")
+    for d in datasets:
+        check_compliance(d)  # finite, plausible readings (names the file and row)
     chambers = {d.chamber for d in datasets}
     if len(chambers) > 1:
         listing = ", ".join(f"{d.path} ({d.chamber})" for d in datasets)

@@ -15,6 +15,7 @@ import numpy as np
 from ..datasets.rubber import RubberData
 from ..errors import InputError, LeftOutRow
 from ..params import Rubber
+from ..plausibility import check_rubber
 
 __all__ = ["RubberFit", "fit_rubber"]
 
@@ -131,6 +132,7 @@ def fit_rubber(data: RubberData) -> RubberFit:
     Repeated frequencies are averaged rather than rejected: a lab repeats points to check
     drift, and the spread of the repeats is reported with them.
     """
+    check_rubber(data)  # plausible k_r, b_r, A_p (names the file and row)
     f = np.asarray(data.frequency_hz, dtype=float)
     uniq, inverse = np.unique(f, return_inverse=True)
     count = np.bincount(inverse)

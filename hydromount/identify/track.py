@@ -31,6 +31,7 @@ from .. import laws
 from ..datasets.track import TrackData
 from ..errors import InputError, LeftOutRow
 from ..params import TrackPath
+from ..plausibility import check_track
 from ._track_solvers import confidence_intervals, fit_linear, fit_power, model
 
 __all__ = ["LAWS", "WEIGHTS", "TrackFit", "fit_track", "summarize"]
@@ -323,6 +324,8 @@ def fit_track(
         datas = [datas]
     if not datas:
         raise InputError("no track files given")
+    for d in datas:
+        check_track(d)  # plausible length, area, density; finite q, Δp (names file and row)
     return [_fit_one(group, law, weights, confidence) for group in _group(datas).values()]
 
 

@@ -18,8 +18,9 @@ from dataclasses import dataclass
 from scipy.optimize import brentq
 
 from .. import laws
-from ..errors import DomainError
+from ..errors import DomainError, InputError
 from ..params import MountParams
+from ..plausibility import check_static_state
 
 __all__ = ["EQUILIBRIUM_METHODS", "Equilibrium", "equilibrium"]
 
@@ -85,6 +86,15 @@ def _upper_volume(params: MountParams, gauge_pa: float) -> float:
     hi = upper.volume_range_m3[1]
     while float(upper.gauge_pa(hi)) < gauge_pa and hi < 1.0:
         hi *= 2.0
+    if not float(upper.gauge_pa(hi)) >= gauge_pa:
+        top = upper.volume_range_cc[1]
+        raise InputError(
+            "no static V̄1: the upper chamber law (Eq. 15) never reaches the static pressure "
+            f"p̄ − p_atm = {gauge_pa / laws.KPA_PA:.4g} kPa for V1 up to 1 m^3 (it gives "
+            f"{float(upper.gauge_pa(top * laws.CC_M3)) / laws.KPA_PA:.4g} kPa at V1 = {top:g} cc, "
+            "the top of its fitted range); a chamber's pressure must rise as it fills",
+            key="upper_chamber.coefficients_kPa",
+        )
     # Eq. (15) dips below zero gauge for V1 < (6.4/34.07)^6 cc; bracket above the dip.
     lo = _zero_crossing(upper)
     if float(upper.gauge_pa(lo)) >= gauge_pa:
@@ -113,6 +123,20 @@ def _solve_v2(params: MountParams, include_v1: bool) -> float:
 
     lo = max(_zero_crossing(lower), 1e-15)
     hi = lower.volume_range_m3[1]
+    if balance(lo) >= 0.0 and load > 0.0:  # the law is negative up to lo: not the preload's fault
+        neg = ", ".join(
+            f"lower_chamber.coefficients_kPa.{i} = {c:g}"
+            for i, c in enumerate(lower.coefficients_kPa)
+            if c < 0
+        )
+        neg = f" (negative coefficients: {neg})" if neg else ""
+        raise InputError(
+            "no static equilibrium: the lower chamber law (Eq. 16) gives p2 < p_atm for V2 "
+            f"below {lo / laws.CC_M3:.4g} cc{neg}, and there the rubber alone, k̄_r V2 / A_p = "
+            f"{k_r * lo / a_p:.4g} N, already exceeds the load −F̄ = {load:g} N; a lower "
+            "chamber's pressure rises from p_atm as it fills",
+            key="lower_chamber.coefficients_kPa",
+        )
     if balance(lo) >= 0.0:
         raise DomainError(
             f"no static equilibrium with V2 > 0: the preload F̄ = {params.operating.preload_N} N "
@@ -163,6 +187,13 @@ def equilibrium(params: MountParams, method: str = "paper") -> Equilibrium:
         v2 = over.V2_cc * laws.CC_M3
     elif over.p_kPa is not None:
         gauge = over.p_kPa * laws.KPA_PA - p_atm
+        top = lower.volume_range_m3[1] * 4.0
+        if not float(lower.gauge_pa(_zero_crossing(lower))) <= gauge <= float(lower.gauge_pa(top)):
+            raise InputError(
+                f"the lower chamber law (Eq. 16) does not reach p̄ − p_atm = "
+                f"{gauge / laws.KPA_PA:.4g} kPa for V2 up to four times its fitted range",
+                key="equilibrium.p_kPa",
+            )
         v2 = float(
             brentq(
                 lambda v: float(lower.gauge_pa(v)) - gauge,
@@ -177,4 +208,5 @@ def equilibrium(params: MountParams, method: str = "paper") -> Equilibrium:
     v1 = over.V1_cc * laws.CC_M3 if over.V1_cc is not None else _upper_volume(params, p - p_atm)
     a_p = params.rubber.piston_area_m2
     x = (params.operating.preload_N + a_p * (p - p_atm)) / params.rubber.static_stiffness()
+    check_static_state(params, v1, v2, given)  # inside the fitted ranges, or say so
     return Equilibrium(v1, v2, p, x, "override" if given else method, given)
