@@ -15,6 +15,7 @@ __all__ = [
     "IdentifiabilityWarning",
     "InputError",
     "LeftOutRow",
+    "MetadataWarning",
     "RangeWarning",
 ]
 
@@ -75,6 +76,10 @@ class RangeWarning(UserWarning):
 
 class ConvergenceWarning(RuntimeWarning):
     """A periodic steady state (or a sweep point) did not meet its tolerance; says which."""
+
+
+class MetadataWarning(UserWarning):
+    """A file's metadata disagrees with its data (e.g. the amplitude line against the fitted x)."""
 
 
 class IdentifiabilityWarning(UserWarning):

@@ -44,13 +44,26 @@ def _add_compare(sub: argparse._SubParsersAction) -> None:
         help="keep the means of F_T (default: remove them; a piezo transducer sees no DC)",
     )
     p.add_argument("--plot", metavar="FILE.png", help="draw the measured and predicted signals")
+    p.add_argument(
+        "--allow-gaps",
+        action="store_true",
+        help="score records with gaps or uneven sampling (an interval over 2 median intervals, "
+        "or under half of one) instead of refusing them; the gaps are listed in the scores",
+    )
     p.set_defaults(handler=_run_compare)
 
 
 def _run_compare(args: argparse.Namespace) -> int:
     from ..compare import compare
 
-    result = compare(args.measured, args.predicted, keep_mean=args.keep_mean)
+    result = compare(
+        args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps
+    )
+    for g in result.to_dict().get("gaps", []):
+        _note(
+            f"gap in the {g['record']} record: {g['interval_s'] * 1e3:.4g} ms "
+            f"({g['intervals']:.3g} sample intervals) after t = {g['t_s']:.6g} s"
+        )
     if args.plot:
         result.plot(args.plot)
         _note(f"figure written to {args.plot}")

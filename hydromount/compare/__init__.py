@@ -36,7 +36,12 @@ __all__ = [
 
 
 def compare(
-    measured: Any, predicted: Any, *, keep_mean: bool = False, harmonics: int = 5
+    measured: Any,
+    predicted: Any,
+    *,
+    keep_mean: bool = False,
+    harmonics: int = 5,
+    allow_gaps: bool = False,
 ) -> CompareResult | SpectraResult:
     """Compare a measured file (or record) with a prediction, whichever kind the inputs are.
 
@@ -49,7 +54,7 @@ def compare(
         built-in name (then simulated, see :func:`compare_timehistory`).  For a sweep: a
         predicted ``sweep`` CSV or SweepData, or a parameter set (then simulated at every
         measured frequency and amplitude, :func:`predict_sweep`).
-    keep_mean, harmonics
+    keep_mean, harmonics, allow_gaps
         As for :func:`compare_histories` (time histories only).
 
     Returns
@@ -64,7 +69,9 @@ def compare(
     else:
         kind = "sweep" if isinstance(measured, SweepData) else "timehistory"
     if kind == "timehistory":
-        return compare_timehistory(measured, predicted, keep_mean=keep_mean, harmonics=harmonics)
+        return compare_timehistory(
+            measured, predicted, keep_mean=keep_mean, harmonics=harmonics, allow_gaps=allow_gaps
+        )
     meas = measured if isinstance(measured, SweepData) else read_sweep(measured)
     if isinstance(predicted, SweepData):
         return compare_spectra(meas, predicted)

@@ -8,6 +8,7 @@ the simulator where the prediction is a parameter set.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,10 +16,17 @@ from typing import Any
 import numpy as np
 
 from ..datasets.timehistory import TimeHistory, read_timehistory
+from ..errors import InputError, MetadataWarning
 from ..params import MountParams
 from .align import align_prediction, loop_polyline
 from .loops import loop_shape_distance
-from .records import SETTLE_TOLERANCE, RecordAnalysis, analyse_record
+from .records import (
+    AMPLITUDE_TOLERANCE,
+    FREQUENCY_TOLERANCE,
+    SETTLE_TOLERANCE,
+    RecordAnalysis,
+    analyse_record,
+)
 from .scores import finite_or_none, percent_error, signal_scores
 
 __all__ = [
@@ -103,6 +111,9 @@ class CompareResult:
         ``params``, and ``measured`` / ``predicted`` with each record's own figures.
         """
         out = dict(self.scores)
+        gaps = [{"record": r.role, **g} for r in (self.measured, self.predicted) for g in r.gaps]
+        if gaps:  # only with allow_gaps: the irregular sample intervals scored across
+            out["gaps"] = gaps
         out["measured"] = _side(self.measured)
         out["predicted"] = _side(self.predicted)
         return out
@@ -133,7 +144,36 @@ class CompareResult:
 def compare_analyses(
     meas: RecordAnalysis, pred: RecordAnalysis, params_name: str | None = None
 ) -> CompareResult:
-    """Score two reduced records (see :func:`compare_histories`)."""
+    """Score two reduced records (see :func:`compare_histories`).
+
+    Raises
+    ------
+    InputError
+        The records' fitted frequencies differ by more than ``FREQUENCY_TOLERANCE``: they are
+        not the same test point, and no score between them means anything.
+
+    Warns
+    -----
+    MetadataWarning
+        Their fitted amplitudes differ by more than ``AMPLITUDE_TOLERANCE`` (K is per unit
+        stroke, but the mount is nonlinear in X).
+    """
+    fm, fp = meas.sine.frequency_hz, pred.sine.frequency_hz
+    if abs(fp - fm) > FREQUENCY_TOLERANCE * fm:
+        raise InputError(
+            f"the measured record ({meas.label}) is at {fm:.6g} Hz but the predicted one "
+            f"({pred.label}) at {fp:.6g} Hz ({100 * (fp / fm - 1):+.1f} %, limit "
+            f"±{100 * FREQUENCY_TOLERANCE:.0f} %): not the same test point"
+        )
+    am, ap = meas.sine.amplitude_m, pred.sine.amplitude_m
+    if abs(ap - am) > AMPLITUDE_TOLERANCE * am:
+        warnings.warn(
+            f"the measured record ({meas.label}) has X = {am * 1e3:.4g} mm but the predicted "
+            f"one ({pred.label}) X = {ap * 1e3:.4g} mm ({100 * (ap / am - 1):+.1f} %, more than "
+            f"±{100 * AMPLITUDE_TOLERANCE:.0f} %); the mount is nonlinear in X",
+            MetadataWarning,
+            stacklevel=3,
+        )
     aligned = align_prediction(pred, meas)
     mh, ph = meas.harmonics, pred.harmonics
     half_range = 0.5 * float(np.max(meas.F_T) - np.min(meas.F_T))
@@ -184,6 +224,7 @@ def compare_histories(
     keep_mean: bool = False,
     harmonics: int = 5,
     settle_tolerance: float = SETTLE_TOLERANCE,
+    allow_gaps: bool = False,
 ) -> CompareResult:
     """Score a predicted time history against a measured one.
 
@@ -198,6 +239,9 @@ def compare_histories(
         Highest harmonic M of F_T resolved by the Fourier filter, default 5.
     settle_tolerance : float, optional
         Cycle-to-cycle change of the harmonics counted as settled, default 0.01 [-].
+    allow_gaps : bool, optional
+        Score records with gaps or uneven sampling (listed in the scores' ``gaps``) instead of
+        refusing them (:func:`~hydromount.compare.records.find_gaps`).
 
     Returns
     -------
@@ -206,9 +250,11 @@ def compare_histories(
     Raises
     ------
     InputError
-        Naming the file: under one cycle, x not sinusoidal, frequency off its metadata.
+        Naming the file: under one cycle, x not sinusoidal, frequency off its metadata, gaps;
+        the two records at different frequencies.
     """
-    kw = {"keep_mean": keep_mean, "harmonics": harmonics, "settle_tolerance": settle_tolerance}
+    kw = {"keep_mean": keep_mean, "harmonics": harmonics, "settle_tolerance": settle_tolerance,
+          "allow_gaps": allow_gaps}  # fmt: skip
     meas = analyse_record(measured, "measured", **kw)
     pred = analyse_record(predicted, "predicted", **kw)
     return compare_analyses(meas, pred)
@@ -240,6 +286,7 @@ def compare_timehistory(
     keep_mean: bool = False,
     harmonics: int = 5,
     settle_tolerance: float = SETTLE_TOLERANCE,
+    allow_gaps: bool = False,
 ) -> CompareResult:
     """Score a prediction — a time-history file, a record, or a parameter set — against a record.
 
@@ -251,14 +298,15 @@ def compare_timehistory(
         A predicted ``timehistory`` CSV or record; or a parameter file (``.toml``), a built-in
         set name or a MountParams, in which case the mount is simulated at the measured (fitted)
         frequency and amplitude with ``hydromount.simulate.steady_state``.
-    keep_mean, harmonics, settle_tolerance
+    keep_mean, harmonics, settle_tolerance, allow_gaps
         As for :func:`compare_histories`.
 
     Returns
     -------
     CompareResult
     """
-    kw = {"keep_mean": keep_mean, "harmonics": harmonics, "settle_tolerance": settle_tolerance}
+    kw = {"keep_mean": keep_mean, "harmonics": harmonics, "settle_tolerance": settle_tolerance,
+          "allow_gaps": allow_gaps}  # fmt: skip
     meas_th = measured if isinstance(measured, TimeHistory) else read_timehistory(measured)
     meas = analyse_record(meas_th, "measured", **kw)
     params_name = None

@@ -25,22 +25,26 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, replace
+import warnings
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from ..datasets.timehistory import TimeHistory
-from ..errors import InputError
+from ..errors import InputError, MetadataWarning
 from ..simulate.fourier import Harmonics, fourier_filter
 from .loops import energy_loss_angle, loop_area
 from .sine import SineFit, fit_sine
 
 __all__ = [
+    "AMPLITUDE_TOLERANCE",
     "FREQUENCY_TOLERANCE",
+    "GAP_INTERVALS",
     "SETTLE_TOLERANCE",
     "SINE_RESIDUAL_LIMIT",
     "RecordAnalysis",
     "analyse_record",
+    "find_gaps",
 ]
 
 #: Largest relative cycle-to-cycle change of the harmonics counted as settled [-].
@@ -51,6 +55,12 @@ SETTLE_TOLERANCE = 0.01
 SINE_RESIDUAL_LIMIT = 0.05
 #: Largest relative difference between the fitted and the metadata frequency [-].
 FREQUENCY_TOLERANCE = 0.02
+#: Largest relative difference between the fitted and the metadata amplitude before a warning.
+AMPLITUDE_TOLERANCE = 0.02
+#: Longest sample interval, in median intervals, of an evenly sampled record (one missing row
+#: makes 2; a dropout of a few ms at 2 kHz makes dozens).  Shorter than half an interval is
+#: uneven too.  (The 1e-3 absorbs the rounding of t written with 10 digits.)
+GAP_INTERVALS = 2.0
 _NOISE_SIGMAS = 3.0
 
 
@@ -103,6 +113,7 @@ class RecordAnalysis:
     cycle_changes: np.ndarray
     harmonics: Harmonics
     keep_mean: bool
+    gaps: list[dict] = field(default_factory=list)
 
     @property
     def K_n_per_m(self) -> float:
@@ -178,6 +189,33 @@ def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, 
     return t, x, F
 
 
+def find_gaps(t: np.ndarray) -> list[dict]:
+    """Sample intervals that break even sampling: longer than ``GAP_INTERVALS`` median
+    intervals (a gap: dropped rows, a dropout) or shorter than half of one (uneven).
+
+    Returns ``[{"t_s", "interval_s", "intervals", "index"}, ...]`` (``index`` of the sample
+    after the interval, 0-based).
+    """
+    dt = np.diff(t)
+    med = float(np.median(dt))
+    bad = np.flatnonzero((dt > GAP_INTERVALS * (1 + 1e-3) * med) | (dt < 0.5 * med))
+    return [
+        {"t_s": float(t[i]), "interval_s": float(dt[i]), "intervals": float(dt[i] / med),
+         "index": int(i + 1)}
+        for i in bad
+    ]  # fmt: skip
+
+
+def _gap_text(gaps: list[dict], label: str) -> str:
+    g = max(gaps, key=lambda g: abs(np.log(g["intervals"])))
+    kind = "a gap" if g["intervals"] > 1 else "uneven sampling"
+    return (
+        f"{len(gaps)} irregular sample interval(s); the worst is {kind} of "
+        f"{g['interval_s'] * 1e3:.4g} ms ({g['intervals']:.3g} median intervals) after "
+        f"t = {g['t_s']:.6g} s"
+    )
+
+
 def _check_cycles(cycles: float, f: float, what: str, label: str) -> None:
     if cycles < 1.0:
         raise InputError(
@@ -195,6 +233,7 @@ def analyse_record(
     harmonics: int = 5,
     settle_tolerance: float = SETTLE_TOLERANCE,
     label: str | None = None,
+    allow_gaps: bool = False,
 ) -> RecordAnalysis:
     """Reduce a record to its settled whole cycles, checking it on the way.
 
@@ -212,6 +251,9 @@ def analyse_record(
         tol of the settledness test (module docstring), default 0.01 [-].
     label : str, optional
         How errors name the record (default: its file, else ``<ROLE record>``).
+    allow_gaps : bool, optional
+        Analyse a record with gaps or uneven sampling (``find_gaps``) instead of refusing it;
+        the gaps are listed in ``gaps`` and the scores.
 
     Returns
     -------
@@ -222,10 +264,26 @@ def analyse_record(
     InputError
         Naming the file: a record under one cycle, too few samples per cycle for M harmonics,
         x not sinusoidal (sine-fit residual over ``SINE_RESIDUAL_LIMIT``), or a fitted frequency
-        more than ``FREQUENCY_TOLERANCE`` from the metadata frequency.
+        more than ``FREQUENCY_TOLERANCE`` from the metadata frequency, gaps or uneven
+        sampling (unless ``allow_gaps``).
+
+    Warns
+    -----
+    MetadataWarning
+        The fitted amplitude differs from the metadata amplitude by more than
+        ``AMPLITUDE_TOLERANCE``.
     """
     label = label or th.path or f"<{role} record>"
     t, x, F = _check_arrays(th, label)
+    gaps = find_gaps(t)
+    if gaps and not allow_gaps:
+        raise InputError(
+            _gap_text(gaps, label) + ": the scores assume an evenly sampled record (a gap "
+            "changes the loop area and the harmonics); pass --allow-gaps (allow_gaps=True) to "
+            "compare anyway, with the gaps reported",
+            file=label,
+            column="t",
+        )
     f_meta = th.frequency_hz
     dt = float(np.median(np.diff(t)))
     span = t[-1] - t[0] + dt
@@ -261,6 +319,15 @@ def analyse_record(
             f"±{100 * FREQUENCY_TOLERANCE:.0f} %)",
             file=label,
         )
+    a_meta = th.amplitude_m
+    if a_meta > 0 and abs(sine.amplitude_m - a_meta) > AMPLITUDE_TOLERANCE * a_meta:
+        warnings.warn(
+            f"{label}: x has amplitude {sine.amplitude_m * 1e3:.4g} mm but the metadata says "
+            f"{a_meta * 1e3:.4g} mm ({100 * (sine.amplitude_m / a_meta - 1):+.1f} %, more than "
+            f"±{100 * AMPLITUDE_TOLERANCE:.0f} %); the scores use the fitted amplitude",
+            MetadataWarning,
+            stacklevel=3,
+        )
     tw, xw, Fw = t[win], x[win], F[win]
     full = fourier_filter(tw, Fw, sine.frequency_hz, harmonics, sine.t0_s)
     mean = full.mean
@@ -284,4 +351,5 @@ def analyse_record(
         # removing the mean changes only the constant term of the least-squares filter
         harmonics=full if keep_mean else replace(full, mean=0.0),
         keep_mean=keep_mean,
+        gaps=gaps,
     )

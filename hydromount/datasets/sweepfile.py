@@ -62,7 +62,18 @@ def read_sweep(path: str | Path) -> SweepData:
         col = table.require(name) if name in _REQUIRED else table.find(name)
         if col is not None:
             spec[name] = (col, quantity)
-    values, _lines, left = table.numeric(spec)
+    values, lines, left = table.numeric(spec)
+    for name in ("frequency", "amplitude"):  # a test point has f > 0 and X > 0
+        bad = np.flatnonzero(~(values[name] > 0))
+        if bad.size:
+            i = int(bad[0])
+            raise InputError(
+                f"{values[name][i] * (1e3 if name == 'amplitude' else 1.0):g} "
+                f"{'mm' if name == 'amplitude' else 'Hz'} is not positive ({bad.size} such rows)",
+                file=table.path,
+                row=int(lines[i]),
+                column=spec[name][0].text,
+            )
     status = table.text_column(table.find("status"))
     left = [  # a point the simulator flagged 'failed: …' has no K: say so, not "empty"
         LeftOutRow(r.row, f"status {status[r.row]}")

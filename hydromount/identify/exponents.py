@@ -48,6 +48,10 @@ def parse_exponents(text: str) -> tuple[float, ...] | str:
     return _check_exponents(out)
 
 
+#: Largest exponent of a chamber law term accepted [-]: 100 cc^20 = 1e40 still fits a double.
+MAX_EXPONENT = 20.0
+
+
 def _check_exponents(exponents: Sequence[float]) -> tuple[float, ...]:
     exps = tuple(float(e) for e in exponents)
     if not exps:
@@ -55,6 +59,11 @@ def _check_exponents(exponents: Sequence[float]) -> tuple[float, ...]:
     for e in exps:
         if not np.isfinite(e) or e < 0:
             raise InputError(f"exponent {e!r}: expected a finite number ≥ 0 (0 is an offset)")
+        if e > MAX_EXPONENT:  # V^1000 overflows on any chamber's data; Eq. (16) stops at 6.5
+            raise InputError(
+                f"exponent {e!r}: expected at most {MAX_EXPONENT:g} (the paper's largest is 6.5; "
+                "V^e of a larger e spans more orders of magnitude than a fit can use)"
+            )
     if len(set(exps)) != len(exps):
         raise InputError(f"exponents {', '.join(map(format_exponent, exps))}: each only once")
     return exps
