@@ -355,8 +355,22 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
             f"{where}: {len(q)} usable rows for {n_coef} coefficients: need at least {n_coef + 1}",
             file=first.source,
         )
+    distinct = np.unique(np.abs(q))
+    if law != "quadratic" and len(distinct) < n_coef:  # k and n (or a and b) from one |q|
+        raise InputError(
+            f"{where}: the {law} law has {n_coef} coefficients but the readings have "
+            f"{len(distinct)} distinct |q| ({distinct[0]:.4g} lpm): a curve needs at least "
+            f"{n_coef} flows",
+            file=", ".join(sorted({str(d.source) for d in group})),
+        )
     if law == "power":
-        keys, beta, cov, result = fit_power(q, dp, weights, where)
+        try:
+            keys, beta, cov, result = fit_power(q, dp, weights, where)
+        except InputError as exc:  # name the file(s), as every other error here does
+            if exc.file is not None:
+                raise
+            files = ", ".join(sorted({str(d.source) for d in group}))
+            raise InputError(exc.message, file=files) from None
     else:
         keys, beta, cov, result = fit_linear(law, q, dp, weights)
     coefs = {k: float(v) for k, v in zip(keys, beta, strict=True)}

@@ -23,10 +23,24 @@ from .equilibrium import Equilibrium, equilibrium
 from .fourier import Harmonics
 from .solve import range_problems, sample_cycle, solve_frequency
 
-__all__ = ["DEFAULT_SAMPLES", "SteadyState", "steady_state"]
+__all__ = ["DEFAULT_SAMPLES", "SteadyState", "frequency_rtol", "steady_state"]
 
 #: Samples per cycle of the time-history arrays, unless asked otherwise.
 DEFAULT_SAMPLES = 512
+#: Above this frequency the integrator's rtol tightens as (f / RTOL_KNEE_HZ)^-2 [Hz].
+RTOL_KNEE_HZ = 100.0
+
+
+def frequency_rtol(rtol: float, frequency_hz: float) -> float:
+    """The integrator's rtol at a frequency: ``rtol`` up to 100 Hz, then ``rtol (100 Hz / f)^2``.
+
+    Above ~100 Hz the track's inertia dominates and the cycle's work ∮F_T dx becomes a small
+    difference of large terms: at rtol = 1e-8 the energy balance (work against track + rubber
+    loss) was off by 0.25 % at 150 Hz, 0.8 % at 300 Hz and 4 % at 500 Hz (X = 1 mm, code N),
+    growing about as f^2.  With this rule it closes within 0.3 % from 100 to 500 Hz for codes
+    N and A, X = 0.01–2 mm (tests/simulate/test_reliability_sweep.py), at up to 1.9× the steps.
+    """
+    return float(rtol) * min(1.0, (RTOL_KNEE_HZ / float(frequency_hz)) ** 2)
 
 
 @dataclass
@@ -327,6 +341,7 @@ def steady_state(
     if not frequency_hz > 0 or not amplitude_m > 0:
         raise ValueError("frequency and amplitude must be positive")
     eq = equilibrium(params, equilibrium_method) if eq is None else eq
+    rtol = frequency_rtol(rtol, frequency_hz)
     sol = solve_frequency(
         params, eq, frequency_hz, np.array([amplitude_m]), harmonics=harmonics, tol=tol,
         rtol=rtol, max_cycles=max_cycles, backend=backend,

@@ -19,6 +19,7 @@ from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium, equilibrium
 from .solve import range_problems, solve_frequency
+from .steady import frequency_rtol
 
 __all__ = [
     "STATUS_FAILED",
@@ -342,7 +343,8 @@ def _solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
     lanes = np.arange(len(X))
     if len(X) > 1:
         try:
-            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h, **solver)
+            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h,
+                                  **_at(solver, frequency_hz))  # fmt: skip
             return [(lanes, sol, None)]
         except _POINT_ERRORS:
             if on_failure == "raise":
@@ -353,7 +355,7 @@ def _solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
         try:
             sol = solve_frequency(
                 params, eq, frequency_hz, X[one], y_guess=None if guess is None else guess[one],
-                h0=None if h is None else h[one], **solver,
+                h0=None if h is None else h[one], **_at(solver, frequency_hz),
             )  # fmt: skip
             out.append((lanes[one], sol, None))
         except _POINT_ERRORS as exc:
@@ -362,6 +364,11 @@ def _solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
             text = str(exc) if isinstance(exc, DomainError) else f"{type(exc).__name__}: {exc}"
             out.append((lanes[one], None, " ".join(text.split())))
     return out
+
+
+def _at(solver: dict, frequency_hz: float) -> dict:
+    """The solver options at one frequency (rtol tied to it, :func:`.steady.frequency_rtol`)."""
+    return {**solver, "rtol": frequency_rtol(solver["rtol"], frequency_hz)}
 
 
 #: What one point's integration can raise without the rest of the map being wrong.
