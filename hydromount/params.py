@@ -426,6 +426,8 @@ class MountParams:
     equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
+    #: The file it was read from, for errors found later (e.g. by the equilibrium).
+    file: str | None = field(default=None, compare=False, repr=False)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], file: str | None = None) -> MountParams:
@@ -472,7 +474,9 @@ class MountParams:
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        out = cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        out = cls(
+            fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, file
+        )
         from .plausibility import check_params  # (plausibility reads MountParams' fields)
 
         check_params(out, file)

@@ -33,6 +33,7 @@ __all__ = [
     "Range",
     "check_compliance",
     "check_params",
+    "check_record",
     "check_rubber",
     "check_static_state",
     "check_track",
@@ -89,6 +90,10 @@ RANGES = {
                    "record (108.5 kPa)"),
     "gauge_pressure": Range(-101.325, 1e4, "kPa",
                             "down to vacuum, up to 10 MPa; mount chambers see < 1 MPa"),
+    "static_pressure": Range(0.0, 1e4, "kPa", "absolute; up to 10 MPa, mount chambers see < 1 MPa",
+                             lo_open=True),
+    "stroke": Range(-1.0, 1.0, "m", "a mount's stroke is a few mm, a rig's at most 100 mm"),
+    "force": Range(-1e6, 1e6, "N", "a mount transmits a few kN; 1 MN is a press"),
     "pressure_drop": Range(-1e4, 1e4, "kPa", "a track's Δp is < 1 MPa either way"),
     "flow": Range(-1e4, 1e4, "lpm", "a track's flow is < 100 lpm"),
     "tube_diameter": Range(0.01, 100.0, "cm", "a sight-glass tube (the paper: 1.0 and 3.0 cm)"),
@@ -163,6 +168,8 @@ def check_params(params: MountParams, file: str | None = None) -> None:
         v = getattr(over, key)
         if v is not None:
             _check(v, "chamber_volume", at(f"equilibrium.{key}"), key[:2])
+    if over.p_kPa is not None:
+        _check(over.p_kPa, "static_pressure", at("equilibrium.p_kPa"), "p̄")
 
 
 def _check_law(ch: Any, name: str, file: str | None) -> None:
@@ -203,7 +210,9 @@ def check_static_state(params: MountParams, V1_m3: float, V2_m3: float, given: S
         vcc = v / laws.CC_M3
         if lo <= vcc <= hi:
             continue
-        cause = f"equilibrium.{override}" if override in given else "operating.preload_N"
+        cause = "equilibrium.p_kPa" if "p_kPa" in given else "operating.preload_N"
+        if override in given:
+            cause = f"equilibrium.{override}"
         text = (
             f"the static state {label} = {vcc:.4g} cc is outside the range the law was fitted on, "
             f"{lo:g}..{hi:g} cc ({key}; set by {cause} = "
@@ -211,7 +220,7 @@ def check_static_state(params: MountParams, V1_m3: float, V2_m3: float, given: S
         )
         if vcc < lo - (hi - lo) or vcc > hi + (hi - lo):
             raise InputError(text + ": more than the range's width away; no result would mean "
-                             "anything", key=cause)  # fmt: skip
+                             "anything", key=cause, file=params.file)  # fmt: skip
         warnings.warn(text, RangeWarning, stacklevel=3)
 
 
@@ -228,6 +237,18 @@ def _rows(values: np.ndarray, lines: np.ndarray, name: str, file: str, what: str
     for v, line in zip(np.asarray(values, float), np.asarray(lines), strict=True):
         if not r.holds(v * scale):
             _check(float(v), name, {"file": file, "row": int(line)}, what, scale)
+
+
+def check_record(t: np.ndarray, x: np.ndarray, F_T: np.ndarray, file: str) -> None:
+    """A time history's x [m] and F_T [N] within what a mount and its rig can do (a corrupt
+    cell of 1e308 mm is refused, not left to overflow in the scores); names the sample's t."""
+    for values, name, what in ((x, "stroke", "x"), (F_T, "force", "F_T")):
+        r = RANGES[name]
+        bad = np.flatnonzero(~((np.asarray(values) >= r.lo) & (np.asarray(values) <= r.hi)))
+        if bad.size:
+            i = int(bad[0])
+            _check(float(values[i]), name, {"file": file, "column": what},
+                   f"{what} at t = {float(t[i]):.6g} s ({bad.size} such samples)")  # fmt: skip
 
 
 def check_compliance(data: Any) -> None:

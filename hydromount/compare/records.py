@@ -32,6 +32,7 @@ import numpy as np
 
 from ..datasets.timehistory import TimeHistory
 from ..errors import InputError, MetadataWarning
+from ..plausibility import check_record
 from ..simulate.fourier import Harmonics, fourier_filter
 from .loops import energy_loss_angle, loop_area
 from .sine import SineFit, fit_sine
@@ -186,6 +187,7 @@ def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, 
             raise InputError("has non-finite values", file=label, column=name)
     if len(t) < 4 or np.any(np.diff(t) <= 0):
         raise InputError("needs at least 4 samples at increasing times", file=label, column="t")
+    check_record(t, x, F, label)
     return t, x, F
 
 

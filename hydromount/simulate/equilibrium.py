@@ -94,6 +94,7 @@ def _upper_volume(params: MountParams, gauge_pa: float) -> float:
             f"{float(upper.gauge_pa(top * laws.CC_M3)) / laws.KPA_PA:.4g} kPa at V1 = {top:g} cc, "
             "the top of its fitted range); a chamber's pressure must rise as it fills",
             key="upper_chamber.coefficients_kPa",
+            file=params.file,
         )
     # Eq. (15) dips below zero gauge for V1 < (6.4/34.07)^6 cc; bracket above the dip.
     lo = _zero_crossing(upper)
@@ -136,6 +137,7 @@ def _solve_v2(params: MountParams, include_v1: bool) -> float:
             f"{k_r * lo / a_p:.4g} N, already exceeds the load −F̄ = {load:g} N; a lower "
             "chamber's pressure rises from p_atm as it fills",
             key="lower_chamber.coefficients_kPa",
+            file=params.file,
         )
     if balance(lo) >= 0.0:
         raise DomainError(
@@ -193,6 +195,7 @@ def equilibrium(params: MountParams, method: str = "paper") -> Equilibrium:
                 f"the lower chamber law (Eq. 16) does not reach p̄ − p_atm = "
                 f"{gauge / laws.KPA_PA:.4g} kPa for V2 up to four times its fitted range",
                 key="equilibrium.p_kPa",
+                file=params.file,
             )
         v2 = float(
             brentq(
