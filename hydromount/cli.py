@@ -60,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit code (DESIGN.md "Command line, second step").
+    """Run the command line; returns the exit code (docs/formats.md, "Exit codes").
 
     0 success; 1 a validation failed its thresholds (or a point did not converge);
     2 bad input or usage (an :class:`InputError`, a :class:`DomainError`, a file the system

@@ -30,7 +30,7 @@ __all__ = [
     "sweep",
 ]
 
-#: The ``status`` of a sweep point (DESIGN.md): met the tolerance; integrated but did not meet
+#: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated but did not meet
 #: it in ``max_cycles`` (K and φ_K are those of the last cycle); no result (followed by the
 #: reason, e.g. ``failed: the lower chamber law ... V2 = -0.3 cc ...``; K and φ_K are NaN).
 STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
@@ -113,7 +113,7 @@ class SweepResult:
         return out
 
     def to_csv(self, path):
-        """Write the ``sweep`` CSV (DESIGN.md) with provenance metadata; returns the path."""
+        """Write the ``sweep`` CSV (docs/formats.md) with provenance metadata; returns the path."""
         meta = {"source": "predicted", "generator": "hydromount sweep"}
         if self.params_name:
             meta["params"] = self.params_name
