@@ -30,9 +30,9 @@ __all__ = [
     "sweep",
 ]
 
-#: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated but did not meet
-#: it in ``max_cycles`` (K and φ_K are those of the last cycle); no result (followed by the
-#: reason, e.g. ``failed: the lower chamber law ... V2 = -0.3 cc ...``; K and φ_K are NaN).
+#: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated
+#: but did not meet it in ``max_cycles`` (K and φ_K are those of the last cycle); no result,
+#: followed by the reason (``failed: the lower chamber law ... V2 = -0.3 cc ...``; K, φ_K NaN).
 STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
 
 

@@ -51,7 +51,8 @@ def test_static_state_just_outside_is_a_warning_naming_both_numbers(n):
     text = str(rec[0].message)
     v1 = eq.V1_m3 * 1e6
     assert 7.07 < v1 < 14.14
-    assert f"V̄1 = {v1:.4g} cc" in text and "0..7.07 cc" in text
+    assert f"V̄1 = {v1:.4g} cc" in text
+    assert "0..7.07 cc" in text
     assert "operating.preload_N = -3500" in text
 
 
@@ -91,7 +92,8 @@ def test_negative_equilibrium_override_is_an_error(n, tmp_path, capsys):
 def test_frequency_with_a_dash_mentions_lo_hi_n(capsys):
     assert main(["sweep", "kim-singh-1993-N", "--frequency", "1-50", "--amplitude", "1"]) == 2
     err = capsys.readouterr().err
-    assert "LO:HI:N" in err and "'1-50'" in err
+    assert "LO:HI:N" in err
+    assert "'1-50'" in err
 
 
 def test_exponent_1000_is_refused(capsys):
