@@ -26,7 +26,14 @@ from .commands.common import (
     EXIT_INTERNAL,
     EXIT_INTERRUPTED,
 )
-from .errors import ConvergenceWarning, DomainError, InputError, RangeWarning
+from .errors import (
+    ConvergenceWarning,
+    DomainError,
+    IdentifiabilityWarning,
+    InputError,
+    MetadataWarning,
+    RangeWarning,
+)
 
 
 # --------------------------------------------------------------------------- parser and main
@@ -79,8 +86,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("hydromount: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", RangeWarning)
-        warnings.simplefilter("always", ConvergenceWarning)
+        for category in (RangeWarning, ConvergenceWarning, MetadataWarning, IdentifiabilityWarning):
+            warnings.simplefilter("always", category)  # each said once, below
         code = _run(args, show_traceback)
     seen = set()
     for w in caught:
