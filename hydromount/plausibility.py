@@ -36,6 +36,7 @@ __all__ = [
     "check_record",
     "check_rubber",
     "check_static_state",
+    "check_sweep",
     "check_track",
 ]
 
@@ -93,6 +94,14 @@ RANGES = {
     "static_pressure": Range(0.0, 1e4, "kPa", "absolute; up to 10 MPa, mount chambers see < 1 MPa",
                              lo_open=True),
     "stroke": Range(-1.0, 1.0, "m", "a mount's stroke is a few mm, a rig's at most 100 mm"),
+    "record_pressure": Range(-100.0, 1e4, "kPa",
+                             "p1 is absolute: above vacuum (less a sensor's noise), below 10 MPa"),
+    "test_frequency": Range(0.0, 1e4, "Hz", "a mount is tested from 0.1 Hz to a few hundred Hz",
+                            lo_open=True),
+    "test_amplitude": Range(0.0, 0.1, "m", "a stroke of 0.01-5 mm; 100 mm is no mount test",
+                            lo_open=True),
+    "dynamic_stiffness": Range(0.0, 1e9, "N/m",
+                               "a mount's |K| is 1e5-1e7 N/m; 1e9 is a steel column"),
     "force": Range(-1e6, 1e6, "N", "a mount transmits a few kN; 1 MN is a press"),
     "pressure_drop": Range(-1e4, 1e4, "kPa", "a track's Δp is < 1 MPa either way"),
     "flow": Range(-1e4, 1e4, "lpm", "a track's flow is < 100 lpm"),
@@ -239,16 +248,28 @@ def _rows(values: np.ndarray, lines: np.ndarray, name: str, file: str, what: str
             _check(float(v), name, {"file": file, "row": int(line)}, what, scale)
 
 
-def check_record(t: np.ndarray, x: np.ndarray, F_T: np.ndarray, file: str) -> None:
-    """A time history's x [m] and F_T [N] within what a mount and its rig can do (a corrupt
-    cell of 1e308 mm is refused, not left to overflow in the scores); names the sample's t."""
-    for values, name, what in ((x, "stroke", "x"), (F_T, "force", "F_T")):
+def check_record(t: np.ndarray, x: np.ndarray, F_T: np.ndarray, file: str,
+                 p1: np.ndarray | None = None) -> None:  # fmt: skip
+    """A time history's x [m], F_T [N] and p1 [Pa] within what a mount and its rig can do (a
+    corrupt cell of 1e308 mm is refused, not left to overflow in the scores); names the t."""
+    series = [(x, "stroke", "x", 1.0), (F_T, "force", "F_T", 1.0)]
+    if p1 is not None:
+        series.append((np.asarray(p1, float), "record_pressure", "p1", 1 / laws.KPA_PA))
+    for values, name, what, scale in series:
         r = RANGES[name]
-        bad = np.flatnonzero(~((np.asarray(values) >= r.lo) & (np.asarray(values) <= r.hi)))
+        v = np.asarray(values) * scale
+        bad = np.flatnonzero(~((v >= r.lo) & (v <= r.hi)))
         if bad.size:
             i = int(bad[0])
-            _check(float(values[i]), name, {"file": file, "column": what},
-                   f"{what} at t = {float(t[i]):.6g} s ({bad.size} such samples)")  # fmt: skip
+            what_at = f"{what} at t = {float(t[i]):.6g} s ({bad.size} such samples)"
+            _check(float(values[i]), name, {"file": file, "column": what}, what_at, scale)
+
+
+def check_sweep(values: dict, lines: np.ndarray, file: str) -> None:
+    """A sweep's rows (SI): plausible frequency, amplitude and |K|, finite φ_K; names the row."""
+    _rows(values["frequency"], lines, "test_frequency", file, "f")
+    _rows(values["amplitude"], lines, "test_amplitude", file, "X")
+    _rows(np.abs(values["K"]), lines, "dynamic_stiffness", file, "|K|")
 
 
 def check_compliance(data: Any) -> None:
@@ -278,6 +299,7 @@ def check_rubber(data: Any) -> None:
     """A rubber test (:class:`~hydromount.datasets.rubber.RubberData`): plausible k_r, b_r and
     piston area."""
     file = str(data.source)
+    _rows(data.frequency_hz, data.lines, "test_frequency", file, "f")
     _rows(data.stiffness_N_m, data.lines, "rubber_stiffness", file, "k_r")
     _rows(data.damping_N_s_m, data.lines, "rubber_damping", file, "b_r")
     if data.piston_area_m2 is not None:

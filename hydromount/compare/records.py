@@ -187,7 +187,7 @@ def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, 
             raise InputError("has non-finite values", file=label, column=name)
     if len(t) < 4 or np.any(np.diff(t) <= 0):
         raise InputError("needs at least 4 samples at increasing times", file=label, column="t")
-    check_record(t, x, F, label)
+    check_record(t, x, F, label, th.p1)
     return t, x, F
 
 

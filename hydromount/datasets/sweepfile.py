@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError, LeftOutRow
+from ..plausibility import check_sweep
 from .atomic import atomic_write
 from .table import read_table
 from .units import to_si
@@ -74,6 +75,7 @@ def read_sweep(path: str | Path) -> SweepData:
                 row=int(lines[i]),
                 column=spec[name][0].text,
             )
+    check_sweep(values, lines, str(table.path))  # f, X, |K| a mount test can have
     status = table.text_column(table.find("status"))
     left = [  # a point the simulator flagged 'failed: …' has no K: say so, not "empty"
         LeftOutRow(r.row, f"status {status[r.row]}")

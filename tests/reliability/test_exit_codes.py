@@ -89,7 +89,8 @@ def test_full_device_is_exit_2_and_leaves_nothing(tmp_path, monkeypatch, capsys)
 
 def test_interrupted_write_keeps_the_old_file(tmp_path, monkeypatch):
     target = tmp_path / "s.csv"
-    values = {k: np.array([10.0, 20.0]) for k in ("frequency", "amplitude", "K", "phi_K")}
+    values = {"frequency": np.array([10.0, 20.0]), "amplitude": np.array([1e-3, 1e-3]),
+              "K": np.array([2e5, 3e5]), "phi_K": np.array([0.1, 0.2])}  # fmt: skip
     write_sweep(target, values)
     before = target.read_bytes()
 
@@ -103,7 +104,7 @@ def test_interrupted_write_keeps_the_old_file(tmp_path, monkeypatch):
         write_sweep(target, {k: v * 2 for k, v in values.items()})
     assert target.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
-    np.testing.assert_allclose(read_sweep(target).values["K"], [10.0, 20.0])  # the old values
+    np.testing.assert_allclose(read_sweep(target).values["K"], [2e5, 3e5])  # the old values
 
 
 class _Wrap:
