@@ -102,6 +102,7 @@ RANGES = {
                             lo_open=True),
     "dynamic_stiffness": Range(0.0, 1e9, "N/m",
                                "a mount's |K| is 1e5-1e7 N/m; 1e9 is a steel column"),
+    "phase": Range(-360.0, 360.0, "deg", "a phase lies within one turn either way"),
     "force": Range(-1e6, 1e6, "N", "a mount transmits a few kN; 1 MN is a press"),
     "pressure_drop": Range(-1e4, 1e4, "kPa", "a track's Δp is < 1 MPa either way"),
     "flow": Range(-1e4, 1e4, "lpm", "a track's flow is < 100 lpm"),
@@ -266,10 +267,11 @@ def check_record(t: np.ndarray, x: np.ndarray, F_T: np.ndarray, file: str,
 
 
 def check_sweep(values: dict, lines: np.ndarray, file: str) -> None:
-    """A sweep's rows (SI): plausible frequency, amplitude and |K|, finite φ_K; names the row."""
+    """A sweep's rows (SI): plausible frequency, amplitude, |K| and φ_K; names the row."""
     _rows(values["frequency"], lines, "test_frequency", file, "f")
     _rows(values["amplitude"], lines, "test_amplitude", file, "X")
     _rows(np.abs(values["K"]), lines, "dynamic_stiffness", file, "|K|")
+    _rows(values["phi_K"], lines, "phase", file, "φ_K", 180.0 / math.pi)
 
 
 def check_compliance(data: Any) -> None:

@@ -104,7 +104,7 @@ def read_rubber(path: str | Path) -> RubberData:
     values, lines, left = table.numeric(required)
     f = values["f"]
     if form == "K, phi":
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # plausibility says
             k = values["K"] * np.cos(values["phi"])
             b = values["K"] * np.sin(values["phi"]) / (2.0 * math.pi * f)
     else:
