@@ -79,6 +79,7 @@ RANGES = {
                               "steel block"),
     "rubber_damping": Range(0.0, 1e6, "N s/m",
                             "rubber b_r is 10-1000 N s/m; 1e6 would lock the mount"),
+    "exponent": Range(0.0, 20.0, "", "Eqs. 15-16 use 1 to 6.5; V^e beyond 20 overflows soon"),
     "trapped_air": Range(0.0, 1e3, "cc", "a bubble, not a litre: the paper's 0.025 cc",
                          lo_open=True),
     "chamber_volume": Range(0.0, 1e5, "cc",
@@ -93,6 +94,7 @@ RANGES = {
                             "down to vacuum, up to 10 MPa; mount chambers see < 1 MPa"),
     "static_pressure": Range(0.0, 1e4, "kPa", "absolute; up to 10 MPa, mount chambers see < 1 MPa",
                              lo_open=True),
+    "time": Range(-1e6, 1e6, "s", "a record's clock: under twelve days either side of zero"),
     "stroke": Range(-1.0, 1.0, "m", "a mount's stroke is a few mm, a rig's at most 100 mm"),
     "record_pressure": Range(-100.0, 1e4, "kPa",
                              "p1 is absolute: above vacuum (less a sensor's noise), below 10 MPa"),
@@ -145,6 +147,8 @@ def check_params(params: MountParams, file: str | None = None) -> None:
                                                                params.lower_chamber)):  # fmt: skip
         for v in ch.volume_range_cc:
             _check(v, "chamber_volume", at(f"{name}.volume_range_cc"), "a bound")
+        for i, e in enumerate(ch.exponents):
+            _check(e, "exponent", at(f"{name}.exponents.{i}"), "e")
         _check_law(ch, name, file)
     air = params.upper_chamber.trapped_air_cc
     if air is not None:
@@ -250,10 +254,15 @@ def _rows(values: np.ndarray, lines: np.ndarray, name: str, file: str, what: str
 
 
 def check_record(t: np.ndarray, x: np.ndarray, F_T: np.ndarray, file: str,
-                 p1: np.ndarray | None = None) -> None:  # fmt: skip
+                 p1: np.ndarray | None = None, frequency_hz: float | None = None,
+                 amplitude_m: float | None = None) -> None:  # fmt: skip
     """A time history's x [m], F_T [N] and p1 [Pa] within what a mount and its rig can do (a
     corrupt cell of 1e308 mm is refused, not left to overflow in the scores); names the t."""
-    series = [(x, "stroke", "x", 1.0), (F_T, "force", "F_T", 1.0)]
+    if frequency_hz is not None:
+        _check(frequency_hz, "test_frequency", {"file": file}, "metadata 'frequency'")
+    if amplitude_m:  # (0: not given)
+        _check(amplitude_m, "test_amplitude", {"file": file}, "metadata 'amplitude'", si="m")
+    series = [(t, "time", "t", 1.0), (x, "stroke", "x", 1.0), (F_T, "force", "F_T", 1.0)]
     if p1 is not None:
         series.append((np.asarray(p1, float), "record_pressure", "p1", 1 / laws.KPA_PA))
     for values, name, what, scale in series:

@@ -187,7 +187,7 @@ def _check_arrays(th: TimeHistory, label: str) -> tuple[np.ndarray, np.ndarray, 
             raise InputError("has non-finite values", file=label, column=name)
     if len(t) < 4 or np.any(np.diff(t) <= 0):
         raise InputError("needs at least 4 samples at increasing times", file=label, column="t")
-    check_record(t, x, F, label, th.p1)
+    check_record(t, x, F, label, th.p1, th.frequency_hz, th.amplitude_m)
     return t, x, F
 
 
@@ -200,7 +200,8 @@ def find_gaps(t: np.ndarray) -> list[dict]:
     """
     dt = np.diff(t)
     med = float(np.median(dt))
-    bad = np.flatnonzero((dt > GAP_INTERVALS * (1 + 1e-3) * med) | (dt < 0.5 * med))
+    with np.errstate(over="ignore"):  # an absurd interval is a gap like any other
+        bad = np.flatnonzero((dt > GAP_INTERVALS * (1 + 1e-3) * med) | (dt < 0.5 * med))
     return [
         {"t_s": float(t[i]), "interval_s": float(dt[i]), "intervals": float(dt[i] / med),
          "index": int(i + 1)}

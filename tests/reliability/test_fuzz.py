@@ -84,42 +84,55 @@ def _check(kind: str, code: int, text: str) -> None:
     assert "internal error" not in text
 
 
+def _lines(kind: str) -> tuple[list[str], int]:
+    name, header, _cmd, _used = READERS[kind]
+    lines = (SAMPLES / name).read_text(encoding="utf-8").splitlines()
+    return lines, next(i for i, line in enumerate(lines) if line.startswith(header))
+
+
 @st.composite
 def mutation(draw, kind: str):
-    """A sample's lines with one thing changed; returns (lines, absurd (row, col) or None)."""
-    name, header, _cmd, used = READERS[kind]
-    lines = (SAMPLES / name).read_text(encoding="utf-8").splitlines()
-    h = next(i for i, line in enumerate(lines) if line.startswith(header))
+    """One edit of a sample: ``(what, line index, column, text)`` (small, so that a failing
+    example prints readably); :func:`_apply` makes the file's lines from it."""
+    lines, h = _lines(kind)
+    used = READERS[kind][3]
     what = draw(st.sampled_from(["cell", "absurd", "meta", "delete", "duplicate", "insert"]))
-    absurd = None
     if what in ("cell", "absurd"):
         row = draw(st.integers(h + 1, len(lines) - 1))
-        cells = lines[row].split(",")
-        col = draw(st.integers(0, len(cells) - 1))
+        n_cells = len(lines[row].split(","))
         if what == "absurd":
-            col = draw(st.sampled_from(used))
-            cells[col] = repr(draw(ABSURD))
-            absurd = (row + 1, col)
-        else:
-            cells[col] = draw(NUMBER)
+            return what, row, draw(st.sampled_from(used)), repr(draw(ABSURD))
+        return what, row, draw(st.integers(0, n_cells - 1)), draw(NUMBER)
+    if what == "meta":
+        unit = draw(st.sampled_from(["", "cm", "kPa", "m", "zz"]))
+        return what, draw(st.integers(1, h - 1)), 0, f"{draw(NUMBER)} {unit}"
+    if what == "insert":
+        text = draw(st.text(max_size=40).map(lambda s: s.replace("\n", " ")))
+        return what, draw(st.integers(0, len(lines))), 0, text
+    return what, draw(st.integers(0, len(lines) - 1)), 0, ""
+
+
+def _apply(kind: str, edit) -> tuple[list[str], tuple[int, int] | None]:
+    """The sample's lines with the edit made; the (1-based line, column) of an absurd value."""
+    lines, _h = _lines(kind)
+    what, row, col, text = edit
+    if what in ("cell", "absurd"):
+        cells = lines[row].split(",")
+        cells[col] = text
         lines[row] = ",".join(cells)
     elif what == "meta":
-        row = draw(st.integers(1, h - 1))
-        key = lines[row].split(":", 1)[0]
-        lines[row] = f"{key}: {draw(NUMBER)} {draw(st.sampled_from(['', 'cm', 'kPa', 'm', 'zz']))}"
+        lines[row] = f"{lines[row].split(':', 1)[0]}: {text}"
     elif what == "delete":
-        del lines[draw(st.integers(0, len(lines) - 1))]
+        del lines[row]
     elif what == "duplicate":
-        i = draw(st.integers(0, len(lines) - 1))
-        lines.insert(i, lines[i])
+        lines.insert(row, lines[row])
     else:
-        i = draw(st.integers(0, len(lines)))
-        lines.insert(i, draw(st.text(max_size=40).map(lambda s: s.replace("\n", " "))))
-    return lines, absurd
+        lines.insert(row, text)
+    return lines, ((row + 1, col) if what == "absurd" else None)
 
 
-def _fuzz(kind: str, data, capsys) -> None:
-    lines, absurd = data
+def _fuzz(kind: str, edit, capsys) -> None:
+    lines, absurd = _apply(kind, edit)
     _name, _h, cmd, _used = READERS[kind]
     with tempfile.TemporaryDirectory() as tmp:
         f = Path(tmp) / f"fuzz-{kind}.csv"
