@@ -76,7 +76,7 @@ RANGES = {
                                    "exceed 1", lo_open=True),
     "rubber_stiffness": Range(0.0, 1e8, "N/m",
                               "engine mounts are 1e5-1e6 N/m (the paper: 2e5); 1e8 N/m is a "
-                              "steel block"),
+                              "steel block; 0 holds no load", lo_open=True),
     "rubber_damping": Range(0.0, 1e6, "N s/m",
                             "rubber b_r is 10-1000 N s/m; 1e6 would lock the mount"),
     "exponent": Range(0.0, 20.0, "", "Eqs. 15-16 use 1 to 6.5; V^e beyond 20 overflows soon"),
