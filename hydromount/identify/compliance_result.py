@@ -104,6 +104,8 @@ class ComplianceFit:
         The readings used and their residuals [cc], [kPa].
     run_labels : list of str
         Run of each reading used.
+    metadata : dict
+        The test files' metadata lines (specimen, operator, temperature, ...), merged.
     """
 
     chamber: str
@@ -132,6 +134,7 @@ class ComplianceFit:
     gauge_kPa: np.ndarray = field(repr=False)
     residual_kPa: np.ndarray = field(repr=False)
     run_labels: list[str] = field(repr=False, default_factory=list)
+    metadata: dict[str, Any] = field(repr=False, default_factory=dict)
 
     # ------------------------------------------------------------------ the law
     @property
@@ -161,6 +164,30 @@ class ComplianceFit:
         )
 
     # ------------------------------------------------------------------ output
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            chamber=self.chamber,
+            law=self.law,
+            rows_used=self.rows_used,
+            rms_residual_kPa=self.rms_residual_kPa,
+        )
+
+    def to_pandas(self):
+        """The readings fitted: ``volume [cc]``, ``p_gauge [kPa]``, ``residual [kPa]``, ``run``."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "volume [cc]": self.volume_cc,
+                "p_gauge [kPa]": self.gauge_kPa,
+                "residual [kPa]": self.residual_kPa,
+                "run": list(self.run_labels) if self.run_labels else [""] * len(self.volume_cc),
+            }
+        )
+
     def to_dict(self) -> dict:
         """The ``fit compliance --json`` object (DESIGN.md keys first, then more)."""
         d: dict[str, Any] = {
@@ -293,6 +320,8 @@ class ComplianceFit:
             "rows_used": self.rows_used,
             "rows_left_out": [r.to_dict() for r in self.rows_left_out],
         }
+        if self.metadata:
+            prov["metadata"] = dict(self.metadata)
         if self.selection is not None:
             prov["fit"]["selection"] = {k: v for k, v in self.selection.items() if k != "ranking"}
         if self.confidence is not None:

@@ -54,6 +54,7 @@ class RubberFit:
     source: str
     form: str
     duplicates: list[dict[str, Any]] = field(default_factory=list)
+    metadata: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def to_rubber(self, piston_area_m2: float | None = None) -> Rubber:
         """The ``[rubber]`` section, validated (A_p from the argument, else the file's)."""
@@ -75,6 +76,26 @@ class RubberFit:
         if self.piston_area_m2 is not None:
             d["piston_area_m2"] = self.piston_area_m2
         return d
+
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        f = self.frequency_hz
+        return short_repr(
+            self, source=self.source, points=len(f), frequency_range_Hz=(float(f[0]), float(f[-1]))
+        )
+
+    def to_pandas(self):
+        """The table: ``frequency [Hz]``, ``k_r [N/mm]``, ``b_r [N s/m]``."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "frequency [Hz]": self.frequency_hz,
+                "k_r [N/mm]": self.stiffness_N_m / 1e3,
+                "b_r [N s/m]": self.damping_N_s_m,
+            }
+        )
 
     def to_dict(self) -> dict[str, Any]:
         """The ``fit rubber --json`` output."""
@@ -159,4 +180,5 @@ def fit_rubber(data: RubberData) -> RubberFit:
         source=data.source,
         form=data.form,
         duplicates=dups,
+        metadata=dict(data.all_metadata),
     )

@@ -1,6 +1,7 @@
 """The corpus of bad files (tests/data/bad/, see its README): each one exits 2 with one error
 line naming the file, never a traceback, never an accepted result."""
 
+import json
 from pathlib import Path
 
 import pytest
@@ -40,7 +41,11 @@ def test_the_readme_lists_every_file():
         assert f"`{p.name}`" in readme, p.name
 
 
-@pytest.mark.parametrize("path", FILES, ids=[p.name for p in FILES])
+REFUSED = [p for p in FILES if "-left-out-" not in p.name]
+LEFT_OUT = [p for p in FILES if "-left-out-" in p.name]
+
+
+@pytest.mark.parametrize("path", REFUSED, ids=[p.name for p in REFUSED])
 def test_bad_file_exits_2_naming_it(path, capsys):
     code, out, err = run(command_for(path), capsys)
     assert code == 2, (out, err)
@@ -49,6 +54,22 @@ def test_bad_file_exits_2_naming_it(path, capsys):
     assert len(errors) == 1, err
     assert str(path) in errors[0]
     assert out == ""  # no result printed for a file that was refused
+
+
+@pytest.mark.parametrize("path", LEFT_OUT, ids=[p.name for p in LEFT_OUT])
+def test_corrupt_cell_leaves_its_row_out_and_says_so(path, capsys):
+    """One overflowing cell: the row is left out, named by line and column, the rest fitted."""
+    lines = path.read_text().splitlines()
+    line = next(i + 1 for i, text in enumerate(lines) if "1e308" in text)
+    code, out, err = run([*command_for(path), "--json"], capsys)
+    assert code == 0, err
+    assert "Traceback" not in err
+    left = json.loads(out)
+    left = left[0] if isinstance(left, list) else left
+    reasons = {r["row"]: r["reason"] for r in left["rows_left_out"]}
+    assert line in reasons, reasons
+    assert "1e308" in reasons[line] or "1e+308" in reasons[line]  # the value, and its column
+    assert "column '" in reasons[line] or "q = " in reasons[line]  # (or quantity) are named
 
 
 def test_a_1_mb_cell(tmp_path, capsys):
@@ -60,4 +81,4 @@ def test_a_1_mb_cell(tmp_path, capsys):
     f.write_text("\n".join(lines) + "\n")
     code, _out, err = run(["fit", "compliance", str(f)], capsys)
     assert code == 2
-    assert f"{f}:{row + 1}: not readable as CSV" in err
+    assert f"{f}:{row + 1}: column 'level_drop [mm]'" in err  # file, line and column
