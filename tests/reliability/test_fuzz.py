@@ -253,3 +253,82 @@ def test_fuzz_parameter_file(key, value, extra, capsys):
             TALLY["parameter file: implausible values"] += 1
             TALLY["parameter file: implausible accepted"] += 0 if code == 2 else 1
             assert code == 2, f"{key} = {value!r} was accepted:\n{text[-1500:]}"
+
+
+# --------------------------------------------------------------------------- fragments, manifest
+@pytest.fixture(scope="module")
+def fragments(tmp_path_factory):
+    """The fragments of the shipped bench samples, as `fit ... -o` writes them."""
+    d = tmp_path_factory.mktemp("fragments")
+    runs = {
+        "upper": ["fit", "compliance", str(SAMPLES / "compliance-upper.csv")],
+        "lower": ["fit", "compliance", str(SAMPLES / "compliance-lower.csv")],
+        "track": ["fit", "track", *map(str, sorted(SAMPLES.glob("track-N*.csv")))],
+        "rubber": ["fit", "rubber", str(SAMPLES / "rubber.csv")],
+    }
+    for name, argv in runs.items():
+        assert main([*argv, "-o", str(d / f"{name}.toml")]) == 0
+    return {name: read_toml(d / f"{name}.toml") for name in runs}
+
+
+@FUZZ
+@given(part=st.sampled_from(["upper", "lower", "track", "rubber"]), data=st.data())
+def test_fuzz_fragments_through_build(fragments, part, data, capsys):
+    import copy
+
+    frags = copy.deepcopy(fragments)
+    keys = sorted(_numeric_keys(frags[part]))
+    key = data.draw(st.sampled_from(keys))
+    _set(frags[part], key, data.draw(st.one_of(VALUE, st.just(_DELETE))))
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = {}
+        for name, d in frags.items():
+            paths[name] = Path(tmp) / f"{name}.toml"
+            paths[name].write_bytes(tomli_w.dumps(d).encode())
+        argv = ["build", *(a for n, p in paths.items() for a in (f"--{n}", str(p))),
+                "-o", str(Path(tmp) / "mount.toml")]  # fmt: skip
+        code, text = _run(argv, capsys)
+    _check("fragment", code, text)
+    assert code in (0, 2)
+
+
+MANIFEST = {
+    "title": "fuzz",
+    "thresholds": {"max_abs_K_error_percent": 5.0, "min_F_T_fit_percent": 70.0},
+    "cases": [
+        {"name": "a", "measured": "N_10Hz_0.5mm.csv", "params": "kim-singh-1993-N"},
+        {"name": "b", "measured": "N_spectrum_1mm.csv", "params": "kim-singh-1993-N",
+         "thresholds": {"max_abs_phi_error_deg": 3.0}},
+    ],
+}  # fmt: skip
+
+
+MANIFEST_KEYS = [*sorted(_numeric_keys(MANIFEST)), "title", "cases.0.name", "cases.0.measured",
+                 "cases.1.params", "cases.0", "thresholds", "cases"]  # fmt: skip
+
+
+@FUZZ
+@given(key=st.sampled_from(MANIFEST_KEYS), value=st.one_of(VALUE, st.just(_DELETE)))
+def test_fuzz_manifest_reader(key, value):
+    """read_manifest of a mutated manifest: a Manifest or an InputError, nothing else."""
+    import copy
+
+    from hydromount.datasets.manifest import read_manifest
+    from hydromount.errors import InputError
+
+    d = copy.deepcopy(MANIFEST)
+    _set(d, key, value)
+    with tempfile.TemporaryDirectory() as tmp:
+        f = Path(tmp) / "manifest.toml"
+        try:
+            f.write_bytes(tomli_w.dumps(d).encode())
+        except (TypeError, ValueError):  # tomli_w cannot write it: not a manifest anyone has
+            return
+        for name in ("N_10Hz_0.5mm.csv", "N_spectrum_1mm.csv"):
+            (Path(tmp) / name).write_bytes((SAMPLES / "measured" / name).read_bytes())
+        TALLY["manifest: inputs"] += 1
+        try:
+            read_manifest(f)
+            TALLY["manifest: read"] += 1
+        except InputError:
+            TALLY["manifest: InputError"] += 1
