@@ -1,0 +1,97 @@
+"""One frequency's sweep points, each on its own when one fails; the status of each point.
+
+:func:`~hydromount.simulate.sweep` integrates all amplitudes of a frequency together; when that
+fails (a state leaves a law's domain, the step control gives up) :func:`solve_points` runs each
+amplitude alone, so that one point cannot take the map with it ("sweep never loses a
+map to one point").  :func:`warn_status` says what did not converge or failed.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+
+from ..errors import ConvergenceWarning, DomainError
+from .solve import solve_frequency
+from .steady import frequency_rtol
+
+__all__ = ["STATUS_FAILED", "STATUS_NOT_CONVERGED", "STATUS_OK", "solve_points", "warn_status"]
+
+#: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated
+#: but did not meet it in ``max_cycles`` (K and φ_K are those of the last cycle); no result,
+#: followed by the reason (``failed: the lower chamber law ... V2 = -0.3 cc ...``; K, φ_K NaN).
+STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
+
+
+def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
+    """One frequency's points: ``[(lanes, solution or None, reason), ...]``.
+
+    All amplitudes are integrated together; if that fails, each alone, so that one point
+    that leaves a law's domain does not take the others with it.
+    """
+    lanes = np.arange(len(X))
+    if len(X) > 1:
+        try:
+            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h,
+                                  **_at(solver, frequency_hz))  # fmt: skip
+            return [(lanes, sol, None)]
+        except _POINT_ERRORS:
+            if on_failure == "raise":
+                raise
+    out = []
+    for j in lanes:
+        one = slice(j, j + 1)
+        try:
+            sol = solve_frequency(
+                params, eq, frequency_hz, X[one], y_guess=None if guess is None else guess[one],
+                h0=None if h is None else h[one], **_at(solver, frequency_hz),
+            )  # fmt: skip
+            out.append((lanes[one], sol, None))
+        except _POINT_ERRORS as exc:
+            if on_failure == "raise":
+                raise
+            text = str(exc) if isinstance(exc, DomainError) else f"{type(exc).__name__}: {exc}"
+            out.append((lanes[one], None, " ".join(text.split())))
+    return out
+
+
+def _at(solver: dict, frequency_hz: float) -> dict:
+    """The solver options at one frequency (rtol tied to it, :func:`.steady.frequency_rtol`)."""
+    return {**solver, "rtol": frequency_rtol(solver["rtol"], frequency_hz)}
+
+
+#: What one point's integration can raise without the rest of the map being wrong.
+_POINT_ERRORS = (DomainError, ArithmeticError, ValueError, np.linalg.LinAlgError)
+
+
+def warn_status(result) -> None:
+    """ConvergenceWarnings for the points that did not converge and those that failed."""
+    st = result.status
+    bad = (st == STATUS_NOT_CONVERGED) & np.isfinite(result.delta_F)
+    n_nc = int((st == STATUS_NOT_CONVERGED).sum())
+    if n_nc:
+        where = ""
+        if bad.any():
+            i, j = np.unravel_index(np.argmax(np.where(bad, result.delta_F, -np.inf)), st.shape)
+            where = (
+                f"; worst at f = {result.frequencies_hz[i]:g} Hz, X = "
+                f"{result.amplitudes_m[j] * 1e3:g} mm (cycle-to-cycle change of F_T "
+                f"{result.delta_F[i, j]:.1e} after {result.cycles[i, j]} cycles)"
+            )
+        warnings.warn(
+            f"{n_nc} of {st.size} sweep points did not converge to tol {result.tol:.0e}{where}; "
+            "their status is 'not-converged'",
+            ConvergenceWarning,
+            stacklevel=3,
+        )
+    failed = result.failed
+    if failed.any():
+        i, j = np.argwhere(failed)[0]
+        warnings.warn(
+            f"{int(failed.sum())} of {st.size} sweep points failed (K and phi_K left empty); "
+            f"the first, f = {result.frequencies_hz[i]:g} Hz, X = "
+            f"{result.amplitudes_m[j] * 1e3:g} mm: {str(st[i, j])[len(STATUS_FAILED) + 2 :]}",
+            ConvergenceWarning,
+            stacklevel=3,
+        )
