@@ -190,7 +190,8 @@ def _check_law(ch: Any, name: str, file: str | None) -> None:
     """A chamber's pressure must rise with its volume: p − p_atm > 0 and dp/dV > 0 at the top
     of the fitted range (Eqs. 15–16; a law that is never positive has no static state)."""
     hi = ch.volume_range_m3[1]
-    gauge, slope = float(ch.gauge_pa(hi)), float(ch.slope(hi))
+    with np.errstate(over="ignore", invalid="ignore"):  # a coefficient of 1e308: said below
+        gauge, slope = float(ch.gauge_pa(hi)), float(ch.slope(hi))
     law = " ".join(f"{c:+g} V^{e:g}" for e, c in zip(ch.exponents, ch.coefficients_kPa,
                                                       strict=True))  # fmt: skip
     if not (math.isfinite(gauge) and math.isfinite(slope)):
