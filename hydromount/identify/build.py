@@ -147,6 +147,8 @@ def build_params(
             options[key] = float(option)
             return float(option)
         if from_fragment is not None:
+            if isinstance(from_fragment, bool) or not isinstance(from_fragment, (int, float)):
+                raise InputError(f"expected a number, got {from_fragment!r}", file=file, key=key)
             return float(from_fragment)
         defaults[key] = {"value": float(paper_value), "source": f"built-in {DEFAULTS_SET}"}
         return float(paper_value)
