@@ -474,9 +474,8 @@ class MountParams:
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        out = cls(
-            fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, file
-        )
+        out = cls(fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name)
+        object.__setattr__(out, "file", file)  # (frozen; not part of the set's identity)
         from .plausibility import check_params  # (plausibility reads MountParams' fields)
 
         check_params(out, file)
