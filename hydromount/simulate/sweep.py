@@ -315,12 +315,14 @@ def sweep(
             elif ys:
                 guess = ys[-1]
             parts = solve_points(params, eq, f[i], X, guess, h, on_failure, solver)
-            y_next = np.zeros((na, 1 + J)) if guess is None else np.array(guess, float)
+            y_next = None if guess is None else np.array(guess, float)
             h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
             for lanes, sol, reason in parts:
                 if sol is None:  # a failed point: no result; the next frequency starts afresh
                     status[i, lanes] = f"{STATUS_FAILED}: {reason}"
                     continue
+                if y_next is None:  # (the state's size is the model's: from the solution)
+                    y_next = np.zeros((na, sol.y0.shape[1]))
                 y_next[lanes], h_next[lanes] = sol.y0, sol.h_next
                 K[i, lanes], phi[i, lanes], f0[i, lanes], Q[i, lanes] = (
                     sol.K,
@@ -336,7 +338,8 @@ def sweep(
                 for key, excess, message in range_problems(params, sol):
                     if key not in worst or excess > worst[key][0]:
                         worst[key] = (excess, message)
-            ys = [*ys[-1:], y_next]
+            if y_next is not None:  # (else every point failed: continue from the last)
+                ys = [*ys[-1:], y_next]
             h = h_next
             if bar is not None:
                 bar.update(1)
