@@ -7,8 +7,9 @@ file, in process.  Every run must end in exit code 0, 1 or 2 with no traceback a
 "internal error"; and a finite value far beyond anything physical (|v| ≥ 1e30) put into a data
 cell the command uses must not be accepted silently: exit 2, or the row reported left out.
 
-``HYDROMOUNT_FUZZ_EXAMPLES`` (default 25 per reader) sets the examples per test; the tally of
-inputs and exit codes is printed at the end of the module with ``pytest -s``.
+``HYDROMOUNT_FUZZ_EXAMPLES`` (default 25 per reader, then the same examples every run) sets the
+examples per test and draws new ones; the tally of inputs and exit codes is printed at the end
+of the module with ``pytest -s``.
 """
 
 from __future__ import annotations
@@ -36,6 +37,9 @@ FUZZ = settings(
     max_examples=EXAMPLES,
     deadline=None,
     database=None,
+    # the suite's run is the same every time (a CI failure reproduces); a longer search with
+    # HYDROMOUNT_FUZZ_EXAMPLES=N draws new examples each run
+    derandomize="HYDROMOUNT_FUZZ_EXAMPLES" not in os.environ,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )
 
