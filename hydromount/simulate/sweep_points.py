@@ -27,8 +27,9 @@ STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
 def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
     """One frequency's points: ``[(lanes, solution or None, reason), ...]``.
 
-    All amplitudes are integrated together; if that fails, each alone, so that one point
-    that leaves a law's domain does not take the others with it.
+    All amplitudes are integrated together; if that fails, each alone (from the predicted
+    start, then from rest), so that one point that leaves a law's domain does not take the
+    others with it, and a bad extrapolated start does not fail a point that has a solution.
     """
     lanes = np.arange(len(X))
     if len(X) > 1:
@@ -42,17 +43,24 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
     out = []
     for j in lanes:
         one = slice(j, j + 1)
-        try:
-            sol = solve_frequency(
-                params, eq, frequency_hz, X[one], y_guess=None if guess is None else guess[one],
-                h0=None if h is None else h[one], **_at(solver, frequency_hz),
-            )  # fmt: skip
-            out.append((lanes[one], sol, None))
-        except _POINT_ERRORS as exc:
-            if on_failure == "raise":
-                raise
-            text = str(exc) if isinstance(exc, DomainError) else f"{type(exc).__name__}: {exc}"
-            out.append((lanes[one], None, " ".join(text.split())))
+        # from the continuation's start, then (if that fails) from rest, as the first
+        # frequency starts: an extrapolated start can itself leave a law's domain
+        starts = [None] if guess is None else [guess[one], None]
+        for k, y0 in enumerate(starts):
+            try:
+                sol = solve_frequency(
+                    params, eq, frequency_hz, X[one], y_guess=y0,
+                    h0=None if h is None or y0 is None else h[one], **_at(solver, frequency_hz),
+                )  # fmt: skip
+                out.append((lanes[one], sol, None))
+                break
+            except _POINT_ERRORS as exc:
+                if on_failure == "raise":
+                    raise
+                if k == len(starts) - 1:
+                    text = (str(exc) if isinstance(exc, DomainError)
+                            else f"{type(exc).__name__}: {exc}")  # fmt: skip
+                    out.append((lanes[one], None, " ".join(text.split())))
     return out
 
 
