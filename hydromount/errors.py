@@ -10,10 +10,12 @@ from dataclasses import dataclass
 from os import PathLike
 
 __all__ = [
+    "ConvergenceWarning",
     "DomainError",
     "IdentifiabilityWarning",
     "InputError",
     "LeftOutRow",
+    "MetadataWarning",
     "RangeWarning",
 ]
 
@@ -70,6 +72,14 @@ class DomainError(RuntimeError):
 
 class RangeWarning(UserWarning):
     """The simulated state left the data range a law was fitted on."""
+
+
+class ConvergenceWarning(RuntimeWarning):
+    """A periodic steady state (or a sweep point) did not meet its tolerance; says which."""
+
+
+class MetadataWarning(UserWarning):
+    """A file's metadata disagrees with its data (e.g. the amplitude line against the fitted x)."""
 
 
 class IdentifiabilityWarning(UserWarning):

@@ -28,36 +28,12 @@ import logging
 import os
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from pathlib import Path
 from typing import Any
 
+from .datasets.atomic import atomic_path  # the one temp-name-then-rename writer (re-exported)
 from .errors import InputError
 
 __all__ = ["atomic_path", "check_scheduler", "run_tasks"]
-
-
-@contextlib.contextmanager
-def atomic_path(path: str | Path) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; rename it onto ``path`` when the block succeeds.
-
-    On any exception (``KeyboardInterrupt`` included) the temporary file is removed and
-    ``path`` is left as it was, so a reader never sees a half-written file.
-
-    >>> import tempfile
-    >>> d = Path(tempfile.mkdtemp())
-    >>> with atomic_path(d / "a.txt") as tmp:
-    ...     _ = tmp.write_text("done")
-    >>> (d / "a.txt").read_text(), sorted(p.name for p in d.iterdir())
-    ('done', ['a.txt'])
-    """
-    path = Path(path)
-    tmp = path.with_name(f".{path.stem}.tmp{os.getpid()}{path.suffix}")  # suffix kept: formats
-    try:
-        yield tmp
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
 
 
 def check_scheduler(scheduler: Any, workers: int | None = None) -> None:

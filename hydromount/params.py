@@ -435,6 +435,8 @@ class MountParams:
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
     decoupler: Decoupler | None = None  # optional [decoupler] (DESIGN.md, Model extensions)
+    #: The file it was read from, for errors found later (e.g. by the equilibrium).
+    file: str | None = field(default=None, compare=False, repr=False)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any], file: str | None = None) -> MountParams:
@@ -489,9 +491,14 @@ class MountParams:
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
-        return cls(
+        out = cls(
             fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, decoupler
         )
+        object.__setattr__(out, "file", file)  # (frozen; not part of the set's identity)
+        from .plausibility import check_params  # (plausibility reads MountParams' fields)
+
+        check_params(out, file)
+        return out
 
     def to_dict(self) -> dict:
         """The parameter file as a TOML-ready table (inverse of :meth:`from_dict`)."""

@@ -32,6 +32,7 @@ from ..datasets.provenance import merged_metadata
 from ..datasets.track import TrackData
 from ..errors import InputError, LeftOutRow
 from ..params import TrackPath
+from ..plausibility import check_track
 from ._track_solvers import confidence_intervals, fit_linear, fit_power, model
 
 __all__ = ["LAWS", "WEIGHTS", "TrackFit", "fit_track", "summarize"]
@@ -343,6 +344,8 @@ def fit_track(
         datas = [datas]
     if not datas:
         raise InputError("no track files given")
+    for d in datas:
+        check_track(d)  # plausible length, area, density; finite q, Δp (names file and row)
     return [_fit_one(group, law, weights, confidence) for group in _group(datas).values()]
 
 
@@ -372,8 +375,22 @@ def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> Trac
             f"{where}: {len(q)} usable rows for {n_coef} coefficients: need at least {n_coef + 1}",
             file=first.source,
         )
+    distinct = np.unique(np.abs(q))
+    if law != "quadratic" and len(distinct) < n_coef:  # k and n (or a and b) from one |q|
+        raise InputError(
+            f"{where}: the {law} law has {n_coef} coefficients but the readings have "
+            f"{len(distinct)} distinct |q| ({distinct[0]:.4g} lpm): a curve needs at least "
+            f"{n_coef} flows",
+            file=", ".join(sorted({str(d.source) for d in group})),
+        )
     if law == "power":
-        keys, beta, cov, result = fit_power(q, dp, weights, where)
+        try:
+            keys, beta, cov, result = fit_power(q, dp, weights, where)
+        except InputError as exc:  # name the file(s), as every other error here does
+            if exc.file is not None:
+                raise
+            files = ", ".join(sorted({str(d.source) for d in group}))
+            raise InputError(exc.message, file=files) from None
     else:
         keys, beta, cov, result = fit_linear(law, q, dp, weights)
     coefs = {k: float(v) for k, v in zip(keys, beta, strict=True)}

@@ -10,9 +10,7 @@ each file with a short sha256.
 from __future__ import annotations
 
 import html
-import os
 import pickle
-import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -21,6 +19,7 @@ from typing import Any
 import tomli_w
 
 from .. import __version__
+from ..datasets.atomic import atomic_path
 from ..datasets.manifest import Manifest
 from ..datasets.provenance import now_iso, sha256
 from .html import Page, figure_png, format_value
@@ -34,20 +33,10 @@ PASS, FAIL, ERROR = "pass", "fail", "error"
 
 @contextmanager
 def written(path: Path) -> Iterator[Path]:
-    """Yield a temporary name beside ``path``; rename it to ``path`` once the block succeeds,
-    so that an interrupted run leaves no partial file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
-    try:
-        yield Path(tmp)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would hide the report from the team
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    """A temporary name beside ``path``, renamed to it once the block succeeds (an interrupted
+    run leaves no partial file): :func:`hydromount.datasets.atomic.atomic_path`."""
+    with atomic_path(path) as tmp:
+        yield tmp
 
 
 def keep_figure(outcome: Any, alt: str, fig: Any) -> None:

@@ -14,14 +14,28 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..datasets.sweepfile import write_sweep
-from ..errors import DomainError, RangeWarning
+from ..errors import RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
 from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
-from .solve import range_problems, solve_frequency
+from .solve import range_problems
+from .sweep_points import (
+    STATUS_FAILED,
+    STATUS_NOT_CONVERGED,
+    STATUS_OK,
+    solve_points,
+    warn_status,
+)
 
-__all__ = ["SweepResult", "plot_sweeps", "sweep"]
+__all__ = [
+    "STATUS_FAILED",
+    "STATUS_NOT_CONVERGED",
+    "STATUS_OK",
+    "SweepResult",
+    "plot_sweeps",
+    "sweep",
+]
 
 
 @dataclass
@@ -40,6 +54,9 @@ class SweepResult:
     converged, cycles, delta_F, steps : numpy.ndarray, shape (nf, na)
         Convergence per point: met ``tol``, cycles integrated, last cycle-to-cycle change of
         F_T, accepted steps of the last cycle.
+    status : numpy.ndarray of str, shape (nf, na)
+        ``ok``, ``not-converged`` or ``failed: <reason>`` per point (a failed point's K, φ_K,
+        F_T0, Q, p1 are NaN).
     tol : float
     seconds : float
         Wall time of the sweep [s].
@@ -64,15 +81,25 @@ class SweepResult:
     seconds: float
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
-    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
-    evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
+    status: np.ndarray | None = None
     gas_mean: np.ndarray | None = None  # (nf, na) the gas model's mean free air [m^3]
     vapour_pressure_pa: float = field(default_factory=vapour_pressure)
+    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
+    evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
+
+    def __post_init__(self) -> None:
+        if self.status is None:
+            self.status = np.where(self.converged, STATUS_OK, STATUS_NOT_CONVERGED).astype(object)
 
     @property
     def cavitation(self) -> np.ndarray:
         """(nf, na) True where p1 reaches the vapour pressure (:func:`.cavitation.cavitates`)."""
         return cavitates(self.p1_min, self.vapour_pressure_pa)
+
+    def status_counts(self) -> dict[str, int]:
+        """How many points are ``ok``, ``not-converged`` and ``failed``."""
+        kinds = [str(v).split(":")[0] for v in self.status.ravel()]
+        return {k: kinds.count(k) for k in (STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED)}
 
     @property
     def values(self) -> dict[str, np.ndarray]:
@@ -103,17 +130,18 @@ class SweepResult:
         return out
 
     def to_csv(self, path):
-        """Write the ``sweep`` CSV (DESIGN.md) with provenance metadata; returns the path."""
+        """Write the ``sweep`` CSV (docs/formats.md) with provenance metadata; returns the path."""
         meta = {"source": "predicted", "generator": "hydromount sweep"}
         if self.params_name:
             meta["params"] = self.params_name
         meta["tol"] = f"{self.tol:g}"
         meta["converged"] = f"{int(self.converged.sum())} of {self.converged.size} points"
+        meta["status"] = ", ".join(f"{n} {k}" for k, n in self.status_counts().items())
         meta["vapour_pressure"] = f"{self.vapour_pressure_pa / 1e3:g} kPa"
         meta["cavitation"] = f"{int(self.cavitation.sum())} of {self.cavitation.size} points"
         meta.update(self.metadata)
         extra = [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
-        return write_sweep(path, self.values, meta, extra)
+        return write_sweep(path, self.values, meta, extra, status=list(self.status.ravel()))
 
     def __repr__(self) -> str:
         from .._frames import short_repr
@@ -136,7 +164,7 @@ class SweepResult:
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""
-        i, j = np.unravel_index(np.argmax(self.phi_K), self.phi_K.shape)
+        i, j = _argmax(self.phi_K)
         return {
             "params": self.params_name,
             "points": int(self.K.size),
@@ -145,20 +173,34 @@ class SweepResult:
             "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
                               len(self.amplitudes_m)],
             "converged_points": int(self.converged.sum()),
+            "status": self.status_counts(),
             "cavitation_points": int(self.cavitation.sum()),
             "vapour_pressure_kPa": self.vapour_pressure_pa / 1e3,
-            "max_delta_F": float(d) if np.isfinite(d := self.delta_F.max()) else None,
+            "failed": [
+                {"frequency_Hz": float(self.frequencies_hz[i]),
+                 "amplitude_mm": float(self.amplitudes_m[j] * 1e3),
+                 "status": str(self.status[i, j])}
+                for i, j in zip(*np.nonzero(self.failed), strict=True)
+            ],
+            "max_delta_F": _finite_max(self.delta_F),
             "tol": self.tol,
-            "peak_phi_K_deg": float(np.degrees(self.phi_K[i, j])),
+            "peak_phi_K_deg": _finite_max(np.degrees(self.phi_K)),
             "peak_phi_K_frequency_Hz": float(self.frequencies_hz[i]),
             "peak_phi_K_amplitude_mm": float(self.amplitudes_m[j] * 1e3),
             "seconds": self.seconds,
         }  # fmt: skip
 
+    @property
+    def failed(self) -> np.ndarray:
+        """(nf, na) bool: points without a result (status ``failed: …``)."""
+        return np.array([str(v).startswith(STATUS_FAILED) for v in self.status.ravel()]).reshape(
+            self.status.shape
+        )
+
     def peak_loss_angle(self, amplitude_index: int = -1) -> tuple[float, float]:
         """(f̂_φ [Hz], φ̂_K [rad]) of one amplitude's curve: the peak loss angle and where."""
         col = self.phi_K[:, amplitude_index]
-        i = int(np.argmax(col))
+        i = int(np.nanargmax(col)) if np.isfinite(col).any() else 0
         return float(self.frequencies_hz[i]), float(col[i])
 
     def summary(self) -> str:
@@ -167,9 +209,15 @@ class SweepResult:
             f"sweep of {self.params_name or 'mount'}: {d['points']} points "
             f"({len(self.frequencies_hz)} frequencies × {len(self.amplitudes_m)} amplitudes) in "
             f"{self.seconds:.2f} s; {d['converged_points']} converged (tol {self.tol:.0e}, "
-            f"largest cycle-to-cycle change of F_T {self.delta_F.max():.1e}); peak loss angle "
-            f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
-            f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
+            f"largest cycle-to-cycle change of F_T {d['max_delta_F'] or np.nan:.1e}); "
+            + ", ".join(f"{n} {k}" for k, n in d["status"].items())
+            + "; peak loss angle "
+            + (
+                f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
+                f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
+                if d["peak_phi_K_deg"] is not None
+                else "none (no point has a result)"
+            )
         )
 
     def plot(self, path=None, others=(), labels=None):
@@ -195,6 +243,20 @@ def _predict(f_prev, ys, f_next):
     return out
 
 
+def _finite_max(a: np.ndarray) -> float | None:
+    """The largest finite entry, or None (failed points are NaN)."""
+    finite = np.asarray(a)[np.isfinite(a)]
+    return float(finite.max()) if finite.size else None
+
+
+def _argmax(a: np.ndarray) -> tuple[int, int]:
+    """Index of the largest finite entry (failed points are NaN); (0, 0) if there is none."""
+    if not np.isfinite(a).any():
+        return 0, 0
+    i, j = np.unravel_index(np.nanargmax(a), a.shape)
+    return int(i), int(j)
+
+
 def plot_sweeps(results, path=None, labels=None):
     """Overlay several sweeps (e.g. channel codes N and A, Fig. 10) on one K/φ_K figure."""
     from .plots import plot_sweep_results
@@ -214,6 +276,7 @@ def sweep(
     max_cycles: int = 60,
     equilibrium_method: str = "paper",
     backend: str | None = None,
+    on_failure: str = "flag",
 ) -> SweepResult:
     """Steady states over a frequency × amplitude map.
 
@@ -229,6 +292,10 @@ def sweep(
         Show a tqdm progress bar on stderr (the CLI turns it on for a terminal only).
     harmonics, tol, rtol, max_cycles, equilibrium_method, backend
         As for :func:`~hydromount.simulate.steady_state`.
+    on_failure : {"flag", "raise"}, optional
+        A point whose integration fails (V2 leaves its domain, the step control gives up):
+        ``"flag"`` (default) keeps the rest of the map and marks the point ``failed: …`` in
+        ``status``; ``"raise"`` raises the :class:`DomainError` (what a fit wants).
 
     Returns
     -------
@@ -237,33 +304,41 @@ def sweep(
     Raises
     ------
     DomainError
-        A state leaves a law's domain (V2 ≤ 0).
+        No static equilibrium; with ``on_failure="raise"``, a point's state leaves a law's
+        domain (V2 ≤ 0).
 
     Warns
     -----
     RangeWarning
         Once per law whose fitted range the map leaves (with the worst point).
+    ConvergenceWarning
+        Once if points did not converge (how many, and the worst), once if points failed
+        (how many, and the first reason).
     """
     f = np.sort(np.unique(np.asarray(frequencies_hz, float)))
     X = np.asarray(amplitudes_m, float).ravel()
-    if f.size == 0 or X.size == 0 or not (f > 0).all() or not (X > 0).all():
-        raise ValueError("frequencies and amplitudes must be non-empty and positive")
+    if f.size == 0 or X.size == 0 or not (np.isfinite(f).all() and np.isfinite(X).all()):
+        raise ValueError("frequencies and amplitudes must be non-empty and finite")
+    if not ((f > 0).all() and (X > 0).all()):
+        raise ValueError("frequencies and amplitudes must be positive")
+    if on_failure not in ("flag", "raise"):
+        raise ValueError(f"on_failure must be 'flag' or 'raise', got {on_failure!r}")
     eq = equilibrium(params, equilibrium_method)
     nf, na, J = len(f), len(X), len(params.track)
-    K = np.empty((nf, na))
-    phi = np.empty((nf, na))
-    f0 = np.empty((nf, na))
-    Q = np.empty((nf, na, J), complex)
-    pmin, pmax = np.empty((nf, na)), np.empty((nf, na))
-    conv = np.empty((nf, na), bool)
-    cyc = np.empty((nf, na), int)
-    dlt = np.empty((nf, na))
-    steps = np.empty((nf, na), int)
-    x_d = np.empty((nf, na)) if params.decoupler is not None else None
+    K = np.full((nf, na), np.nan)
+    phi = np.full((nf, na), np.nan)
+    f0 = np.full((nf, na), np.nan)
+    Q = np.full((nf, na, J), np.nan, complex)
+    pmin, pmax = np.full((nf, na), np.nan), np.full((nf, na), np.nan)
+    conv = np.zeros((nf, na), bool)
+    cyc = np.zeros((nf, na), int)
+    dlt = np.full((nf, na), np.nan)
+    steps = np.zeros((nf, na), int)
+    status = np.full((nf, na), STATUS_OK, dtype=object)
+    x_d = np.full((nf, na), np.nan) if params.decoupler is not None else None
+    gas = np.full((nf, na), np.nan) if params.upper_chamber.gas is not None else None
     evals = np.zeros((nf, na, 2), np.int64)
-    gas = np.empty((nf, na)) if params.upper_chamber.gas is not None else None
     worst: dict[str, tuple[float, str]] = {}
-    iterator = range(nf)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -272,35 +347,43 @@ def sweep(
     t0 = time.perf_counter()
     ys: list[np.ndarray] = []
     h = None
+    solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
+                  reuse=True)  # fmt: skip
     try:
-        for i in iterator:
+        for i in range(nf):
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            try:
-                sol = solve_frequency(
-                    params, eq, f[i], X, y_guess=guess, h0=h, harmonics=harmonics, tol=tol,
-                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
-                )  # fmt: skip
-            except DomainError:  # a far extrapolation (coarse map) left the laws' domain
-                if len(ys) < 2:
-                    raise
-                sol = solve_frequency(
-                    params, eq, f[i], X, y_guess=ys[-1], h0=h, harmonics=harmonics, tol=tol,
-                    rtol=rtol, max_cycles=max_cycles, backend=backend, reuse=True,
-                )  # fmt: skip
-            ys = [*ys[-(PREDICTOR_ORDER):], sol.y0]
-            h = sol.h_next
-            K[i], phi[i], f0[i], Q[i] = sol.K, sol.phi_K, sol.coef[:, 0], sol.Q
-            pmin[i] = sol.extremes[:, 0, kernel.EXT_P1MIN]
-            pmax[i] = sol.extremes[:, 0, kernel.EXT_P1MAX]
-            conv[i], cyc[i], dlt[i], steps[i] = sol.converged, sol.cycles, sol.delta_F, sol.steps
-            if x_d is not None:
-                x_d[i] = sol.amplitude_of("x_d")
-            evals[i] = sol.evaluations
-            if gas is not None:
-                gas[i] = sol.gas_mean_m3()
-            for key, excess, message in range_problems(params, sol):
-                if key not in worst or excess > worst[key][0]:
-                    worst[key] = (excess, message)
+            parts = solve_points(params, eq, f[i], X, guess, h, on_failure, solver)
+            y_next = None if guess is None else np.array(guess, float)
+            h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+            for lanes, sol, reason in parts:
+                if sol is None:  # a failed point: no result; the next frequency starts afresh
+                    status[i, lanes] = f"{STATUS_FAILED}: {reason}"
+                    continue
+                if y_next is None:  # (the state's size is the model's: from the solution)
+                    y_next = np.zeros((na, sol.y0.shape[1]))
+                y_next[lanes], h_next[lanes] = sol.y0, sol.h_next
+                K[i, lanes], phi[i, lanes], f0[i, lanes], Q[i, lanes] = (
+                    sol.K,
+                    sol.phi_K,
+                    sol.coef[:, 0],
+                    sol.Q,
+                )
+                pmin[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MIN]
+                pmax[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MAX]
+                conv[i, lanes], cyc[i, lanes] = sol.converged, sol.cycles
+                dlt[i, lanes], steps[i, lanes] = sol.delta_F, sol.steps
+                if x_d is not None:
+                    x_d[i, lanes] = sol.amplitude_of("x_d")
+                evals[i, lanes] = sol.evaluations
+                if gas is not None:
+                    gas[i, lanes] = sol.gas_mean_m3()
+                status[i, lanes] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
+                for key, excess, message in range_problems(params, sol):
+                    if key not in worst or excess > worst[key][0]:
+                        worst[key] = (excess, message)
+            if y_next is not None:  # (else every point failed: continue from the last)
+                ys = [*ys[-PREDICTOR_ORDER:], y_next]
+            h = h_next
             if bar is not None:
                 bar.update(1)
     finally:
@@ -309,25 +392,10 @@ def sweep(
     seconds = time.perf_counter() - t0
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
-    return SweepResult(
-        params.name,
-        f,
-        X,
-        K,
-        phi,
-        f0,
-        Q,
-        pmin,
-        pmax,
-        conv,
-        cyc,
-        dlt,
-        steps,
-        tol,
-        seconds,
-        eq,
-        X_d=x_d,
-        evaluations=evals,
-        gas_mean=gas,
+    result = SweepResult(
+        params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
+        status=status, X_d=x_d, evaluations=evals, gas_mean=gas,
         vapour_pressure_pa=vapour_pressure(params),
-    )
+    )  # fmt: skip
+    warn_status(result)
+    return result
