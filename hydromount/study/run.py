@@ -81,7 +81,7 @@ def run_variant(task: tuple[MountParams, Variant, np.ndarray, np.ndarray]) -> Va
         h: np.asarray(values[name], float).ravel() * scale if name in values else np.full(n, np.nan)
         for h, (name, _u, _q, scale) in zip(SWEEP_HEADERS, SWEEP_COLUMNS, strict=True)
     }
-    status = ["ok" if c else "not-converged" for c in result.converged.ravel()]
+    status = [str(s) for s in result.status.ravel()]  # ok, not-converged or failed: … (sweep)
     msgs = [str(w.message) for w in caught if issubclass(w.category, RangeWarning)]
     return VariantRun(variant.index, variant.key, cols, status, time.perf_counter() - t0, msgs)
 

@@ -99,8 +99,11 @@ def test_not_converged_is_a_warning_in_the_api_and_on_stderr(capsys):
         r = sweep(n, [15.0], [0.5e-3, 1e-3], max_cycles=2)
     assert list(r.status.ravel()) == ["not-converged", "not-converged"]
     args = ["simulate", "kim-singh-1993-N", "--frequency", "15", "--amplitude", "0.5"]
-    assert main(args) == 0  # (converges at the default max_cycles: nothing on stderr)
-    assert "warning" not in capsys.readouterr().err
+    assert main(args) == 0  # (converges at the default max_cycles: no convergence warning;
+    # the cavitation warning of 15 Hz, 0.5 mm -- p1 falls to 3 kPa -- is issue 9's and stays)
+    err = capsys.readouterr().err
+    assert "converge" not in err
+    assert "cavitation" in err
 
 
 def test_randomized_parameters_never_raise():
