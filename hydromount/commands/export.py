@@ -27,7 +27,8 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
                 "'hydromount compare' reads back, with the parameter file's provenance in its "
                 "metadata lines. --format fmu: an FMI 2.0 co-simulation FMU of the nonlinear "
                 "time-domain model (input x [m] from the static equilibrium, up positive; "
-                "outputs F_T [N], p1 [Pa]; the parameter file's values as parameters); the "
+                "outputs F_T [N], p1 [Pa], and x_d [m] with a decoupler, n [m^3] with the gas "
+                "model; the parameter file's values as parameters); the "
                 "importing tool needs a Python with hydromount installed. See docs/export.md."
             ),
         )
@@ -65,6 +66,7 @@ def _run_export(args: argparse.Namespace) -> int:
 
 def _run_fmu(args: argparse.Namespace, params) -> int:
     from ..export import write_fmu
+    from ..export.stepper import outputs_of
 
     if args.frequency or args.amplitude:
         raise InputError(
@@ -83,18 +85,20 @@ def _run_fmu(args: argparse.Namespace, params) -> int:
         "fmi_version": "2.0",
         "kind": "co-simulation",
         "inputs": {"x": "m"},
-        "outputs": {"F_T": "N", "p1": "Pa"},
+        "outputs": {o.name: o.unit for o in outputs_of(params)},
         "parameters": len(params.numeric_paths()) + 2,
         "needs": f"Python with hydromount {__version__} installed (pythonfmu runs it)",
     }
-    text = (
-        f"FMI 2.0 co-simulation FMU written to {out}\n"
-        "  input   x   [m]   stroke from the static equilibrium, up positive\n"
-        "  output  F_T [N]   transmitted force about the preload (Eq. 14)\n"
-        "  output  p1  [Pa]  upper chamber pressure, absolute\n"
-        f"  {data['parameters']} parameters (the parameter file's entries, rubber_frequency_Hz, "
-        "input_extrapolation)\n"
-        f"  runs in: {data['needs']}"
-    )
+    lines = [
+        f"FMI 2.0 co-simulation FMU written to {out}",
+        "  input   x   [m]   stroke from the static equilibrium, up positive",
+    ]
+    for o in outputs_of(params):
+        what = o.description.rsplit(" [", 1)[0]
+        lines.append(f"  output  {o.name:<3} {'[' + o.unit + ']':<5} {what}")
+    lines.append(f"  {data['parameters']} parameters (the parameter file's entries, "
+                 "rubber_frequency_Hz, input_extrapolation)")  # fmt: skip
+    lines.append(f"  runs in: {data['needs']}")
+    text = "\n".join(lines)
     _emit(args, text, data)
     return EXIT_OK

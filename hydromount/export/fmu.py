@@ -3,9 +3,11 @@
 :func:`write_fmu` writes a script that subclasses :class:`~hydromount.export.slave.MountSlave`
 and the parameter file into the FMU's ``resources/``, lets pythonfmu package them with its
 binaries (shipped in its wheel: ``linux64`` and ``win64``), and then completes pythonfmu's
-``modelDescription.xml``: units of ``x``, ``F_T`` and ``p1`` with their unit definitions, the
-outputs' direct dependence on ``x``, and the ``ModelStructure/InitialUnknowns`` that FMI 2.0
-requires for outputs computed at initialization (pythonfmu writes none, which
+``modelDescription.xml``: units of ``x`` and of the outputs (``F_T``, ``p1``, and ``x_d``, ``n``
+where the model has them: :func:`~hydromount.export.stepper.outputs_of`) with their unit
+definitions, the outputs' dependence on ``x`` (F_T and p1 directly; x_d and n are states, with
+no direct dependence), and the ``ModelStructure/InitialUnknowns`` that FMI 2.0 requires for
+outputs computed at initialization (pythonfmu writes none, which
 ``fmpy.validation.validate_fmu`` reports).
 """
 
@@ -22,6 +24,7 @@ from .. import __version__
 from ..datasets.paramfile import save_params
 from ..params import MountParams
 from .slave import PARAMS_FILE, fmi_name
+from .stepper import outputs_of
 
 __all__ = ["MODEL_IDENTIFIER", "write_fmu"]
 
@@ -54,13 +57,16 @@ class {MODEL_IDENTIFIER}(MountSlave):
     """The hydraulic engine mount of resources/{PARAMS_FILE}."""
 '''
 
-#: Units of the interface: name -> (unit, SI base-unit exponents).
-_UNITS = {
-    "x": ("m", {"m": "1"}),
-    "F_T": ("N", {"kg": "1", "m": "1", "s": "-2"}),
-    "p1": ("Pa", {"kg": "1", "m": "-1", "s": "-2"}),
-    "rubber_frequency_Hz": ("Hz", {"s": "-1"}),
+#: The interface's units: FMI unit name -> SI base-unit exponents.
+_BASE_UNITS = {
+    "m": {"m": "1"},
+    "N": {"kg": "1", "m": "1", "s": "-2"},
+    "Pa": {"kg": "1", "m": "-1", "s": "-2"},
+    "m3": {"m": "3"},
+    "Hz": {"s": "-1"},
 }
+#: Units of the variables that are not outputs (those come with :func:`outputs_of`).
+_UNITS = {"x": "m", "rubber_frequency_Hz": "Hz"}
 
 
 def write_fmu(params: MountParams, path: str | Path, *, source: str | None = None) -> Path:
@@ -97,48 +103,55 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
         try:
             starts = {fmi_name(p): params.get(p) for p in params.numeric_paths()}
             what = f"{name} (from {source})" if source else name
-            _complete(Path(raw), partial, what, starts)
+            _complete(Path(raw), partial, what, starts, outputs_of(params))
             os.replace(partial, out)
         finally:
             partial.unlink(missing_ok=True)
     return out
 
 
-def _complete(raw: Path, out: Path, what: str, starts: dict[str, float]) -> None:
+def _complete(raw: Path, out: Path, what: str, starts: dict[str, float], outputs) -> None:
     """Copy the FMU, completing its modelDescription.xml (module notes)."""
     with zipfile.ZipFile(raw) as zin, zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as zout:
         for item in zin.infolist():
             data = zin.read(item.filename)
             if item.filename == "modelDescription.xml":
-                data = _description(data, what, starts)
+                data = _description(data, what, starts, outputs)
             elif "__pycache__" in item.filename:
                 continue
             zout.writestr(item, data)
 
 
-def _description(xml: bytes, what: str, starts: dict[str, float]) -> bytes:
+def _description(xml: bytes, what: str, starts: dict[str, float], outputs) -> bytes:
     root = ET.fromstring(xml)
     root.set("description", f"{root.get('description', '')}. Parameters: {what}.")
     root.set("generationTool", f"hydromount {__version__} with {root.get('generationTool')}")
     variables = root.find("ModelVariables")
     index = {sv.get("name"): i + 1 for i, sv in enumerate(variables)}
+    units = {**_UNITS, **{o.name: o.unit for o in outputs}}
     for sv in variables:
-        if sv.get("name") in _UNITS:
-            sv[0].set("unit", _UNITS[sv.get("name")][0])
+        if sv.get("name") in units:
+            sv[0].set("unit", units[sv.get("name")])
         if sv.get("name") in starts:  # pythonfmu writes 16 digits; a double needs 17
             sv[0].set("start", repr(starts[sv.get("name")]))
-    units = ET.Element("UnitDefinitions")
-    for unit, base in dict(_UNITS.values()).items():
-        ET.SubElement(ET.SubElement(units, "Unit", name=unit), "BaseUnit", base)
+    definitions = ET.Element("UnitDefinitions")
+    for unit in dict.fromkeys(units.values()):
+        ET.SubElement(ET.SubElement(definitions, "Unit", name=unit), "BaseUnit", _BASE_UNITS[unit])
     # UnitDefinitions come before LogCategories and ModelVariables (FMI 2.0 schema order)
-    root.insert(list(root).index(root.find("CoSimulation")) + 1, units)
+    root.insert(list(root).index(root.find("CoSimulation")) + 1, definitions)
     structure = root.find("ModelStructure")
     for child in list(structure):
         structure.remove(child)
-    outputs = ET.SubElement(structure, "Outputs")
+    out_el = ET.SubElement(structure, "Outputs")
     initial = ET.SubElement(structure, "InitialUnknowns")
-    for name in ("F_T", "p1"):  # both depend on x directly, on the state and the parameters
-        ET.SubElement(outputs, "Unknown", index=str(index[name]), dependencies=str(index["x"]),
-                      dependenciesKind="dependent")  # fmt: skip
-        ET.SubElement(initial, "Unknown", index=str(index[name]))
+    for o in outputs:
+        # F_T, p1 depend on x directly (and on the state); x_d, n on the state only (an empty
+        # list: none of the inputs)
+        deps = (
+            {"dependencies": str(index["x"]), "dependenciesKind": "dependent"}
+            if o.direct
+            else {"dependencies": "", "dependenciesKind": ""}
+        )
+        ET.SubElement(out_el, "Unknown", index=str(index[o.name]), **deps)
+        ET.SubElement(initial, "Unknown", index=str(index[o.name]))
     return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")

@@ -6,7 +6,9 @@ script and calls the slave.  So the importing tool needs a Python with hydromoun
 (see ``docs/export.md``).
 
 Interface: input ``x`` [m] (stroke from the static equilibrium, up positive); outputs ``F_T``
-[N] (Eq. 14, the dynamic force on the base about the preload) and ``p1`` [Pa] (absolute, Eq. 26);
+[N] (Eq. 14, the dynamic force on the base about the preload) and ``p1`` [Pa] (absolute, Eq. 26),
+and where the model has them the decoupler plate's travel ``x_d`` [m] and the gas model's free
+air ``n`` [m^3] (:func:`~hydromount.export.stepper.outputs_of`);
 every numeric entry of the parameter file as a parameter, named by its dotted path with list
 indices in brackets (``track.paths[0].length_cm``); ``rubber_frequency_Hz`` (where a rubber
 table's k_r(f), b_r(f) are taken) and ``input_extrapolation`` (order of the polynomial through
@@ -28,7 +30,7 @@ from .. import __version__
 from ..datasets.paramfile import read_toml
 from ..errors import DomainError
 from ..params import MountParams
-from .stepper import DEFAULT_RTOL, TimeStepper
+from .stepper import DEFAULT_RTOL, TimeStepper, outputs_of
 
 __all__ = ["DEFAULT_EXTRAPOLATION", "PARAMS_FILE", "MountSlave", "fmi_name"]
 
@@ -70,7 +72,8 @@ class MountSlave(Fmi2Slave):
     description = (
         "Hydraulic engine mount with an inertia track (Kim & Singh's nonlinear lumped model, "
         "hydromount): input x [m] from the static equilibrium, up positive; outputs F_T [N] "
-        "(dynamic transmitted force about the preload, Eq. 14) and p1 [Pa] (absolute)"
+        "(dynamic transmitted force about the preload, Eq. 14) and p1 [Pa] (absolute); with a "
+        "decoupler also x_d [m], with the gas model n [m^3]"
     )
 
     def __init__(self, **kwargs: Any) -> None:
@@ -93,12 +96,10 @@ class MountSlave(Fmi2Slave):
         reg(Real("x", causality=Fmi2Causality.input, variability=Fmi2Variability.continuous,
                  start=0.0, description="stroke from the static equilibrium, up positive [m]",
                  getter=lambda: self.x, setter=self._set_x))  # fmt: skip
-        reg(Real("F_T", causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                 description="transmitted force about the preload, Eq. (14) [N]",
-                 getter=lambda: self._outputs()[0]))  # fmt: skip
-        reg(Real("p1", causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
-                 description="upper chamber pressure, absolute, Eq. (26) [Pa]",
-                 getter=lambda: self._outputs()[1]))  # fmt: skip
+        for out in outputs_of(self._base):  # F_T, p1, and x_d, n where the model has them
+            reg(Real(out.name, causality=Fmi2Causality.output,
+                     variability=Fmi2Variability.continuous, description=out.description,
+                     getter=lambda name=out.name: self._outputs()[name]))  # fmt: skip
         for path in self._paths:
             reg(Real(fmi_name(path), causality=Fmi2Causality.parameter,
                      variability=Fmi2Variability.fixed, start=self._values[path],
@@ -134,6 +135,7 @@ class MountSlave(Fmi2Slave):
         self._t = t0
         self._history: list[tuple[float, float]] = []  # (t, x) at past communication points
         self._x_out, self._xdot_out = self.x, 0.0
+        self._cache: tuple | None = None  # (t, x, xdot) and the outputs there
 
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
         self._t0 = float(start_time)
@@ -175,6 +177,12 @@ class MountSlave(Fmi2Slave):
         self._xdot_out = sum(k * c * h ** (k - 1) for k, c in enumerate(poly) if k)
         return True
 
-    def _outputs(self) -> tuple[float, float]:
-        F, p1 = self._stepper.outputs(self._x_out, self._xdot_out)
-        return (F, p1) if math.isfinite(F) else (math.nan, math.nan)
+    def _outputs(self) -> dict[str, float]:
+        """The outputs at the current state, input and velocity estimate (once per point)."""
+        key = (self._stepper.t, self._x_out, self._xdot_out)
+        if self._cache is None or self._cache[0] != key:
+            values = self._stepper.values(self._x_out, self._xdot_out)
+            if not all(math.isfinite(v) for v in values.values()):
+                values = dict.fromkeys(values, math.nan)
+            self._cache = (key, values)
+        return self._cache[1]

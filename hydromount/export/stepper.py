@@ -1,35 +1,44 @@
 """The time-domain model for an arbitrary stroke x(t): the one seam between the FMU and simulate.
 
 Everything the co-simulation unit needs from :mod:`hydromount.simulate` goes through
-:class:`TimeStepper`: the static state (:func:`hydromount.simulate.equilibrium`), the packed
-numbers (:func:`hydromount.simulate.model.system`), the right-hand side of the governing
-equations (:func:`hydromount.simulate.model.rhs`, Eqs. 19–26) and the outputs
-(:func:`~hydromount.simulate.model.upper_pressure`,
-:func:`~hydromount.simulate.model.transmitted_force`, Eqs. 14, 26).  The periodic kernel of
-:mod:`hydromount.simulate.kernel` integrates in phase for x = X sin θ only, so it cannot step an
-arbitrary input; the steps here are the same Dormand–Prince 5(4) pair with the same kind of
-error control, on the time axis, with x(t) linear over each step.
+:class:`TimeStepper`: the static state (:func:`hydromount.simulate.equilibrium`), the model's
+numbers and its layout of named states (:func:`hydromount.simulate.model.system`,
+:mod:`hydromount.simulate.spec`), and the compiled right-hand side of the model specification
+(:mod:`hydromount.simulate.rhs`: the base model's Eqs. 14, 19–26 and whichever optional
+components the parameter set has, the decoupler and the gas model), which writes dy/dt and
+the signals p1, p2, V1, V2, F_T of each evaluation.  The outputs are those signals, so the
+FMU uses the model's own laws (the gas model's consistent p1, the decoupler's volumes).
+
+The periodic kernel of :mod:`hydromount.simulate.kernel` integrates in phase for x = X sin θ
+only, so it cannot step an arbitrary input; the steps here are the same Dormand–Prince 5(4)
+pair with the same kind of error control, on the time axis, with x(t) a polynomial over each
+step.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import DomainError
 from ..params import MountParams
 from ..simulate import equilibrium
-from ..simulate.model import chamber_volumes, rhs, system, transmitted_force, upper_pressure
+from ..simulate.jit import build, default_backend
+from ..simulate.model import system
+from ..simulate.spec import N_ROWS_EXTRA, SIG_F, SIG_HEAD, SIG_P1, SIG_V1, SIG_V2, Layout
+from ..simulate.spec import layout as model_layout
 
-__all__ = ["DEFAULT_RTOL", "TimeStepper"]
+__all__ = ["DEFAULT_RTOL", "Output", "TimeStepper", "outputs_of"]
 
 #: Relative tolerance of the step control [-] (the periodic solver's default is of this order).
 DEFAULT_RTOL = 1e-8
 #: Stroke and frequency that set the states' absolute tolerance scales: 1 mm, 50 Hz.
 _X_REF_M, _W_REF = 1e-3, 2 * math.pi * 50.0
 
-# Dormand–Prince 5(4): nodes, stage weights, 5th-order weights, error weights (b5 - b4)
+# Dormand–Prince 5(4): nodes, stage weights, error weights (b5 - b4)
 _C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
 _A = (
     (),
@@ -40,11 +49,64 @@ _A = (
     (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
     (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84),
 )
+_A_ROWS = tuple(np.array(row) for row in _A)
 _E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
 
 
+@dataclass(frozen=True)
+class Output:
+    """One output of the time-domain model (an FMU output variable).
+
+    Attributes
+    ----------
+    name, unit, description : str
+        The FMU variable's name, unit (FMI unit name) and description.
+    direct : bool
+        Whether it depends on the input x directly (F_T, p1), or on the state only (x_d, n).
+    value : callable(sig, y) -> float
+        Reads it from the right-hand side's signal vector ``sig`` and the state ``y``.
+    """
+
+    name: str
+    unit: str
+    description: str
+    direct: bool
+    value: Callable
+
+
+def outputs_of(params: MountParams | Layout) -> tuple[Output, ...]:
+    """The outputs of the model a parameter set asks for: F_T and p1 always, the decoupler
+    plate's travel ``x_d`` [m] and the gas model's free air ``n`` [m^3] where it has them.
+
+    Examples
+    --------
+    >>> from hydromount.datasets import load_params
+    >>> [o.name for o in outputs_of(load_params("kim-singh-1993-N-decoupler"))]
+    ['F_T', 'p1', 'x_d']
+    >>> [o.name for o in outputs_of(load_params("kim-singh-1993-N-gas"))]
+    ['F_T', 'p1', 'n']
+    """
+    lay = params if isinstance(params, Layout) else model_layout(params)
+    out = [
+        Output("F_T", "N", "transmitted force about the preload, Eq. (14) [N]", True,
+               lambda sig, y: sig[SIG_F]),
+        Output("p1", "Pa", "upper chamber pressure, absolute, Eq. (26)"
+               + (" (the gas model's consistent law)" if lay.has("gas") else "") + " [Pa]", True,
+               lambda sig, y: sig[SIG_P1]),
+    ]  # fmt: skip
+    if lay.has("decoupler"):
+        i = lay.slot("x_d")
+        out.append(Output("x_d", "m", "decoupler plate travel from its centre, up positive "
+                          "(toward chamber 1) [m]", False, lambda sig, y: y[i]))  # fmt: skip
+    if lay.has("gas"):
+        k = SIG_HEAD + lay.losses.index("gas_volume")  # the gas component writes n there
+        out.append(Output("n", "m3", "free air in the upper chamber, as its volume at p_atm "
+                          "(V-bar_air at rest) [m^3]", False, lambda sig, y: sig[k]))  # fmt: skip
+    return tuple(out)
+
+
 class TimeStepper:
-    """The mount's state (V, q_1 … q_J) stepped through time for a given stroke x(t).
+    """The mount's state (the model's layout) stepped through time for a given stroke x(t).
 
     Parameters
     ----------
@@ -58,13 +120,25 @@ class TimeStepper:
         Relative tolerance of the step control [-].
     equilibrium_method : {"paper", "exact"}, optional
         The static state (see :func:`hydromount.simulate.equilibrium`).
+    backend : {"numba", "python"}, optional
+        Of the compiled right-hand side (default :func:`hydromount.simulate.jit.default_backend`).
+
+    Attributes
+    ----------
+    state_names : tuple of str
+        The states in order, from the model's layout: ``V``, ``q_i1`` … ``q_iJ``, then
+        ``x_d``, ``v_d`` with a decoupler and ``dn`` with the gas model.
+    outputs_info : tuple of Output
+        What :meth:`values` returns (:func:`outputs_of`).
 
     Notes
     -----
-    The state starts at the static equilibrium (V = 0, q_j = 0, so V1 = V̄1, V2 = V̄2,
-    p1 = p2 = p̄) with x = 0 there.  :meth:`step` advances it over [t, t + h] with x(t) a
-    given polynomial over the step; :meth:`outputs` gives F_T (Eq. 14) and p1 (Eq. 26) for a
-    stroke and its velocity.
+    The state starts at the static equilibrium, x = 0 there: every state of the layout is
+    measured from the static state, so that is the zero vector (V = 0, q_j = 0 so V1 = V̄1,
+    V2 = V̄2 and p1 = p2 = p̄; the plate centred, x_d = v_d = 0; the free air at its static
+    amount, dn = n − V̄_air = 0).  :meth:`step` advances it over [t, t + h] with x(t) a given
+    polynomial over the step; :meth:`values` gives the outputs for a stroke and its velocity,
+    as the right-hand side's own signals.
 
     Examples
     --------
@@ -73,6 +147,8 @@ class TimeStepper:
     >>> F, p1 = st.outputs(0.0, 0.0)  # at rest: no dynamic force, p1 = p-bar
     >>> round(F, 9), round(p1 / 1e3, 3)
     (0.0, 116.487)
+    >>> st.state_names
+    ('V', 'q_i1', 'q_i2')
     """
 
     def __init__(
@@ -82,34 +158,49 @@ class TimeStepper:
         rubber_frequency_hz: float | None = None,
         rtol: float = DEFAULT_RTOL,
         equilibrium_method: str = "paper",
+        backend: str | None = None,
     ) -> None:
         if rubber_frequency_hz is None:
             freqs = params.rubber.frequency_Hz
             rubber_frequency_hz = float(freqs[0]) if freqs else 1.0
         self.equilibrium = equilibrium(params, equilibrium_method)
         self.system = system(params, rubber_frequency_hz, self.equilibrium)
-        n = 1 + self.system.n_paths
+        self.layout = self.system.layout
+        self.state_names = self.layout.state_names
+        self.outputs_info = outputs_of(self.layout)
+        n = self.layout.n_states
         self.rtol = float(rtol)
-        v_ref = self.system.piston_area_m2 * _X_REF_M
-        self._atol = self.rtol * np.array([v_ref] + [v_ref * _W_REF] * (n - 1))
+        # each state's own natural size at the reference stroke and frequency (the layout's)
+        self._atol = self.rtol * self.layout.scales(np.array([_X_REF_M]), _W_REF, self.system)[0]
+        self._rhs = build(self.layout.key, backend or default_backend()).rhs
+        self._f_buf = np.empty(n)
+        self._J = np.zeros((n + N_ROWS_EXTRA, n + 2))
+        self._sig = np.empty(SIG_HEAD + len(self.layout.losses))
         self.state = np.zeros(n)
         self.t = 0.0
         self._h = None  # the step size the control proposes next [s]
         self._k0 = None  # FSAL: (x, the derivative at the current state and that x), if known
 
+    def static_state(self) -> np.ndarray:
+        """The state at the static equilibrium: the layout's zero vector (class notes)."""
+        return np.zeros(self.layout.n_states)
+
     def reset(self) -> None:
         """Back to the static equilibrium at t = 0."""
-        self.state[:] = 0.0
+        self.state = self.static_state()
         self.t, self._h, self._k0 = 0.0, None, None
 
-    def _f(self, y: np.ndarray, x: float, t: float) -> np.ndarray:
-        v2 = self.system.V2_bar_m3 - y[0]  # Eq. (23)
-        if not v2 > 0.0:
+    def _eval(self, y: np.ndarray, x: float, xdot: float, t: float) -> np.ndarray:
+        """dy/dt at (y, x, ẋ) (the compiled right-hand side); its signals stay in ``_sig``."""
+        status = self._rhs(x, xdot, y, self.system.c, self.system.ic, self._f_buf, self._J,
+                           False, self._sig)  # fmt: skip
+        if status:
             raise DomainError(
                 "the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0 only; the "
-                f"state reaches V2 = {v2 * 1e6:.4g} cc at t = {t:.6g} s (x = {x * 1e3:.4g} mm)"
+                f"state reaches V2 = {self._sig[SIG_V2] * 1e6:.4g} cc at t = {t:.6g} s "
+                f"(x = {x * 1e3:.4g} mm, V1 = {self._sig[SIG_V1] * 1e6:.4g} cc)"
             )
-        return rhs(t, y, (x, 0.0), self.system)
+        return self._f_buf.copy()
 
     def step(self, h: float, x_poly) -> None:
         """Advance the state from t to t + h with x(t + s) = Σ_k c_k s^k over the step.
@@ -132,25 +223,37 @@ class TimeStepper:
             raise ValueError(f"the step must be positive, got {h} s")
         c = [float(v) for v in x_poly][::-1]  # highest order first
 
-        def x_at(s: float) -> float:
-            value = 0.0
-            for ck in c:  # Horner
+        def x_at(s: float) -> tuple[float, float]:
+            value = slope = 0.0
+            for ck in c:  # Horner, with the derivative
+                slope = slope * s + value
                 value = value * s + ck
-            return value
+            return value, slope
 
         y, s = self.state, 0.0
         dt = min(self._h or h, h)
         x_start = x_at(0.0)
         # FSAL: the last stage of the previous step is the first of this one if x is the same
-        k0 = self._k0[1] if self._k0 and self._k0[0] == x_start else self._f(y, x_start, self.t)
+        # (ẋ enters F_T alone, Eq. 14, not dy/dt)
+        if self._k0 and self._k0[0] == x_start[0]:
+            k0 = self._k0[1]
+        else:
+            k0 = self._eval(y, *x_start, self.t)
+        ks = np.empty((7, y.size))
         while s < h * (1 - 1e-12):
             free, dt = dt, min(dt, h - s)  # the proposal, and the step cut to the interval
-            k = [k0]
-            for i in range(1, 7):
-                yi = y + dt * sum(a * kj for a, kj in zip(_A[i], k, strict=False) if a)
-                k.append(self._f(yi, x_at(s + _C[i] * dt), self.t + s + _C[i] * dt))
+            ks[0] = k0
+            try:
+                for i in range(1, 7):
+                    yi = y + dt * (_A_ROWS[i] @ ks[:i])
+                    ks[i] = self._eval(yi, *x_at(s + _C[i] * dt), self.t + s + _C[i] * dt)
+            except DomainError:
+                if dt > 1e-6 * h:  # a trial stage left the domain: try a shorter step first
+                    dt *= 0.25
+                    continue
+                raise
             y_new = yi  # the 7th stage is the 5th-order solution (FSAL)
-            err = dt * sum(e * kj for e, kj in zip(_E, k, strict=True) if e)
+            err = dt * (_E @ ks)
             scale = self._atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
             ratio = float(np.sqrt(np.mean((err / scale) ** 2)))
             if not np.all(np.isfinite(y_new)) or not math.isfinite(ratio):
@@ -161,19 +264,25 @@ class TimeStepper:
                 continue
             if ratio <= 1.0:
                 s += dt
-                y, k0 = y_new, k[6]
+                y, k0 = y_new, ks[6].copy()
             dt *= min(5.0, max(0.2, 0.9 * ratio**-0.2)) if ratio > 0 else 5.0
             if ratio <= 1.0 and free > dt:
                 dt = free  # a step cut short by the interval does not shrink the next one
-        self.state, self._k0, self._h = y, (x_at(h), k0), dt
+        self.state, self._k0, self._h = y, (x_at(h)[0], k0), dt
         self.t += h
+
+    def values(self, x: float, xdot: float) -> dict[str, float]:
+        """The outputs (:attr:`outputs_info`) of the current state at stroke ``x`` [m] and
+        velocity ``xdot`` [m/s]: the right-hand side's signals (F_T of Eq. 14 about the
+        preload [N], p1 absolute [Pa]) and, where the model has them, x_d [m] and n [m^3]."""
+        self._eval(self.state, float(x), float(xdot), self.t)
+        return {o.name: float(o.value(self._sig, self.state)) for o in self.outputs_info}
 
     def outputs(self, x: float, xdot: float) -> tuple[float, float]:
         """(F_T [N], p1 [Pa]) of the current state at stroke ``x`` [m] and velocity ``xdot`` [m/s].
 
         F_T = k_r x + b_r ẋ + A_p (p̄ − p1) (Eq. 14) is the dynamic force on the base about the
-        preload; p1 is absolute (Eqs. 15, 26).
+        preload; p1 is absolute (Eqs. 15, 26; the gas model's consistent law where it has one).
         """
-        v1, _v2 = chamber_volumes(self.state[0], x, self.system)
-        p1 = float(upper_pressure(v1, self.system))
-        return float(transmitted_force(x, xdot, p1, self.system)), p1
+        v = self.values(x, xdot)
+        return v["F_T"], v["p1"]

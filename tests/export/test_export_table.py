@@ -96,3 +96,28 @@ def test_cli_table_and_bad_input(tmp_path, capsys):
     assert main(["export", NAME, "--format", "fmu", "-o", str(tmp_path / "m.zip")]) == 2
     assert main(["export", NAME, "--format", "table", "-o", str(out), "--amplitude", "x"]) == 2
     assert "--amplitude" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "name", ["kim-singh-1993-A", "kim-singh-1993-N-decoupler", "kim-singh-1993-N-gas"]
+)
+def test_table_of_every_other_builtin_set(tmp_path, capsys, name):
+    # the table of each model (the optional decoupler and gas model included) is its periodic
+    # steady state, read back by compare as the spectrum it re-simulates
+    out = tmp_path / "t.csv"
+    argv = ["export", name, "--format", "table", "-o", str(out), "--frequency", "16",
+            "--amplitude", "1", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    data = json.loads(capsys.readouterr().out)
+    ss = steady_state(load_params(name), 16.0, 1e-3)
+    # K and phi_K of the sweep against a steady state computed on its own (Eq. 34): two solves
+    # of one orbit from different starts, each converged to the periodicity tolerance 1e-7;
+    # measured up to 1.5e-8 relative in K and 7.5e-8 rad in phi_K, allowed ten times 1e-7
+    np.testing.assert_allclose(data["K_N_per_mm"], [ss.K_N_m * 1e-3], rtol=1e-6)
+    np.testing.assert_allclose(np.radians(data["phi_K_deg"]), [ss.phi_K_rad], atol=1e-6)
+    assert data["metadata"]["params_builtin"] == name
+    res = compare(out, name).to_dict()
+    assert res["points_compared"] == 1
+    # the file's 10 significant digits (see test_round_trip_through_compare)
+    assert abs(res["K_error_percent"]) <= 1e-7
+    assert abs(res["phi_error_deg"]) <= 1e-7

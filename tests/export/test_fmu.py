@@ -57,8 +57,8 @@ def test_fmu_is_valid(fmu):
     assert any(n.startswith("binaries/linux64/") for n in names)
 
 
-def _fmu_force(fmu, f, X, n, cycles, start_values=None):
-    """F_T of the FMU over the last cycle, x = X sin(2 pi f t) sampled n times per cycle."""
+def _fmu_run(fmu, f, X, n, cycles, start_values=None, outputs=("F_T", "p1")):
+    """The FMU's outputs over the last cycle, x = X sin(2 pi f t) sampled n times per cycle."""
     h = 1.0 / (f * n)
     t = np.arange(cycles * n + 1) * h
     signal = np.array(
@@ -66,11 +66,17 @@ def _fmu_force(fmu, f, X, n, cycles, start_values=None):
         dtype=[("time", float), ("x", float)],
     )
     res = simulate_fmu(
-        str(fmu), stop_time=t[-1], output_interval=h, input=signal, output=["F_T", "p1"],
+        str(fmu), stop_time=t[-1], output_interval=h, input=signal, output=list(outputs),
         start_values=start_values or {},
     )  # fmt: skip
     assert np.allclose(res["time"], t)
-    return res["F_T"][-n - 1 :], res["p1"][-n - 1 :]
+    return {name: res[name][-n - 1 :] for name in outputs}
+
+
+def _fmu_force(fmu, f, X, n, cycles, start_values=None):
+    """F_T and p1 of the FMU over the last cycle (:func:`_fmu_run`)."""
+    out = _fmu_run(fmu, f, X, n, cycles, start_values)
+    return out["F_T"], out["p1"]
 
 
 @pytest.mark.slow
@@ -91,6 +97,39 @@ def test_fmu_reproduces_simulate(fmu, f, cycles):
     # measured)
     assert np.max(np.abs(F - ss.F_T)) <= 5e-3 * span
     assert np.max(np.abs(p1 - ss.p1)) <= 5e-3 * np.ptp(ss.p1)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("name", "extra", "unit", "cycles"),
+    # cycles: from rest, the transient has decayed to below 0.01 % of F_T's range after 4
+    # cycles with the decoupler and 5 with the gas model (its free air builds up with the
+    # release time of 10 ms), at 15 Hz (measured)
+    [("kim-singh-1993-N-decoupler", "x_d", "m", 5), ("kim-singh-1993-N-gas", "n", "m3", 6)],
+)
+def test_fmu_of_each_model_reproduces_simulate(tmp_path, name, extra, unit, cycles):
+    params = load_params(name)
+    fmu = write_fmu(params, tmp_path / "mount.fmu", source=name)
+    assert validate_fmu(str(fmu)) == []
+    md = read_model_description(str(fmu))
+    outs = [v for v in md.modelVariables if v.causality == "output"]
+    assert [(v.name, v.unit) for v in outs] == [("F_T", "N"), ("p1", "Pa"), (extra, unit)]
+    # the model structure lists every output, with its dependence on the input x: F_T and p1
+    # directly, the state outputs none
+    assert [u.variable.name for u in md.outputs] == ["F_T", "p1", extra]
+    assert [u.variable.name for u in md.initialUnknowns] == ["F_T", "p1", extra]
+    assert [[d.name for d in u.dependencies] for u in md.outputs] == [["x"], ["x"], []]
+    f, X, n = 15.0, 1.0e-3, 250
+    ss = steady_state(params, f, X, samples_per_cycle=n)
+    got = _fmu_run(fmu, f, X, n, cycles, outputs=("F_T", "p1", extra))
+    # 0.5 % of the range, the criterion of the base model's test; measured 0.008 % (decoupler)
+    # and 0.003 % (gas) of F_T's range, 0.01 % of p1's, 0.005 % of x_d's and 0.006 % of n's
+    for key, want in (
+        ("F_T", ss.F_T),
+        ("p1", ss.p1),
+        (extra, ss.x_d if extra == "x_d" else ss.gas),
+    ):
+        assert np.max(np.abs(got[key] - want)) <= 5e-3 * np.ptp(want), key
 
 
 def test_fmu_parameter_reaches_the_model(fmu):

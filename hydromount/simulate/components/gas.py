@@ -55,7 +55,7 @@ def gas_pressure(V1, y, c, ic):
         hi = t + n
         w = hi
         for _ in range(_NEWTON):
-            g, dg = chamber_series(w, c, u)
+            g, dg = chamber_series(w, c, u, True)
             p = p_atm + g
             h = w - p_atm * n / p - t
             dh = 1.0 + p_atm * n * dg / (p * p)
@@ -70,7 +70,7 @@ def gas_pressure(V1, y, c, ic):
             w = w_new
             if done:
                 break
-        g, dg = chamber_series(w, c, u)
+        g, dg = chamber_series(w, c, u, True)
         p = p_atm + g
         dh = 1.0 + p_atm * n * dg / (p * p)
         dpt, dpn = dg / dh, dg * (p_atm / p) / dh
