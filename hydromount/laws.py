@@ -167,7 +167,7 @@ def chamber_volume(
     from scipy.optimize import brentq
 
     lo, hi = volume_range_m3
-    target = np.atleast_1d(np.asarray(gauge_pa, dtype=float))
+    target = np.asarray(gauge_pa, dtype=float).ravel()  # any shape: one root per element
     p_lo = float(chamber_pressure(lo, exponents, coefficients_kpa))
     p_hi = float(chamber_pressure(hi, exponents, coefficients_kpa))
     out = np.empty_like(target)
