@@ -1,0 +1,194 @@
+"""Mutation score of the test suite, per module (mutmut 3; a development tool, not CI).
+
+Run from the repository root::
+
+    python benchmarks/mutation.py                    # the default subset (~25 min on 2 cores)
+    python benchmarks/mutation.py laws compare/scores simulate/fourier
+    python benchmarks/mutation.py --all              # every module of [tool.mutmut] (~2 h)
+    python benchmarks/mutation.py --report           # the table of the last run, no new run
+    python benchmarks/mutation.py --survivors laws   # names of the mutants that survived
+
+Modules are named by their path under ``hydromount/`` without ``.py``.  mutmut copies the
+package into ``mutants/`` (git-ignored), mutates the modules that ``[tool.mutmut]`` of
+pyproject.toml lists, runs the suite once to learn which tests reach which function, and then
+runs, for each mutant, only the tests that reach it.  Results are cached in ``mutants/``: a
+rerun tests only new or changed mutants; ``--fresh`` deletes the cache first (do that after a
+merge that changed the tests).  ``mutmut show NAME`` prints one mutant's diff.
+
+The run is niced (19) and uses ``--max-children`` workers (default 2).  The score is
+killed / (mutants − skipped), the one mutmut prints: a mutant that no test reaches counts as
+survived.  Mutants judged equivalent (no test can tell them apart) are listed with their
+reasons in docs/testing.md; the second score column leaves them out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fnmatch
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+MUTANTS = ROOT / "mutants"
+
+#: The modules of issue 15's gaps, small enough to run in ~25 minutes on two shared cores.
+DEFAULT_SUBSET = (
+    "laws",
+    "compare/scores",
+    "compare/align",
+    "simulate/fourier",
+    "simulate/equilibrium",
+    "simulate/model",
+    "datasets/units",
+    "identify/regression",
+)
+
+#: mutmut's exit codes (mutmut/stats.py) folded into the columns printed here.
+STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests",
+          34: "skipped", 36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout",
+          255: "timeout", 37: "killed", None: "not run"}  # fmt: skip
+#: Mutants judged equivalent (docs/testing.md gives the reason for each), by exact name.
+EQUIVALENT_FILE = ROOT / "benchmarks" / "mutation_equivalent.txt"
+
+
+def _config_modules() -> list[str]:
+    """The modules that [tool.mutmut] mutates (only_mutate minus do_not_mutate)."""
+    try:
+        import tomllib
+    except ModuleNotFoundError:  # Python 3.10
+        import tomli as tomllib
+    cfg = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mutmut"]
+    files = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "hydromount").rglob("*.py"))
+    keep = [f for f in files if any(fnmatch.fnmatch(f, g) for g in cfg.get("only_mutate", ["*"]))]
+    skip = cfg.get("do_not_mutate", [])
+    keep = [f for f in keep if not any(fnmatch.fnmatch(f, g) for g in skip)]
+    return [f[len("hydromount/") : -len(".py")] for f in keep if not f.endswith("__init__.py")]
+
+
+def _pattern(module: str) -> str:
+    """mutmut's name pattern of a module's mutants (functions and methods)."""
+    return "hydromount." + module.replace("/", ".") + ".*"
+
+
+def _equivalent() -> set[str]:
+    if not EQUIVALENT_FILE.exists():
+        return set()
+    lines = EQUIVALENT_FILE.read_text(encoding="utf-8").splitlines()
+    return {ln.split("#")[0].strip() for ln in lines if ln.split("#")[0].strip()}
+
+
+def results(modules: list[str]) -> dict[str, dict]:
+    """Per module: counts by status and the names of survivors, from mutants/*.meta."""
+    out = {}
+    for module in modules:
+        meta = MUTANTS / "hydromount" / (module + ".py.meta")
+        if not meta.exists():
+            continue
+        codes = json.loads(meta.read_text(encoding="utf-8")).get("exit_code_by_key", {})
+        counts = Counter(STATUS.get(c, "suspicious") for c in codes.values())
+        survivors = sorted(k for k, c in codes.items() if STATUS.get(c) in ("survived", "no tests"))
+        out[module] = {"mutants": len(codes), **counts, "survivors": survivors}
+    return out
+
+
+def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
+    tested = row["mutants"] - row.get("skipped", 0) - row.get("not run", 0)
+    if tested <= 0:
+        return None, None
+    killed = row.get("killed", 0) + row.get("timeout", 0)
+    eq = len(equivalent & set(row["survivors"]))
+    return 100.0 * killed / tested, 100.0 * killed / (tested - eq) if tested > eq else None
+
+
+def table(res: dict[str, dict]) -> str:
+    equivalent = _equivalent()
+    head = (f"{'module':24} {'mutants':>7} {'killed':>6} {'surv.':>5} {'no test':>7} "
+            f"{'t/o':>4} {'equiv.':>6} {'score %':>7} {'w/o eq. %':>9}")  # fmt: skip
+    lines = [head, "-" * len(head)]
+    tot = Counter()
+    for module, row in res.items():
+        s, s_eq = score(row, equivalent)
+        eq = len(equivalent & set(row["survivors"]))
+        for k in ("mutants", "killed", "survived", "no tests", "timeout", "skipped", "not run"):
+            tot[k] += row.get(k, 0)
+        tot["equivalent"] += eq
+        lines.append(
+            f"{module:24} {row['mutants']:7d} {row.get('killed', 0):6d} "
+            f"{row.get('survived', 0):5d} {row.get('no tests', 0):7d} {row.get('timeout', 0):4d} "
+            f"{eq:6d} {_pct(s):>7} {_pct(s_eq):>9}"
+        )
+    if len(res) > 1:
+        tested = tot["mutants"] - tot["skipped"] - tot["not run"]
+        killed = tot["killed"] + tot["timeout"]
+        s = 100.0 * killed / tested if tested else None
+        s_eq = 100.0 * killed / (tested - tot["equivalent"]) if tested > tot["equivalent"] else None
+        lines += ["-" * len(head), f"{'all':24} {tot['mutants']:7d} {tot['killed']:6d} "
+                  f"{tot['survived']:5d} {tot['no tests']:7d} {tot['timeout']:4d} "
+                  f"{tot['equivalent']:6d} {_pct(s):>7} {_pct(s_eq):>9}"]  # fmt: skip
+    return "\n".join(lines)
+
+
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{v:.1f}"
+
+
+def run(modules: list[str], max_children: int, nice: int) -> float:
+    """Run mutmut on the modules' mutants; returns the wall time [s]."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # mutmut sets the path
+    cmd = ["nice", "-n", str(nice), sys.executable, "-m", "mutmut", "run",
+           "--max-children", str(max_children), *map(_pattern, modules)]  # fmt: skip
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, cwd=ROOT, env=env, check=False)
+    if proc.returncode not in (0, 1):
+        raise SystemExit(f"mutmut run failed (exit code {proc.returncode}): {' '.join(cmd)}")
+    return time.perf_counter() - start
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("modules", nargs="*", help="modules under hydromount/ (default: a subset)")
+    ap.add_argument("--all", action="store_true", help="every module of [tool.mutmut]")
+    ap.add_argument("--report", action="store_true", help="print the last results, run nothing")
+    ap.add_argument("--survivors", action="store_true", help="also list the surviving mutants")
+    ap.add_argument("--fresh", action="store_true", help="delete mutants/ (the cache) first")
+    ap.add_argument("--max-children", type=int, default=2, help="parallel workers (default 2)")
+    ap.add_argument("--nice", type=int, default=19, help="niceness of the run (default 19)")
+    ap.add_argument("--json", action="store_true", help="print the results as JSON")
+    args = ap.parse_args(argv)
+
+    known = _config_modules()
+    modules = known if args.all else (args.modules or list(DEFAULT_SUBSET))
+    unknown = [m for m in modules if m not in known]
+    if unknown:
+        ap.error(f"not mutated by [tool.mutmut]: {', '.join(unknown)} (known: {', '.join(known)})")
+    seconds = None
+    if not args.report:
+        if args.fresh and MUTANTS.exists():
+            shutil.rmtree(MUTANTS)
+        seconds = run(modules, args.max_children, args.nice)
+    res = results(modules)
+    if args.json:
+        eq = _equivalent()
+        for row in res.values():
+            row["score_percent"], row["score_without_equivalent_percent"] = score(row, eq)
+        print(json.dumps({"modules": res, "seconds": seconds}, indent=2))
+        return 0
+    print(table(res))
+    if seconds is not None:
+        print(f"\n{len(modules)} modules in {seconds / 60:.1f} min")
+    if args.survivors:
+        eq = _equivalent()
+        for module, row in res.items():
+            for name in row["survivors"]:
+                print(f"{module:24} {name}{'  (equivalent)' if name in eq else ''}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

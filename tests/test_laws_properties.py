@@ -1,0 +1,122 @@
+"""The laws against analytic values and properties (derivatives, inverses, symmetries, branches).
+
+``test_laws.py`` checks the paper's printed numbers; these pin what those leave open: the
+slope functions are the derivatives of the laws on both signs of the flow and with constant
+terms, each inverse undoes its law (also for integer input and at its bracket's ends), the
+upper chamber's two branches meet where Eq. (26) says, and unit conversions invert.
+"""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from hydromount import laws
+
+UPPER = ([1.0, 7 / 6], [-6.4, 29.2])  # Eq. (15), kPa and cc
+LOWER = ([2.5, 6, 6.5], [5.26e-3, -8.9e-8, 1.41e-8])  # Eq. (16)
+AIR_M3 = 0.025e-6
+RNG = np.random.default_rng(15)
+
+
+def test_slope_with_a_constant_term_and_compliance():
+    """A constant term (exponent 0) has no slope; compliance is the slope's reciprocal.
+    Central difference at h = 1e-11 m^3: error ~1e-7 relative; 1e-6 allowed."""
+    e, c = [0.0, 1.0, 2.5], [3.0, 1.7, 0.02]
+    v = RNG.uniform(1e-6, 30e-6, 20)
+    h = 1e-11
+    numeric = (laws.chamber_pressure(v + h, e, c) - laws.chamber_pressure(v - h, e, c)) / (2 * h)
+    assert_allclose(laws.chamber_slope(v, e, c), numeric, rtol=1e-6)
+    # analytic: 1.7 kPa/cc + 2.5·0.02 v^1.5 kPa/cc, in Pa/m^3
+    v_cc = v / laws.CC_M3
+    assert_allclose(laws.chamber_slope(v, e, c), (1.7 + 0.05 * v_cc**1.5) * 1e9, rtol=1e-12)
+    assert_allclose(laws.chamber_compliance(v, e, c), 1.0 / numeric, rtol=1e-6)
+    assert_allclose(laws.chamber_pressure(0.0, e, c), 3.0e3, rtol=1e-15)  # the offset, in Pa
+
+
+def test_bad_law_shapes_are_refused():
+    with pytest.raises(ValueError, match=r"exponents \(\(2,\)\) and coefficients \(\(3,\)\)"):
+        laws.chamber_pressure(1e-6, [1.0, 2.0], [1.0, 2.0, 3.0])
+    with pytest.raises(ValueError, match="1-D"):
+        laws.chamber_slope(1e-6, [[1.0]], [[1.0]])
+
+
+def test_chamber_volume_inverts_on_the_whole_bracket():
+    """Round trip at random pressures, at the bracket's two ends exactly (inclusive), and for
+    integer input (Pa as int: the result must still be a volume, not truncated to 0)."""
+    lo, hi = 1e-6, 40e-6
+    p_lo, p_hi = (float(laws.chamber_pressure(v, *LOWER)) for v in (lo, hi))
+    v = RNG.uniform(lo, hi, 7)
+    back = laws.chamber_volume(laws.chamber_pressure(v, *LOWER), *LOWER, (lo, hi))
+    assert_allclose(back, v, rtol=1e-11)  # brentq at rtol 1e-13 on a monotonic law
+    ends = laws.chamber_volume(np.array([p_lo, p_hi]), *LOWER, (lo, hi))
+    assert_allclose(ends, [lo, hi], rtol=1e-11)
+    one = laws.chamber_volume(20_000, *LOWER, (lo, hi))  # an int, 20 kPa gauge
+    assert one.shape == ()
+    assert_allclose(laws.chamber_pressure(float(one), *LOWER), 20_000.0, rtol=1e-11)
+    grid = laws.chamber_volume([[5_000, 10_000], [15_000, 20_000]], *LOWER, (lo, hi))
+    assert grid.shape == (2, 2)
+    assert grid.dtype == float
+    assert_allclose(laws.chamber_pressure(grid, *LOWER), [[5e3, 1e4], [1.5e4, 2e4]], rtol=1e-11)
+
+
+def test_chamber_volume_names_the_range_it_missed():
+    lo, hi = 1e-6, 40e-6
+    p_hi = float(laws.chamber_pressure(hi, *LOWER))
+    expected = (
+        f"gauge pressure {(p_hi + 1e3) / 1e3:.4g} kPa is outside the law's range "
+        f"{float(laws.chamber_pressure(lo, *LOWER)) / 1e3:.4g}..{p_hi / 1e3:.4g} kPa on 1..40 cc"
+    )
+    with pytest.raises(ValueError, match="outside the law's range") as info:
+        laws.chamber_volume(p_hi + 1e3, *LOWER, (lo, hi))
+    assert str(info.value) == expected
+
+
+def test_trapped_air_law_analytic():
+    """Isothermal air (Eq. 26b): doubling the volume halves the pressure; at V1 = 0, p_atm."""
+    p = laws.trapped_air_pressure([0.0, -AIR_M3, -3 * AIR_M3], laws.P_ATM_PA, AIR_M3)
+    assert_allclose(p, laws.P_ATM_PA * np.array([1.0, 0.5, 0.25]), rtol=1e-15)
+
+
+def test_upper_chamber_branches():
+    """V1 > 0: Eq. (15) above p_atm; V1 ≤ 0 (V1 = 0 included): the trapped-air law, even
+    where Eq. (15) has a constant term that would not give p_atm at V1 = 0."""
+    v = np.concatenate([-RNG.uniform(0, 5 * AIR_M3, 5), [0.0], RNG.uniform(1e-7, 7e-6, 5)])
+    p = laws.upper_chamber_pressure(v, *UPPER, laws.P_ATM_PA, AIR_M3)
+    neg = v <= 0
+    assert_allclose(p[neg], laws.P_ATM_PA * AIR_M3 / (AIR_M3 - v[neg]), rtol=1e-15)
+    assert_allclose(p[~neg], laws.P_ATM_PA + laws.chamber_pressure(v[~neg], *UPPER), rtol=1e-15)
+    assert np.all(p[~neg] > laws.P_ATM_PA)
+    assert np.all(p[neg] <= laws.P_ATM_PA)
+    offset = laws.upper_chamber_pressure(0.0, [0.0, 1.0], [5.0, 2.0], laws.P_ATM_PA, AIR_M3)
+    assert float(offset) == laws.P_ATM_PA
+
+
+@pytest.mark.parametrize(("a", "k", "n"), [(0.0, 3e11, 2.0), (2e7, 1e10, 1.7), (5e6, 0.0, 2.0)])
+def test_track_law_is_odd_and_its_slope_is_its_derivative(a, k, n):
+    """Δp(−q) = −Δp(q) (reverse flows), the analytic value, and d(Δp)/dq by central
+    differences on both signs of q (h = 1e-9 m^3/s: error ~1e-8 relative; 1e-6 allowed)."""
+    q = RNG.uniform(1e-5, 4e-4, 9)
+    dp = laws.track_pressure_drop(q, a, k, n)
+    assert_allclose(dp, a * q + k * q**n, rtol=1e-14)
+    assert_allclose(laws.track_pressure_drop(-q, a, k, n), -dp, rtol=1e-15)
+    h = 1e-9
+    for s in (q, -q):
+        numeric = (
+            laws.track_pressure_drop(s + h, a, k, n) - laws.track_pressure_drop(s - h, a, k, n)
+        ) / (2 * h)
+        assert_allclose(laws.track_pressure_drop_slope(s, a, k, n), numeric, rtol=1e-6)
+    assert_allclose(laws.track_pressure_drop_slope(0.0, a, k, n), a, rtol=0, atol=1e-9 * (a + 1))
+
+
+def test_orifice_coefficient_units():
+    """k in kPa/lpm^n ↔ Pa/(m^3/s)^n: 1 lpm = 1/60000 m^3/s, so k_SI = 1000 k (60000)^n."""
+    for n in (2.0, 1.6):
+        assert_allclose(laws.k_kpa_lpm_to_si(0.529, n), 0.529e3 * 60_000.0**n, rtol=1e-13)
+        assert_allclose(laws.k_si_to_kpa_lpm(0.529e3 * 60_000.0**n, n), 0.529, rtol=1e-13)
+    assert_allclose(laws.k_si_to_kpa_lpm(laws.k_kpa_lpm_to_si(0.958)), 0.958, rtol=1e-14)
+
+
+def test_inertance_eq21():
+    """I = ρ l / A: 1059 kg/m^3 × 0.161 m / 0.2726e-4 m^2 (path N1 of Table 1)."""
+    assert_allclose(laws.inertance(1059.0, 0.161, 0.2726e-4), 1059.0 * 0.161 / 0.2726e-4)
+    assert_allclose(laws.inertance(1059.0, 0.161, 0.2726e-4), 6.2546e6, rtol=1e-4)
