@@ -8,12 +8,16 @@ Run from the repository root::
     python benchmarks/mutation.py --report           # the table of the last run, no new run
     python benchmarks/mutation.py --survivors laws   # names of the mutants that survived
 
-Modules are named by their path under ``hydromount/`` without ``.py``.  mutmut copies the
-package into ``mutants/`` (git-ignored), mutates the modules that ``[tool.mutmut]`` of
-pyproject.toml lists, runs the suite once to learn which tests reach which function, and then
-runs, for each mutant, only the tests that reach it.  Results are cached in ``mutants/``: a
-rerun tests only new or changed mutants; ``--fresh`` deletes the cache first (do that after a
-merge that changed the tests).  ``mutmut show NAME`` prints one mutant's diff.
+Modules are named by their path under ``hydromount/`` without ``.py``.  The script copies the
+repository's files into ``.mutation/`` (git-ignored) with ``[tool.mutmut]``'s ``only_mutate``
+narrowed to the chosen modules (mutant generation and the first, tracing run of the suite
+then cost only what those modules need), and runs mutmut there: it mutates the modules, runs
+the suite once to learn which tests reach which function, then runs, for each mutant, only the
+tests that reach it.  Results are cached in ``.mutation/mutants/``: a rerun after new tests
+re-tests only the survivors those tests reach, and a changed module only its changed
+functions; ``--fresh`` deletes the cache.  ``cd .mutation && python -m mutmut show NAME``
+prints one mutant's diff.  (``python -m mutmut run`` from the root also works, on every
+module of ``[tool.mutmut]``, into ``mutants/``.)
 
 The run is niced (19) and uses ``--max-children`` workers (default 2).  The score is
 killed / (mutants − skipped), the one mutmut prints: a mutant that no test reaches counts as
@@ -24,9 +28,11 @@ reasons in docs/testing.md; the second score column leaves them out.
 from __future__ import annotations
 
 import argparse
+import filecmp
 import fnmatch
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -35,7 +41,10 @@ from collections import Counter
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-MUTANTS = ROOT / "mutants"
+WORK = ROOT / ".mutation"
+MUTANTS = WORK / "mutants"
+#: What the copy in WORK holds: the package, the tests and what the tests read.
+COPIED = ("hydromount", "tests", "docs", "scripts", "benchmarks", "README.md")
 
 #: The modules of issue 15's gaps, small enough to run in ~25 minutes on two shared cores.
 DEFAULT_SUBSET = (
@@ -138,13 +147,42 @@ def _pct(v: float | None) -> str:
     return "-" if v is None else f"{v:.1f}"
 
 
+def _sync(modules: list[str]) -> None:
+    """Copy the repository into WORK (changed files only: mutmut's cache keys on mtimes) with
+    only_mutate narrowed to ``modules``; files gone from the repository go from WORK too."""
+    wanted = set()
+    for top in COPIED:
+        src = ROOT / top
+        files = [src] if src.is_file() else [p for p in src.rglob("*") if p.is_file()]
+        for f in files:
+            if "__pycache__" in f.parts or f.suffix in (".pyc", ".nbi", ".nbc"):
+                continue
+            rel = f.relative_to(ROOT)
+            wanted.add(rel)
+            dst = WORK / rel
+            if not dst.exists() or not filecmp.cmp(f, dst, shallow=False):
+                dst.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(f, dst)
+    for top in ("hydromount", "tests"):
+        for f in list((WORK / top).rglob("*.py")):
+            if "__pycache__" not in f.parts and f.relative_to(WORK) not in wanted:
+                f.unlink()
+    listed = "".join(f'    "hydromount/{m}.py",\n' for m in modules)
+    text = (ROOT / "pyproject.toml").read_text(encoding="utf-8")
+    text = re.sub(r"only_mutate = \[[^\]]*\]", f"only_mutate = [\n{listed}]", text, count=1)
+    old = WORK / "pyproject.toml"
+    if not old.exists() or old.read_text(encoding="utf-8") != text:
+        (WORK / "pyproject.toml").write_text(text, encoding="utf-8")
+
+
 def run(modules: list[str], max_children: int, nice: int) -> float:
-    """Run mutmut on the modules' mutants; returns the wall time [s]."""
+    """Run mutmut on the modules' mutants in WORK; returns the wall time [s]."""
+    _sync(modules)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # mutmut sets the path
     cmd = ["nice", "-n", str(nice), sys.executable, "-m", "mutmut", "run",
            "--max-children", str(max_children), *map(_pattern, modules)]  # fmt: skip
     start = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=ROOT, env=env, check=False)
+    proc = subprocess.run(cmd, cwd=WORK, env=env, check=False)
     if proc.returncode not in (0, 1):
         raise SystemExit(f"mutmut run failed (exit code {proc.returncode}): {' '.join(cmd)}")
     return time.perf_counter() - start
@@ -156,7 +194,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--all", action="store_true", help="every module of [tool.mutmut]")
     ap.add_argument("--report", action="store_true", help="print the last results, run nothing")
     ap.add_argument("--survivors", action="store_true", help="also list the surviving mutants")
-    ap.add_argument("--fresh", action="store_true", help="delete mutants/ (the cache) first")
+    ap.add_argument("--fresh", action="store_true", help="delete .mutation/ first")
     ap.add_argument("--max-children", type=int, default=2, help="parallel workers (default 2)")
     ap.add_argument("--nice", type=int, default=19, help="niceness of the run (default 19)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
@@ -169,8 +207,8 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(f"not mutated by [tool.mutmut]: {', '.join(unknown)} (known: {', '.join(known)})")
     seconds = None
     if not args.report:
-        if args.fresh and MUTANTS.exists():
-            shutil.rmtree(MUTANTS)
+        if args.fresh and WORK.exists():
+            shutil.rmtree(WORK)
         seconds = run(modules, args.max_children, args.nice)
     res = results(modules)
     if args.json:
