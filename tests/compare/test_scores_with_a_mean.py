@@ -101,3 +101,16 @@ def test_interpolation_across_the_wrap_around_gap():
         assert np.max(np.abs(got - np.sin(psi))) < h**2 / 8
     inside = np.linspace(0.3, 6.0, 50)
     assert np.max(np.abs(on_phase(pred, y, inside) - np.sin(inside))) < h**2 / 8
+
+
+def test_aligned_prediction_holds_x_on_the_measured_phase():
+    """The prediction's x, F_T and p1 on the measured samples' phase of x: x is then the
+    measured x itself (same amplitude and centre), to the interpolation error h²/8 X of the
+    prediction's 256 samples per cycle (8e-5 X)."""
+    m = record(cycles=4.3)
+    p = record(cycles=3, samples_per_cycle=256, start_phase=1.0, source="predicted")
+    res = compare_histories(m, p)
+    assert set(res.aligned) == {"x", "F_T", "p1"}
+    x = res.aligned["x"]
+    assert x.shape == res.measured.x.shape
+    assert np.max(np.abs(x - res.measured.x)) < 1e-4 * res.measured.sine.amplitude_m

@@ -1,5 +1,8 @@
 """The table of common units that spares pint's import equals pint's own conversion."""
 
+import sys
+
+import numpy as np
 import pytest
 
 from hydromount.datasets import units
@@ -20,3 +23,25 @@ def test_common_unit_equals_pint(quantity, unit):
 def test_a_common_unit_of_the_wrong_dimension_still_gets_pints_message():
     with pytest.raises(units.UnitProblem, match="unit 'lpm' is not a pressure"):
         units.to_si(1.0, "lpm", "pressure")
+
+
+@pytest.mark.parametrize(
+    ("unit", "quantity", "si"),
+    [
+        ("cm^2", "area", 1e-4),
+        ("cm²", "area", 1e-4),
+        ("in³", "volume", 0.0254**3),
+        ("m^3/s", "flow", 1.0),
+        ("°", "angle", np.pi / 180),
+        ("°C", "temperature", 274.15),
+    ],
+)
+def test_written_forms_of_common_units_spare_pint(monkeypatch, unit, quantity, si):
+    """^, ², ³ and ° are read as **, **2, **3 and deg, so these units come from the table
+    without importing pint (made unimportable here); the value is the unit's, to rounding."""
+    monkeypatch.setitem(sys.modules, "pint", None)  # any `import pint` now raises ImportError
+    units._factor.cache_clear()  # earlier tests may have cached the unit through pint
+    try:
+        assert units.to_si(1.0, unit, quantity) == pytest.approx(si, rel=1e-15)
+    finally:
+        units._factor.cache_clear()
