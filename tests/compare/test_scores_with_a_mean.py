@@ -114,3 +114,32 @@ def test_aligned_prediction_holds_x_on_the_measured_phase():
     x = res.aligned["x"]
     assert x.shape == res.measured.x.shape
     assert np.max(np.abs(x - res.measured.x)) < 1e-4 * res.measured.sine.amplitude_m
+
+
+def test_scores_of_a_unit_range_and_percent_error_of_one():
+    """Nothing special about a range of exactly 1 or a measured value of exactly 1."""
+    d = signal_scores(np.array([0.0, 1.0, 0.0, 1.0]), np.array([0.0, 1.1, 0.0, 1.1]))
+    assert_allclose(d["nrmse"], np.sqrt(0.02 / 4), rtol=1e-12)  # rms 0.0707 over range 1
+    assert_allclose(d["fit_percent"], 100 * (1 - np.sqrt(0.02) / 1.0), rtol=1e-12)
+    assert_allclose(percent_error(2.0, 1.0), 100.0, rtol=1e-15)
+
+
+def test_loop_polyline_is_one_centred_cycle_in_phase_order():
+    """x = x0 + X sin ψ sampled 64 times per cycle: the loop is the last cycle's 64 samples,
+    x about its centre (X sin ψ) in increasing ψ, whichever phase the record started at."""
+    from hydromount.compare.align import loop_polyline
+    from hydromount.datasets.timehistory import TimeHistory
+
+    base = record(cycles=3.5, samples_per_cycle=64, start_phase=2.0)
+    th = TimeHistory(
+        t=base.t, x=base.x + 3e-3, F_T=base.F_T, frequency_hz=base.frequency_hz,
+        amplitude_m=base.amplitude_m,
+    )  # fmt: skip
+    rec = analyse_record(th, "measured")
+    x, y = loop_polyline(rec, rec.F_T)
+    assert len(x) == len(y) == 64
+    psi = np.mod(rec.sine.phase_at(rec.t[-64:]), 2 * np.pi)
+    order = np.argsort(psi)
+    assert_allclose(x, rec.sine.amplitude_m * np.sin(psi[order]), atol=1e-9 * rec.sine.amplitude_m)
+    assert_allclose(y, rec.F_T[-64:][order], rtol=1e-15)
+    assert np.all(np.diff(psi[order]) > 0)
