@@ -45,3 +45,15 @@ def test_written_forms_of_common_units_spare_pint(monkeypatch, unit, quantity, s
         assert units.to_si(1.0, unit, quantity) == pytest.approx(si, rel=1e-15)
     finally:
         units._factor.cache_clear()
+
+
+def test_scalars_stay_floats_and_sequences_become_arrays():
+    """parse_quantity is annotated float (metadata values end up in dataclasses and JSON);
+    to_si keeps the shape of what it is given, with the offset of °C added after scaling."""
+    v = units.parse_quantity("40 degC", "temperature")
+    assert type(v) is float
+    assert v == pytest.approx(313.15, rel=1e-15)
+    a = units.to_si([1.0, 2.5], "kPa", "pressure")
+    assert isinstance(a, np.ndarray)
+    np.testing.assert_allclose(a, [1e3, 2.5e3], rtol=1e-15)
+    np.testing.assert_allclose(units.to_si([0.0, 100.0], "degC", "temperature"), [273.15, 373.15])
