@@ -3,9 +3,11 @@ and the summary table's units."""
 
 from dataclasses import replace
 
+import pytest
 from numpy.testing import assert_allclose
 
 from hydromount import laws
+from hydromount.errors import DomainError
 from hydromount.params import EquilibriumOverride
 from hydromount.simulate import equilibrium
 
@@ -48,3 +50,35 @@ def test_summary_prints_the_state_in_its_units(params_n):
     assert x_mm < -1.0  # downward, about a millimetre: the units are not off by 1e3
     plain = equilibrium(params_n).summary()
     assert plain.splitlines()[0] == "static equilibrium (paper)"
+
+
+@pytest.mark.parametrize("preload_n", [0.0, 10.0])
+def test_no_equilibrium_without_a_compressive_preload(params_n, preload_n):
+    p = params_n.with_values({"operating.preload_N": preload_n})
+    message = (
+        f"no static equilibrium with V2 > 0: the preload F̄ = {preload_n} N does not compress "
+        "the mount (Eq. 18 needs −F̄ > 0)"
+    )
+    with pytest.raises(DomainError) as info:
+        equilibrium(p)
+    assert str(info.value) == message
+
+
+def test_a_preload_beyond_the_lower_chambers_range_is_bracketed(params_n):
+    """−20 kN needs V̄2 above the 63.6 cc of the lower chamber's range: the root is found by
+    widening the bracket, and Eq. (18) holds there (1e-10)."""
+    p = params_n.with_values({"operating.preload_N": -20_000.0})
+    eq = equilibrium(p)
+    assert eq.V2_m3 > p.lower_chamber.volume_range_m3[1]
+    a_p, k = p.rubber.piston_area_m2, p.rubber.static_stiffness()
+    gauge = eq.p_pa - p.operating.p_atm_pa
+    assert_allclose(a_p * gauge + k * eq.V2_m3 / a_p, 20_000.0, rtol=1e-10)
+
+
+def test_no_root_below_one_cubic_metre_is_an_error(params_n):
+    """A soft lower law (1e-6 kPa/cc) and −1e9 N: the rubber alone carries k̄ V/A_p = 4e7 N at
+    V2 = 1 m^3, short of the preload, so Eq. (18) has no root below it."""
+    soft = replace(params_n.lower_chamber, exponents=(1.0,), coefficients_kPa=(1e-6,))
+    p = replace(params_n, lower_chamber=soft).with_values({"operating.preload_N": -1e9})
+    with pytest.raises(DomainError, match=r"Eq. \(18\) has no root below V2 = 1 m\^3"):
+        equilibrium(p)
