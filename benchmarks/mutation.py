@@ -20,9 +20,10 @@ prints one mutant's diff.  (``python -m mutmut run`` from the root also works, o
 module of ``[tool.mutmut]``, into ``mutants/``.)
 
 The run is niced (19) and uses ``--max-children`` workers (default 2).  The score is
-killed / (mutants − skipped), the one mutmut prints: a mutant that no test reaches counts as
-survived.  Mutants judged equivalent (no test can tell them apart) are listed with their
-reasons in docs/testing.md; the second score column leaves them out.
+killed / (mutants − skipped − not yet run), the one mutmut prints: a mutant that no test
+reaches counts as survived; a run stopped early leaves some "not run" (a column of its own).
+Mutants judged equivalent (no test can tell them apart) are listed, with their reasons, in
+benchmarks/mutation_equivalent.txt and docs/testing.md; the last column leaves them out.
 """
 
 from __future__ import annotations
@@ -118,7 +119,7 @@ def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
 def table(res: dict[str, dict]) -> str:
     equivalent = _equivalent()
     head = (f"{'module':24} {'mutants':>7} {'killed':>6} {'surv.':>5} {'no test':>7} "
-            f"{'t/o':>4} {'equiv.':>6} {'score %':>7} {'w/o eq. %':>9}")  # fmt: skip
+            f"{'t/o':>4} {'not run':>7} {'equiv.':>6} {'score %':>7} {'w/o eq. %':>9}")  # fmt: skip
     lines = [head, "-" * len(head)]
     tot = Counter()
     for module, row in res.items():
@@ -130,7 +131,7 @@ def table(res: dict[str, dict]) -> str:
         lines.append(
             f"{module:24} {row['mutants']:7d} {row.get('killed', 0):6d} "
             f"{row.get('survived', 0):5d} {row.get('no tests', 0):7d} {row.get('timeout', 0):4d} "
-            f"{eq:6d} {_pct(s):>7} {_pct(s_eq):>9}"
+            f"{row.get('not run', 0):7d} {eq:6d} {_pct(s):>7} {_pct(s_eq):>9}"
         )
     if len(res) > 1:
         tested = tot["mutants"] - tot["skipped"] - tot["not run"]
@@ -139,7 +140,8 @@ def table(res: dict[str, dict]) -> str:
         s_eq = 100.0 * killed / (tested - tot["equivalent"]) if tested > tot["equivalent"] else None
         lines += ["-" * len(head), f"{'all':24} {tot['mutants']:7d} {tot['killed']:6d} "
                   f"{tot['survived']:5d} {tot['no tests']:7d} {tot['timeout']:4d} "
-                  f"{tot['equivalent']:6d} {_pct(s):>7} {_pct(s_eq):>9}"]  # fmt: skip
+                  f"{tot['not run']:7d} {tot['equivalent']:6d} "
+                  f"{_pct(s):>7} {_pct(s_eq):>9}"]  # fmt: skip
     return "\n".join(lines)
 
 
