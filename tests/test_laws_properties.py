@@ -120,3 +120,10 @@ def test_inertance_eq21():
     """I = ρ l / A: 1059 kg/m^3 × 0.161 m / 0.2726e-4 m^2 (path N1 of Table 1)."""
     assert_allclose(laws.inertance(1059.0, 0.161, 0.2726e-4), 1059.0 * 0.161 / 0.2726e-4)
     assert_allclose(laws.inertance(1059.0, 0.161, 0.2726e-4), 6.2546e6, rtol=1e-4)
+
+
+def test_default_exponent_is_the_papers_orifice_law():
+    """n defaults to 2 (Table 1's Δp = k q|q|) in the law and in its slope, 2 k |q|."""
+    q = np.array([-3e-4, 1e-4, 2e-4])
+    assert_allclose(laws.track_pressure_drop(q, 0.0, 4e11), 4e11 * q * np.abs(q), rtol=1e-15)
+    assert_allclose(laws.track_pressure_drop_slope(q, 0.0, 4e11), 8e11 * np.abs(q), rtol=1e-15)
