@@ -23,6 +23,8 @@ def test_default_is_five_harmonics_and_2m_plus_1_samples_suffice():
     t = np.arange(11) / (11 * f)
     h = fourier_filter(t, _signal(t), f)
     assert len(h.amplitude) == len(h.phase) == 5
+    assert h.frequency_hz == 12.5
+    assert type(h.frequency_hz) is float
     assert_allclose(h.mean, 1.5, atol=1e-12)
     assert_allclose(h.amplitude, AMP, atol=1e-12)
     assert_allclose(h.phase, PHASE, atol=1e-11)
