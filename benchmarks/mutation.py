@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    python benchmarks/mutation.py                    # the default subset (~25 min on 2 cores)
+    python benchmarks/mutation.py                    # the default subset (docs/testing.md)
     python benchmarks/mutation.py laws compare/scores simulate/fourier
     python benchmarks/mutation.py --all              # every module of [tool.mutmut] (~2 h)
     python benchmarks/mutation.py --report           # the table of the last run, no new run
@@ -47,16 +47,14 @@ MUTANTS = WORK / "mutants"
 #: What the copy in WORK holds: the package, the tests and what the tests read.
 COPIED = ("hydromount", "tests", "docs", "scripts", "benchmarks", "README.md")
 
-#: The modules of issue 15's gaps, small enough to run in ~25 minutes on two shared cores.
+#: The modules of issue 15's gaps that docs/testing.md gives scores for (issue 15's run).
 DEFAULT_SUBSET = (
     "laws",
     "compare/scores",
     "compare/align",
     "simulate/fourier",
     "simulate/equilibrium",
-    "simulate/model",
     "datasets/units",
-    "identify/regression",
 )
 
 #: mutmut's exit codes (mutmut/stats.py) folded into the columns printed here.
@@ -79,11 +77,6 @@ def _config_modules() -> list[str]:
     skip = cfg.get("do_not_mutate", [])
     keep = [f for f in keep if not any(fnmatch.fnmatch(f, g) for g in skip)]
     return [f[len("hydromount/") : -len(".py")] for f in keep if not f.endswith("__init__.py")]
-
-
-def _pattern(module: str) -> str:
-    """mutmut's name pattern of a module's mutants (functions and methods)."""
-    return "hydromount." + module.replace("/", ".") + ".*"
 
 
 def _equivalent() -> set[str]:
@@ -181,8 +174,10 @@ def run(modules: list[str], max_children: int, nice: int) -> float:
     """Run mutmut on the modules' mutants in WORK; returns the wall time [s]."""
     _sync(modules)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # mutmut sets the path
+    # no mutant names: only_mutate already holds just these modules, and named mutants would
+    # all be re-run (mutmut keeps cached results only for a run without names)
     cmd = ["nice", "-n", str(nice), sys.executable, "-m", "mutmut", "run",
-           "--max-children", str(max_children), *map(_pattern, modules)]  # fmt: skip
+           "--max-children", str(max_children)]  # fmt: skip
     start = time.perf_counter()
     proc = subprocess.run(cmd, cwd=WORK, env=env, check=False)
     if proc.returncode not in (0, 1):
