@@ -80,5 +80,6 @@ def test_no_root_below_one_cubic_metre_is_an_error(params_n):
     V2 = 1 m^3, short of the preload, so Eq. (18) has no root below it."""
     soft = replace(params_n.lower_chamber, exponents=(1.0,), coefficients_kPa=(1e-6,))
     p = replace(params_n, lower_chamber=soft).with_values({"operating.preload_N": -1e9})
-    with pytest.raises(DomainError, match=r"Eq. \(18\) has no root below V2 = 1 m\^3"):
+    with pytest.raises(DomainError, match="no root") as info:
         equilibrium(p)
+    assert str(info.value) == "no static equilibrium: Eq. (18) has no root below V2 = 1 m^3"
