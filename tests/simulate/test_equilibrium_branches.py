@@ -83,3 +83,16 @@ def test_no_root_below_one_cubic_metre_is_an_error(params_n):
     with pytest.raises(DomainError, match="no root") as info:
         equilibrium(p)
     assert str(info.value) == "no static equilibrium: Eq. (18) has no root below V2 = 1 m^3"
+
+
+def test_equilibrium_just_above_atmosphere_is_on_eq15(params_n):
+    """p̄ = p_atm + 0.5 Pa and + 5 Pa: V̄1 > 0 on Eq. (15), which gives p̄ back (1e-6: brentq
+    near the law's zero crossing, 3.6e-10 m^3); the trapped-air branch is for p̄ ≤ p_atm only."""
+    up = params_n.upper_chamber
+    for gauge in (0.5, 5.0):
+        p_kpa = (params_n.operating.p_atm_pa + gauge) / 1e3
+        eq = equilibrium(
+            replace(params_n, equilibrium=EquilibriumOverride(V2_cc=28.251, p_kPa=p_kpa))
+        )
+        assert eq.V1_m3 > 0
+        assert_allclose(float(up.gauge_pa(eq.V1_m3)), gauge, rtol=1e-6)
