@@ -96,3 +96,17 @@ def test_equilibrium_just_above_atmosphere_is_on_eq15(params_n):
         )
         assert eq.V1_m3 > 0
         assert_allclose(float(up.gauge_pa(eq.V1_m3)), gauge, rtol=1e-6)
+
+
+def test_pressure_alone_in_the_file_sets_both_volumes(params_n):
+    """[equilibrium] p_kPa alone: V̄2 inverts Eq. (16) at p̄ (1e-9) and V̄1 Eq. (15); at the
+    p̄ that the paper's V̄2 = 28.251 cc gives, V̄2 comes back (1e-9 relative)."""
+    lo, up = params_n.lower_chamber, params_n.upper_chamber
+    p_atm = params_n.operating.p_atm_pa
+    p_bar = p_atm + float(lo.gauge_pa(28.251e-6))
+    eq = equilibrium(replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_bar / 1e3)))
+    assert eq.overridden == ("p_kPa",)
+    assert_allclose(eq.V2_m3, 28.251e-6, rtol=1e-9)
+    assert_allclose(float(lo.gauge_pa(eq.V2_m3)), p_bar - p_atm, rtol=1e-9)
+    assert_allclose(float(up.gauge_pa(eq.V1_m3)), p_bar - p_atm, rtol=1e-9)
+    assert_allclose(eq.p_pa, p_bar, rtol=1e-15)
