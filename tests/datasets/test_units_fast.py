@@ -57,3 +57,17 @@ def test_scalars_stay_floats_and_sequences_become_arrays():
     assert isinstance(a, np.ndarray)
     np.testing.assert_allclose(a, [1e3, 2.5e3], rtol=1e-15)
     np.testing.assert_allclose(units.to_si([0.0, 100.0], "degC", "temperature"), [273.15, 373.15])
+
+
+def test_parse_quantity_units_with_spaces_defaults_and_messages():
+    assert units.parse_quantity("150 N s/m", "damping") == pytest.approx(150.0)  # unit of 2 words
+    assert units.parse_quantity(" 12 ", "length", default_unit="mm") == pytest.approx(0.012)
+    cases = [
+        ("", "expected a number with a unit (a length (mm, cm, m, in, ...)), got nothing"),
+        ("inf mm", "expected a finite number, got 'inf mm'"),
+        ("12", "'12' has no unit: expected a length (mm, cm, m, in, ...)"),
+    ]
+    for text, message in cases:
+        with pytest.raises(units.UnitProblem) as info:
+            units.parse_quantity(text, "length")
+        assert str(info.value) == message
