@@ -7,7 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from hydromount import laws
-from hydromount.errors import DomainError
+from hydromount.errors import DomainError, RangeWarning
 from hydromount.params import EquilibriumOverride
 from hydromount.simulate import equilibrium
 
@@ -17,7 +17,9 @@ def test_equilibrium_below_atmosphere_inverts_the_trapped_air_law(params_n):
     Eq. (26b) inverted, so the upper law at V̄1 gives back p̄ (rtol 1e-12: closed form)."""
     for p_kpa in (95.0, 60.0):
         p = replace(params_n, equilibrium=EquilibriumOverride(V2_cc=28.251, p_kPa=p_kpa))
-        eq = equilibrium(p)
+        # V̄1 < 0 lies below the wall law's fitted range 0..7.07 cc: said, not refused (issue 10)
+        with pytest.warns(RangeWarning, match="outside the range the law was fitted on"):
+            eq = equilibrium(p)
         up = params_n.upper_chamber
         assert eq.V1_m3 < 0
         back = laws.upper_chamber_pressure(
@@ -67,8 +69,12 @@ def test_no_equilibrium_without_a_compressive_preload(params_n, preload_n):
 def test_a_preload_beyond_the_lower_chambers_range_is_bracketed(params_n):
     """−20 kN needs V̄2 above the 63.6 cc of the lower chamber's range: the root is found by
     widening the bracket, and Eq. (18) holds there (1e-10)."""
-    p = params_n.with_values({"operating.preload_N": -20_000.0})
-    eq = equilibrium(p)
+    p = params_n.with_values({"operating.preload_N": -20_000.0,
+                              "upper_chamber.volume_range_cc.1": 100.0})  # fmt: skip
+    # (the upper law's range widened so that V̄1 = 65.6 cc is inside it; V̄2 above the lower
+    # law's 63.6 cc is within one range width: a warning naming both numbers, issue 10)
+    with pytest.warns(RangeWarning, match="lower_chamber.volume_range_cc"):
+        eq = equilibrium(p)
     assert eq.V2_m3 > p.lower_chamber.volume_range_m3[1]
     a_p, k = p.rubber.piston_area_m2, p.rubber.static_stiffness()
     gauge = eq.p_pa - p.operating.p_atm_pa
@@ -79,7 +85,9 @@ def test_no_root_below_one_cubic_metre_is_an_error(params_n):
     """A soft lower law (1e-6 kPa/cc) and −1e9 N: the rubber alone carries k̄ V/A_p = 4e7 N at
     V2 = 1 m^3, short of the preload, so Eq. (18) has no root below it."""
     soft = replace(params_n.lower_chamber, exponents=(1.0,), coefficients_kPa=(1e-6,))
-    p = replace(params_n, lower_chamber=soft).with_values({"operating.preload_N": -1e9})
+    # (built with replace: the parameter file's plausibility check would refuse −1e9 N first)
+    p = replace(params_n, lower_chamber=soft,
+                operating=replace(params_n.operating, preload_N=-1e9))  # fmt: skip
     with pytest.raises(DomainError, match="no root") as info:
         equilibrium(p)
     assert str(info.value) == "no static equilibrium: Eq. (18) has no root below V2 = 1 m^3"

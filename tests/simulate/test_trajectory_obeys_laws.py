@@ -14,6 +14,7 @@ Each test goes through the public API only (``steady_state``, ``sweep``, ``linea
 """
 
 import itertools
+import warnings
 from dataclasses import replace
 
 import numpy as np
@@ -22,6 +23,7 @@ from scipy.integrate import cumulative_trapezoid, solve_ivp
 
 from hydromount import laws
 from hydromount.datasets.sweepfile import read_sweep
+from hydromount.errors import ConvergenceWarning
 from hydromount.simulate import equilibrium, linear_stiffness, steady_state, sweep
 
 N_SAMPLES = 4096  # samples of the stored cycle: trapezoid errors ~ (2π/N)² ≈ 2e-6
@@ -163,7 +165,10 @@ def test_newton_converges_quadratically_to_the_true_orbit(params_n):
     f, X, tol = 15.0, 1.0e-3, 1e-9
     resid = []
     for k in range(1, 9):
-        ss = steady_state(params_n, f, X, max_cycles=k, tol=tol, rtol=1e-11, samples_per_cycle=8)
+        with warnings.catch_warnings():  # cut short on purpose: "did not converge" is expected
+            warnings.simplefilter("ignore", ConvergenceWarning)
+            ss = steady_state(params_n, f, X, max_cycles=k, tol=tol, rtol=1e-11,
+                              samples_per_cycle=8)  # fmt: skip
         resid.append(ss.residual)
         if ss.converged:
             break
