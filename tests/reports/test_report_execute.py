@@ -62,6 +62,8 @@ def test_ctrl_c_stops_within_2_s(tmp_path, how):
         deadline = time.monotonic() + 120
         while _workers(proc.pid) < 2 and time.monotonic() < deadline:  # both started
             time.sleep(0.1)
+        # (Dask's workers name themselves through setproctitle, a test dependency)
+        assert _workers(proc.pid) >= 2, "the workers never came up: " + log.read_text()
         time.sleep(1.5)  # the workers are busy on cases
         assert proc.poll() is None, log.read_text()
         t0 = time.monotonic()
