@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import os
+import threading
 import types
 from pathlib import Path
 
@@ -109,6 +110,7 @@ class Kernel:
         self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
         self._special = special
         self._cycles: dict = {}
+        self._lock = threading.Lock()
 
     def cycle_for(self, ic) -> object:
         """The cycle integrator specialized for one integer table (numba: its slots and sizes
@@ -116,14 +118,24 @@ class Kernel:
         if self._special is None:
             return self.cycle
         k = tuple(int(i) for i in ic)
-        if k not in self._cycles:
-            self._cycles[k] = self._special(k)
+        with self._lock:  # two sweep threads may ask for it first at once: compile it once
+            if k not in self._cycles:
+                self._cycles[k] = self._special(k)
         return self._cycles[k]
 
 
-@functools.cache
+_BUILD_LOCK = threading.Lock()
+
+
 def build(key: tuple, backend: str) -> Kernel:
-    """The right-hand side and the cycle integrator for a layout key, on a backend."""
+    """The right-hand side and the cycle integrator for a layout key, on a backend (built once,
+    also when two sweep threads ask for it at the same time)."""
+    with _BUILD_LOCK:
+        return _build(key, backend)
+
+
+@functools.cache
+def _build(key: tuple, backend: str) -> Kernel:
     from . import (
         components,  # noqa: F401
         kernel_dopri,
@@ -157,7 +169,10 @@ def build(key: tuple, backend: str) -> Kernel:
                 _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
             )
         cycle = kernel_dopri.make_cycle(full, ic)
-        return numba.njit(cache=True, error_model="numpy")(_rebind(cycle, {**ns, **inline}, itag))
+        # nogil: a sweep's two halves of amplitudes run this on two threads (sweep.py)
+        return numba.njit(cache=True, error_model="numpy", nogil=True)(
+            _rebind(cycle, {**ns, **inline}, itag)
+        )
 
     return Kernel(key, backend, rhs_nb, None, ns, special)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 import warnings
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,7 +25,8 @@ from .sweep_points import (
     STATUS_FAILED,
     STATUS_NOT_CONVERGED,
     STATUS_OK,
-    solve_points,
+    solve_split,
+    sweep_threads,
     warn_status,
 )
 
@@ -86,6 +88,7 @@ class SweepResult:
     vapour_pressure_pa: float = field(default_factory=vapour_pressure)
     X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
     evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
+    threads: int = 1  # threads the amplitudes were split over (sweep_points.sweep_threads)
 
     def __post_init__(self) -> None:
         if self.status is None:
@@ -277,6 +280,7 @@ def sweep(
     equilibrium_method: str = "paper",
     backend: str | None = None,
     on_failure: str = "flag",
+    threads: int | None = None,
 ) -> SweepResult:
     """Steady states over a frequency × amplitude map.
 
@@ -344,6 +348,8 @@ def sweep(
         from tqdm import tqdm
 
         bar = tqdm(total=nf, unit="freq", desc=f"sweep {params.name or ''}".strip(), leave=False)
+    n_threads = sweep_threads(threads, nf, na, backend or kernel.default_backend())
+    pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
     t0 = time.perf_counter()
     ys: list[np.ndarray] = []
     h = None
@@ -352,7 +358,7 @@ def sweep(
     try:
         for i in range(nf):
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            parts = solve_points(params, eq, f[i], X, guess, h, on_failure, solver)
+            parts = solve_split(params, eq, f[i], X, guess, h, on_failure, solver, pool, n_threads)
             y_next = None if guess is None else np.array(guess, float)
             h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
             for lanes, sol, reason in parts:
@@ -387,6 +393,8 @@ def sweep(
             if bar is not None:
                 bar.update(1)
     finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
         if bar is not None:
             bar.close()
     seconds = time.perf_counter() - t0
@@ -394,7 +402,7 @@ def sweep(
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     result = SweepResult(
         params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
-        status=status, X_d=x_d, evaluations=evals, gas_mean=gas,
+        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=n_threads,
         vapour_pressure_pa=vapour_pressure(params),
     )  # fmt: skip
     warn_status(result)

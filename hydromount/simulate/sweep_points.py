@@ -8,6 +8,7 @@ map to one point").  :func:`warn_status` says what did not converge or failed.
 
 from __future__ import annotations
 
+import os
 import warnings
 
 import numpy as np
@@ -16,7 +17,14 @@ from ..errors import ConvergenceWarning, DomainError
 from .solve import solve_frequency
 from .steady import frequency_rtol
 
-__all__ = ["STATUS_FAILED", "STATUS_NOT_CONVERGED", "STATUS_OK", "solve_points", "warn_status"]
+__all__ = [
+    "STATUS_FAILED",
+    "STATUS_NOT_CONVERGED",
+    "STATUS_OK",
+    "solve_points",
+    "sweep_threads",
+    "warn_status",
+]
 
 #: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated
 #: but did not meet it in ``max_cycles`` (K and φ_K are those of the last cycle); no result,
@@ -61,6 +69,73 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
                     text = (str(exc) if isinstance(exc, DomainError)
                             else f"{type(exc).__name__}: {exc}")  # fmt: skip
                     out.append((lanes[one], None, " ".join(text.split())))
+    return out
+
+
+#: The smallest map that :func:`sweep_threads` splits over two threads by default: the
+#: amplitudes per frequency and the points (measured in docs/performance.md, "Both cores").
+THREADS_MIN_LANES, THREADS_MIN_POINTS = 6, 100
+
+
+def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, backend: str) -> int:
+    """How many threads a sweep splits its amplitudes over.
+
+    ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 for
+    maps of at least :data:`THREADS_MIN_LANES` amplitudes and :data:`THREADS_MIN_POINTS`
+    points when a second core is free (two cores or more, and a load average below the cores
+    less one half: on a busy core the two threads contend for the GIL and take longer than
+    one); smaller maps stay serial (the threads would cost more than they save).  Never more
+    than the amplitudes; 1 with the interpreted backend (only numba's compiled cycle releases
+    the GIL).  The numbers do not depend on it, only the wall time.
+    """
+    if threads is None:
+        env = os.environ.get("HYDROMOUNT_THREADS", "").strip()
+        if env:
+            try:
+                threads = int(env)
+            except ValueError:
+                raise ValueError(f"HYDROMOUNT_THREADS must be an integer, got {env!r}") from None
+    if threads is None:
+        points = n_frequencies * n_amplitudes
+        big = n_amplitudes >= THREADS_MIN_LANES and points >= THREADS_MIN_POINTS
+        threads = 2 if big and _core_free() else 1
+    if threads < 1:
+        raise ValueError(f"threads must be at least 1, got {threads}")
+    return 1 if backend == "python" else min(int(threads), n_amplitudes)
+
+
+def _core_free() -> bool:
+    """A second core is free: two cores or more and a 1-minute load average below cores − ½."""
+    cores = os.cpu_count() or 1
+    try:
+        load = os.getloadavg()[0]
+    except (AttributeError, OSError):  # pragma: no cover - (no load average on Windows)
+        load = 0.0
+    return cores >= 2 and load < cores - 0.5
+
+
+def solve_split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
+    """:func:`solve_points` with the amplitudes split into ``threads`` parts, the first part on
+    this thread, the others on ``pool`` (a thread pool; None: all here).
+
+    Each amplitude's integration is independent of the others in its call (its own steps,
+    Newton iteration and stopping rule), so the parts give the serial numbers bit for bit; a
+    part that fails falls back to its points one by one, as the whole map does serially.
+    """
+    if pool is None or threads < 2:
+        return solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
+    parts = np.array_split(np.arange(len(X)), threads)
+
+    def run(idx):
+        got = solve_points(params, eq, frequency_hz, X[idx],
+                           None if guess is None else guess[idx], None if h is None else h[idx],
+                           on_failure, solver)  # fmt: skip
+        return [(idx[lanes], sol, reason) for lanes, sol, reason in got]
+
+    futures = [pool.submit(run, idx) for idx in parts[1:]]
+    out = run(parts[0])
+    for fut in futures:
+        out += fut.result()
     return out
 
 

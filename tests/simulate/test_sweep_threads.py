@@ -1,0 +1,67 @@
+"""A sweep split over two threads gives the serial numbers bit for bit (each amplitude's
+integration is independent of the other lanes in its call), failed points included."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from hydromount.datasets import load_params
+from hydromount.errors import ConvergenceWarning, DomainError
+from hydromount.simulate import sweep
+from hydromount.simulate.sweep_points import THREADS_MIN_LANES, THREADS_MIN_POINTS, sweep_threads
+
+FIELDS = ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "cycles", "delta_F", "steps",
+          "evaluations", "status", "converged")  # fmt: skip
+
+
+def _same(a, b):
+    for name in FIELDS:
+        x, y = getattr(a, name), getattr(b, name)
+        if x.dtype == object:
+            assert (x == y).all(), name
+        else:  # identical, not close: the same operations on the same numbers
+            assert np.array_equal(x, y, equal_nan=True), name
+
+
+def test_two_threads_give_the_serial_map_bit_for_bit():
+    p = load_params("kim-singh-1993-N")
+    f, X = [5.0, 12.0, 20.0, 35.0], [0.1e-3, 0.3e-3, 0.5e-3, 0.7e-3, 1e-3]
+    one, two = sweep(p, f, X, threads=1), sweep(p, f, X, threads=2)
+    assert (one.threads, two.threads) == (1, 2)
+    _same(one, two)
+
+
+def test_a_failed_point_is_flagged_on_its_thread_too():
+    # the stiff rubber of tests/reliability/test_sweep_status.py: 5 Hz, 2 mm leaves V2 > 0
+    stiff = load_params("kim-singh-1993-N").with_values({"rubber.stiffness_N_m": 6e5})
+    f, X = [5.0, 10.0], [0.5e-3, 1e-3, 2e-3]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        one, two = sweep(stiff, f, X, threads=1), sweep(stiff, f, X, threads=2)
+    assert str(two.status[0, 2]).startswith("failed: the lower chamber law (Eq. 16")
+    _same(one, two)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", ConvergenceWarning)
+        with pytest.raises(DomainError, match="V2 > 0 only"):
+            sweep(stiff, f, X, threads=2, on_failure="raise")
+
+
+def test_thread_count_rules(monkeypatch):
+    monkeypatch.setenv("HYDROMOUNT_THREADS", "1")
+    assert sweep_threads(None, 50, 10, "numba") == 1  # the switch that turns it off
+    monkeypatch.setenv("HYDROMOUNT_THREADS", "2")
+    assert sweep_threads(None, 2, 2, "numba") == 2  # asked for: also a small map
+    assert sweep_threads(None, 50, 10, "python") == 1  # interpreted: no GIL released
+    assert sweep_threads(4, 50, 3, "numba") == 3  # never more than the amplitudes
+    monkeypatch.setenv("HYDROMOUNT_THREADS", "two")
+    with pytest.raises(ValueError, match="HYDROMOUNT_THREADS"):
+        sweep_threads(None, 50, 10, "numba")
+    monkeypatch.delenv("HYDROMOUNT_THREADS")
+    small = THREADS_MIN_LANES - 1, THREADS_MIN_POINTS // (THREADS_MIN_LANES - 1) + 1
+    assert sweep_threads(None, small[1], small[0], "numba") == 1  # small maps stay serial
+    monkeypatch.setattr("os.getloadavg", lambda: (0.0, 0.0, 0.0))
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    assert sweep_threads(None, 50, 10, "numba") == 2
+    monkeypatch.setattr("os.getloadavg", lambda: (1.9, 0.0, 0.0))  # the other core is busy
+    assert sweep_threads(None, 50, 10, "numba") == 1
