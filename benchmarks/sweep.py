@@ -3,10 +3,12 @@
 Runs, in one process:
 
 1. hydromount's map: 50 frequencies 1–50 Hz × 10 amplitudes 0.1–1.0 mm, channel code N
-   (``hydromount.simulate.sweep``), several times; the median wall time, and the right-hand-side
-   evaluations per point (with and without the variational equations).  The cold start is
-   measured apart, in child processes: ``import hydromount.simulate``, and the first
-   ``hydromount sweep`` with an empty numba cache (whole process), then with the cache filled.
+   (``hydromount.simulate.sweep``), several times, serial and on two threads
+   (``sweep(..., threads=2)``) alternately, and a few smaller maps the same way; the median
+   wall times, and the right-hand-side evaluations per point (with and without the
+   variational equations).  The cold start is measured apart, in child processes:
+   ``import hydromount.simulate``, and the first ``hydromount sweep`` with an empty numba
+   cache (whole process), then with the cache filled.
 2. The baseline written the obvious way: ``scipy.integrate.solve_ivp(method="LSODA",
    rtol=1e-6)`` from rest for 12 cycles, the last 4 kept, sampled at 256 points per cycle and
    filtered by least squares (hydromount.simulate.fourier_filter), with the model's equations
@@ -17,8 +19,9 @@ Runs, in one process:
    integrals of F_T integrated as extra states (no sampling error), cycle after cycle until its
    own K changes by less than 1e-10 from one cycle to the next.
 
-Prints both wall times, their ratio, and the largest |ΔK|/K and |Δφ_K| of each method against
-the reference; then the same map for ``kim-singh-1993-N-decoupler``.  Usage:
+Prints the wall times, their ratios (serial, 2 threads) to the baseline's, and the largest
+|ΔK|/K and |Δφ_K| of each method against the reference; then the same map for
+``kim-singh-1993-N-decoupler``.  Usage:
 ``python benchmarks/sweep.py [--repeat N] [--quick]``.
 """
 
@@ -56,6 +59,8 @@ REF_POINTS = [
 #: The baseline's timing subset: 10 frequencies × 2 amplitudes, plus the reference points.
 BASE_FREQS = [1.0, 5.0, 8.0, 10.0, 12.0, 15.0, 22.0, 30.0, 35.0, 50.0]
 BASE_AMPS = [0.3e-3, 1e-3]
+#: Smaller maps (frequencies, amplitudes) timed serial and on two threads.
+SMALL_MAPS = [(10, 10), (20, 6), (50, 4)]
 
 
 def _series(v_cc, exponents, coefficients_pa):
@@ -183,16 +188,37 @@ def main() -> None:
           f"{cold['cached_sweep_s']:.1f} s")  # fmt: skip
     sweep(params, [50.0], [1e-4])
 
-    times = []
+    # serial and two threads, alternated so that both see the same load (the numbers agree bit
+    # for bit: each amplitude's integration does not depend on the other lanes of its call)
+    times: dict[int, list[float]] = {1: [], 2: []}
+    out = {}
     for _ in range(args.repeat):
-        t0 = time.perf_counter()
-        res = sweep(params, FREQS, AMPS)
-        times.append(time.perf_counter() - t0)
-    t_hm = float(np.median(times))
-    print(f"hydromount map 50 x 10 = 500 points: median {t_hm:.3f} s over {args.repeat} runs "
-          f"(min {min(times):.3f}, max {max(times):.3f}); {res.converged.sum()} of 500 converged "
-          f"(tol {res.tol:g}); mean cycles/point {res.cycles.mean():.2f}, "
-          f"mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
+        for n in (1, 2):
+            t0 = time.perf_counter()
+            out[n] = sweep(params, FREQS, AMPS, threads=n)
+            times[n].append(time.perf_counter() - t0)
+    res = out[1]
+    same = all(np.array_equal(getattr(out[1], k), getattr(out[2], k), equal_nan=True)
+               for k in ("K", "phi_K", "F_T0", "Q", "cycles", "steps", "delta_F"))  # fmt: skip
+    t_1, t_2 = float(np.median(times[1])), float(np.median(times[2]))
+    t_hm = min(t_1, t_2)
+    for n, word in ((1, "serial"), (2, "2 threads")):
+        tn = times[n]
+        print(f"hydromount map 50 x 10 = 500 points, {word}: median {np.median(tn):.3f} s over "
+              f"{args.repeat} runs (min {min(tn):.3f}, max {max(tn):.3f})")  # fmt: skip
+    print(f"2 threads / serial: {t_1 / t_2:.2f}x faster; identical to the serial map: {same}; "
+          f"{res.converged.sum()} of 500 converged (tol {res.tol:g}); mean cycles/point "
+          f"{res.cycles.mean():.2f}, mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
+    for nf, na in SMALL_MAPS:  # where two threads start to pay
+        ts: dict[int, list[float]] = {1: [], 2: []}
+        for _ in range(args.repeat):
+            for n in (1, 2):
+                t0 = time.perf_counter()
+                sweep(params, np.linspace(1.0, 50.0, nf), np.linspace(0.1e-3, 1e-3, na), threads=n)
+                ts[n].append(time.perf_counter() - t0)
+        m1, m2 = float(np.median(ts[1])), float(np.median(ts[2]))
+        print(f"  map {nf} x {na}: serial {m1 * 1e3:.0f} ms, 2 threads {m2 * 1e3:.0f} ms "
+              f"({m1 / m2:.2f}x)")  # fmt: skip
     ev = res.evaluations.reshape(-1, 2)
     print(
         f"right-hand-side evaluations per point: {ev.sum(1).mean():.0f} "
@@ -214,7 +240,8 @@ def main() -> None:
     print(f"baseline solve_ivp LSODA rtol=1e-6 (12 cycles from rest, last 4 kept): timed on "
           f"{len(base_pts)} map points, median {per_point * 1e3:.0f} ms/point (mean "
           f"{np.mean(base_t) * 1e3:.0f}), scaled to 500 points: {t_base:.1f} s")  # fmt: skip
-    print(f"ratio baseline / hydromount: {t_base / t_hm:.0f}x")
+    print(f"ratio baseline / hydromount: serial {t_base / t_1:.0f}x, 2 threads "
+          f"{t_base / t_2:.0f}x")  # fmt: skip
 
     ref_pts = REF_POINTS[:4] if args.quick else REF_POINTS
     dk_hm, dp_hm, dk_b, dp_b = [], [], [], []
@@ -238,7 +265,8 @@ def main() -> None:
           f"{max(dk_hm):.1e}, |dphi_K| = {max(dp_hm):.1e} deg; baseline |dK|/K = {max(dk_b):.1e}, "
           f"|dphi_K| = {max(dp_b):.1e} deg")  # fmt: skip
     ok = t_base / t_hm >= 700 and max(dk_hm) <= 1e-5 and max(dp_hm) <= 0.005
-    print(f"targets (>= 700x, |dK|/K <= 1e-5, |dphi| <= 0.005 deg): "
+    print(f"targets (>= 700x at the faster of serial and 2 threads, |dK|/K <= 1e-5, "
+          f"|dphi| <= 0.005 deg): "
           f"{'met' if ok else 'NOT met'}")  # fmt: skip
     cold_ok = cold["first_sweep_s"] <= 10.0 and cold["import_s"] <= 0.5
     print(f"cold-start targets (first sweep <= 10 s, import <= 0.5 s): "
@@ -247,10 +275,14 @@ def main() -> None:
     dec = load_params("kim-singh-1993-N-decoupler")
     sweep(dec, [50.0], [1e-4])  # compile (or load) the decoupler's kernel
     t0 = time.perf_counter()
-    rd = sweep(dec, FREQS, AMPS)
+    rd = sweep(dec, FREQS, AMPS, threads=1)
     t_dec = time.perf_counter() - t0
     evd = rd.evaluations.reshape(-1, 2)
-    print(f"kim-singh-1993-N-decoupler map 50 x 10: {t_dec:.2f} s; {rd.converged.sum()} of 500 "
+    t0 = time.perf_counter()
+    sweep(dec, FREQS, AMPS, threads=2)
+    t_dec2 = time.perf_counter() - t0
+    print(f"kim-singh-1993-N-decoupler map 50 x 10: {t_dec:.2f} s serial, {t_dec2:.2f} s on 2 "
+          f"threads; {rd.converged.sum()} of 500 "
           f"converged; mean cycles/point {rd.cycles.mean():.2f}, mean steps/cycle "
           f"{rd.steps.mean():.0f}, evaluations per point {evd.sum(1).mean():.0f}; peak loss "
           f"angle at 1 mm {np.degrees(rd.peak_loss_angle()[1]):.1f} deg at "
