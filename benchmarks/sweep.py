@@ -33,6 +33,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -42,6 +43,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from hydromount import laws
 from hydromount.datasets import load_params
+from hydromount.errors import ConvergenceWarning
 from hydromount.simulate import fourier_filter, sweep
 from hydromount.simulate.kernel import default_backend
 from hydromount.simulate.model import system
@@ -209,6 +211,10 @@ def main() -> None:
     print(f"2 threads / serial: {t_1 / t_2:.2f}x faster; identical to the serial map: {same}; "
           f"{res.converged.sum()} of 500 converged (tol {res.tol:g}); mean cycles/point "
           f"{res.cycles.mean():.2f}, mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
+    t0 = time.perf_counter()
+    auto = sweep(params, FREQS, AMPS)
+    print(f"default (threads=None): {time.perf_counter() - t0:.3f} s, split over at most "
+          f"{auto.threads} thread(s)")  # fmt: skip
     for nf, na in SMALL_MAPS:  # where two threads start to pay
         ts: dict[int, list[float]] = {1: [], 2: []}
         for _ in range(args.repeat):
@@ -273,6 +279,7 @@ def main() -> None:
           f"{'met' if cold_ok else 'NOT met'}")  # fmt: skip
 
     dec = load_params("kim-singh-1993-N-decoupler")
+    warnings.simplefilter("ignore", ConvergenceWarning)  # 2 points, printed below
     sweep(dec, [50.0], [1e-4])  # compile (or load) the decoupler's kernel
     t0 = time.perf_counter()
     rd = sweep(dec, FREQS, AMPS, threads=1)
@@ -281,8 +288,12 @@ def main() -> None:
     t0 = time.perf_counter()
     sweep(dec, FREQS, AMPS, threads=2)
     t_dec2 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    rd_auto = sweep(dec, FREQS, AMPS)
+    t_dec_auto = time.perf_counter() - t0
     print(f"kim-singh-1993-N-decoupler map 50 x 10: {t_dec:.2f} s serial, {t_dec2:.2f} s on 2 "
-          f"threads; {rd.converged.sum()} of 500 "
+          f"threads, {t_dec_auto:.2f} s by default ({rd_auto.threads} thread(s)); "
+          f"{rd.converged.sum()} of 500 "
           f"converged; mean cycles/point {rd.cycles.mean():.2f}, mean steps/cycle "
           f"{rd.steps.mean():.0f}, evaluations per point {evd.sum(1).mean():.0f}; peak loss "
           f"angle at 1 mm {np.degrees(rd.peak_loss_angle()[1]):.1f} deg at "

@@ -27,6 +27,7 @@ from .sweep_points import (
     STATUS_OK,
     solve_split,
     sweep_threads,
+    threads_pay,
     warn_status,
 )
 
@@ -88,7 +89,7 @@ class SweepResult:
     vapour_pressure_pa: float = field(default_factory=vapour_pressure)
     X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
     evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
-    threads: int = 1  # threads the amplitudes were split over (sweep_points.sweep_threads)
+    threads: int = 1  # most threads a frequency's amplitudes were split over (sweep_points)
 
     def __post_init__(self) -> None:
         if self.status is None:
@@ -350,6 +351,7 @@ def sweep(
         bar = tqdm(total=nf, unit="freq", desc=f"sweep {params.name or ''}".strip(), leave=False)
     n_threads = sweep_threads(threads, nf, na, backend or kernel.default_backend())
     pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
+    used = 1
     t0 = time.perf_counter()
     ys: list[np.ndarray] = []
     h = None
@@ -358,7 +360,10 @@ def sweep(
     try:
         for i in range(nf):
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            parts = solve_split(params, eq, f[i], X, guess, h, on_failure, solver, pool, n_threads)
+            split = threads_pay(threads, steps[i - 1] if i else None)
+            used = max(used, n_threads if split and pool is not None else 1)
+            parts = solve_split(params, eq, f[i], X, guess, h, on_failure, solver,
+                                pool if split else None, n_threads)  # fmt: skip
             y_next = None if guess is None else np.array(guess, float)
             h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
             for lanes, sol, reason in parts:
@@ -402,7 +407,7 @@ def sweep(
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     result = SweepResult(
         params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
-        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=n_threads,
+        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=used,
         vapour_pressure_pa=vapour_pressure(params),
     )  # fmt: skip
     warn_status(result)

@@ -23,6 +23,7 @@ __all__ = [
     "STATUS_OK",
     "solve_points",
     "sweep_threads",
+    "threads_pay",
     "warn_status",
 ]
 
@@ -75,18 +76,32 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
 #: The smallest map that :func:`sweep_threads` splits over two threads by default: the
 #: amplitudes per frequency and the points (measured in docs/performance.md, "Both cores").
 THREADS_MIN_LANES, THREADS_MIN_POINTS = 6, 100
+#: ... and, by default, a frequency is split only if the previous one took at least this many
+#: accepted steps per cycle over all its amplitudes: below it, the compiled cycle is too short
+#: against the Python around it (~0.4 ms per call, under the GIL) for two threads to pay.  The
+#: code-N map takes 970–5,900 (two threads 0.86–0.96× its serial time), the decoupler map
+#: 9,800–58,000 (two threads 1.47× faster), docs/performance.md.
+THREADS_MIN_STEPS = 8000
+
+
+def threads_pay(threads: int | None, previous_steps) -> bool:
+    """Whether to split this frequency: always when ``threads`` or ``HYDROMOUNT_THREADS`` asks
+    for it; by default when the previous frequency's steps (per amplitude, ``None`` for the
+    first frequency) add up to :data:`THREADS_MIN_STEPS` or more."""
+    if threads is not None or os.environ.get("HYDROMOUNT_THREADS", "").strip():
+        return True
+    return previous_steps is not None and int(np.sum(previous_steps)) >= THREADS_MIN_STEPS
 
 
 def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, backend: str) -> int:
     """How many threads a sweep splits its amplitudes over.
 
-    ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 for
-    maps of at least :data:`THREADS_MIN_LANES` amplitudes and :data:`THREADS_MIN_POINTS`
-    points when a second core is free (two cores or more, and a load average below the cores
-    less one half: on a busy core the two threads contend for the GIL and take longer than
-    one); smaller maps stay serial (the threads would cost more than they save).  Never more
-    than the amplitudes; 1 with the interpreted backend (only numba's compiled cycle releases
-    the GIL).  The numbers do not depend on it, only the wall time.
+    ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 on a
+    machine with two cores or more for maps of at least :data:`THREADS_MIN_LANES` amplitudes
+    and :data:`THREADS_MIN_POINTS` points, whose frequencies are then split where the
+    integration is long enough to pay (:func:`threads_pay`); smaller maps stay serial.  Never
+    more than the amplitudes; 1 with the interpreted backend (only numba's compiled cycle
+    releases the GIL).  The numbers do not depend on it, only the wall time.
     """
     if threads is None:
         env = os.environ.get("HYDROMOUNT_THREADS", "").strip()
@@ -98,20 +113,10 @@ def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, ba
     if threads is None:
         points = n_frequencies * n_amplitudes
         big = n_amplitudes >= THREADS_MIN_LANES and points >= THREADS_MIN_POINTS
-        threads = 2 if big and _core_free() else 1
+        threads = 2 if big and (os.cpu_count() or 1) >= 2 else 1
     if threads < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
     return 1 if backend == "python" else min(int(threads), n_amplitudes)
-
-
-def _core_free() -> bool:
-    """A second core is free: two cores or more and a 1-minute load average below cores − ½."""
-    cores = os.cpu_count() or 1
-    try:
-        load = os.getloadavg()[0]
-    except (AttributeError, OSError):  # pragma: no cover - (no load average on Windows)
-        load = 0.0
-    return cores >= 2 and load < cores - 0.5
 
 
 def solve_split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):

@@ -9,7 +9,13 @@ import pytest
 from hydromount.datasets import load_params
 from hydromount.errors import ConvergenceWarning, DomainError
 from hydromount.simulate import sweep
-from hydromount.simulate.sweep_points import THREADS_MIN_LANES, THREADS_MIN_POINTS, sweep_threads
+from hydromount.simulate.sweep_points import (
+    THREADS_MIN_LANES,
+    THREADS_MIN_POINTS,
+    THREADS_MIN_STEPS,
+    sweep_threads,
+    threads_pay,
+)
 
 FIELDS = ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "cycles", "delta_F", "steps",
           "evaluations", "status", "converged")  # fmt: skip
@@ -60,8 +66,12 @@ def test_thread_count_rules(monkeypatch):
     monkeypatch.delenv("HYDROMOUNT_THREADS")
     small = THREADS_MIN_LANES - 1, THREADS_MIN_POINTS // (THREADS_MIN_LANES - 1) + 1
     assert sweep_threads(None, small[1], small[0], "numba") == 1  # small maps stay serial
-    monkeypatch.setattr("os.getloadavg", lambda: (0.0, 0.0, 0.0))
     monkeypatch.setattr("os.cpu_count", lambda: 2)
     assert sweep_threads(None, 50, 10, "numba") == 2
-    monkeypatch.setattr("os.getloadavg", lambda: (1.9, 0.0, 0.0))  # the other core is busy
+    monkeypatch.setattr("os.cpu_count", lambda: 1)
     assert sweep_threads(None, 50, 10, "numba") == 1
+    # by default a frequency is split only after one whose integration was long enough
+    assert not threads_pay(None, None)
+    assert not threads_pay(None, [THREADS_MIN_STEPS // 2 - 1] * 2)
+    assert threads_pay(None, [THREADS_MIN_STEPS // 2] * 2)
+    assert threads_pay(2, None)  # asked for: every frequency
