@@ -8,6 +8,7 @@ map to one point").  :func:`warn_status` says what did not converge or failed.
 
 from __future__ import annotations
 
+import os
 import warnings
 
 import numpy as np
@@ -16,7 +17,15 @@ from ..errors import ConvergenceWarning, DomainError
 from .solve import solve_frequency
 from .steady import frequency_rtol
 
-__all__ = ["STATUS_FAILED", "STATUS_NOT_CONVERGED", "STATUS_OK", "solve_points", "warn_status"]
+__all__ = [
+    "STATUS_FAILED",
+    "STATUS_NOT_CONVERGED",
+    "STATUS_OK",
+    "solve_points",
+    "sweep_threads",
+    "threads_pay",
+    "warn_status",
+]
 
 #: The ``status`` of a sweep point (docs/formats.md, "sweep"): met the tolerance; integrated
 #: but did not meet it in ``max_cycles`` (K and φ_K are those of the last cycle); no result,
@@ -61,6 +70,77 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
                     text = (str(exc) if isinstance(exc, DomainError)
                             else f"{type(exc).__name__}: {exc}")  # fmt: skip
                     out.append((lanes[one], None, " ".join(text.split())))
+    return out
+
+
+#: The smallest map that :func:`sweep_threads` splits over two threads by default: the
+#: amplitudes per frequency and the points (measured in docs/performance.md, "Both cores").
+THREADS_MIN_LANES, THREADS_MIN_POINTS = 6, 100
+#: ... and, by default, a frequency is split only if the previous one took at least this many
+#: accepted steps per cycle over all its amplitudes: below it, the compiled cycle is too short
+#: against the Python around it (~0.4 ms per call, under the GIL) for two threads to pay.  The
+#: code-N map takes 970–5,900 (two threads 0.86–0.96× its serial time), the decoupler map
+#: 9,800–58,000 (two threads 1.47× faster), docs/performance.md.
+THREADS_MIN_STEPS = 8000
+
+
+def threads_pay(threads: int | None, previous_steps) -> bool:
+    """Whether to split this frequency: always when ``threads`` or ``HYDROMOUNT_THREADS`` asks
+    for it; by default when the previous frequency's steps (per amplitude, ``None`` for the
+    first frequency) add up to :data:`THREADS_MIN_STEPS` or more."""
+    if threads is not None or os.environ.get("HYDROMOUNT_THREADS", "").strip():
+        return True
+    return previous_steps is not None and int(np.sum(previous_steps)) >= THREADS_MIN_STEPS
+
+
+def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, backend: str) -> int:
+    """How many threads a sweep splits its amplitudes over.
+
+    ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 on a
+    machine with two cores or more for maps of at least :data:`THREADS_MIN_LANES` amplitudes
+    and :data:`THREADS_MIN_POINTS` points, whose frequencies are then split where the
+    integration is long enough to pay (:func:`threads_pay`); smaller maps stay serial.  Never
+    more than the amplitudes; 1 with the interpreted backend (only numba's compiled cycle
+    releases the GIL).  The numbers do not depend on it, only the wall time.
+    """
+    if threads is None:
+        env = os.environ.get("HYDROMOUNT_THREADS", "").strip()
+        if env:
+            try:
+                threads = int(env)
+            except ValueError:
+                raise ValueError(f"HYDROMOUNT_THREADS must be an integer, got {env!r}") from None
+    if threads is None:
+        points = n_frequencies * n_amplitudes
+        big = n_amplitudes >= THREADS_MIN_LANES and points >= THREADS_MIN_POINTS
+        threads = 2 if big and (os.cpu_count() or 1) >= 2 else 1
+    if threads < 1:
+        raise ValueError(f"threads must be at least 1, got {threads}")
+    return 1 if backend == "python" else min(int(threads), n_amplitudes)
+
+
+def solve_split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
+    """:func:`solve_points` with the amplitudes split into ``threads`` parts, the first part on
+    this thread, the others on ``pool`` (a thread pool; None: all here).
+
+    Each amplitude's integration is independent of the others in its call (its own steps,
+    Newton iteration and stopping rule), so the parts give the serial numbers bit for bit; a
+    part that fails falls back to its points one by one, as the whole map does serially.
+    """
+    if pool is None or threads < 2:
+        return solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
+    parts = np.array_split(np.arange(len(X)), threads)
+
+    def run(idx):
+        got = solve_points(params, eq, frequency_hz, X[idx],
+                           None if guess is None else guess[idx], None if h is None else h[idx],
+                           on_failure, solver)  # fmt: skip
+        return [(idx[lanes], sol, reason) for lanes, sol, reason in got]
+
+    futures = [pool.submit(run, idx) for idx in parts[1:]]
+    out = run(parts[0])
+    for fut in futures:
+        out += fut.result()
     return out
 
 
