@@ -44,6 +44,7 @@ __all__ = [
     "CycleOut",
     "cycle",
     "default_backend",
+    "step_budget",
 ]
 
 BACKENDS = ("numba", "python")
@@ -56,8 +57,32 @@ EXT_P1MIN, EXT_P1MAX, EXT_V1MIN, EXT_V1MAX, EXT_V2MIN, EXT_V2MAX, EXT_Q = range(
 REC_P1, REC_P2, REC_V1, REC_V2, REC_F = range(5)
 
 STATUS_OK, STATUS_DOMAIN, STATUS_NONFINITE, STATUS_STEPS, STATUS_READAPT = 0, 1, 2, 3, 4
-#: Most steps one cycle may take (the length of the step grid).
+#: Steps one cycle may take at least (the step grid's length wherever the period is short).
 MAX_GRID = 20_000
+#: Steps per cycle allowed per unit of ρ T (ρ the model's fastest rate, T the period); see
+#: :func:`step_budget`.
+STEPS_PER_RATE_PERIOD = 16.0
+#: The budget's ceiling: 4e6 steps (a 32 MB step grid per lane; ~4 s of a compiled cycle).
+MAX_BUDGET = 4_000_000
+
+
+def step_budget(system) -> int:
+    """Accepted steps one cycle of ``system`` may take: max(MAX_GRID, 16 ρ T), at most 4e6.
+
+    Below ~0.1 Hz the explicit integrator's steps are set by the model's fastest mode, not by
+    the excitation: the track resonance (base model, ρ = 135 1/s for code N, 177 for A) must be
+    followed to the tolerance, the decoupler plate's mode (ρ ≈ 2000 1/s, damped) keeps the
+    steps inside the stability region, so the steps per cycle grow as ρ T = ρ / f (ρ:
+    :attr:`~.model.System.fastest_rate_1_s`).  Measured from rest at 0.01–0.1 Hz, X = 0.01 and
+    1 mm: 8.0 ρ T (code N, the first cycle at 0.01 mm), 8.2 (A), 1.8 (gas), 1.3 (decoupler);
+    the steady cycle takes 1.3–2.2 ρ T.  The budget allows twice the largest (16 ρ T); above
+    ~1 Hz (code N) or ~13 Hz (decoupler) it is the fixed MAX_GRID of before.
+    """
+    rate = getattr(system, "fastest_rate_1_s", np.nan)
+    need = STEPS_PER_RATE_PERIOD * rate / system.frequency_hz
+    if not np.isfinite(need):
+        return MAX_GRID
+    return int(min(MAX_BUDGET, max(MAX_GRID, np.ceil(need))))
 
 
 @dataclass
@@ -88,7 +113,7 @@ def cycle(
     h0: np.ndarray | None = None,
     jacobian: bool = False,
     n_samples: int = 0,
-    max_steps: int = 200_000,
+    max_steps: int | None = None,
     grid: np.ndarray | None = None,
     grid_n: np.ndarray | None = None,
     backend: str | None = None,
@@ -117,8 +142,9 @@ def cycle(
         Also integrate the monodromy matrix.
     n_samples : int
         If > 0, steps land on θ_i = 2π i / n_samples and the states there are returned.
-    max_steps : int
-        Steps (accepted + rejected) per lane before giving up (status 3).
+    max_steps : int, optional
+        Steps (accepted + rejected) per lane before giving up (status 3); default the larger
+        of 200 000 and twice :func:`step_budget` (which bounds the accepted steps alone).
     grid, grid_n : numpy.ndarray, optional
         A step grid of an earlier cycle (``out.grid``, ``out.grid_n``): replay those steps
         without step control (a smooth, deterministic one-cycle map for Newton's method; the
@@ -148,8 +174,11 @@ def cycle(
         grid = np.ascontiguousarray(grid, float)
         grid_n = np.ascontiguousarray(grid_n, np.int64)
     else:
-        grid = np.empty((L, MAX_GRID))
+        budget = step_budget(system)
+        grid = np.empty((L, budget))  # untouched beyond the steps taken (trimmed below)
         grid_n = np.zeros(L, np.int64)
+    if max_steps is None:  # (a replay takes its grid's steps)
+        max_steps = max(10 * MAX_GRID, 2 * (int(grid_n.max()) if replay else budget))
     n_rec = S + 5
     out = CycleOut(
         y_end=np.empty((L, S)),
@@ -167,6 +196,8 @@ def cycle(
         int(max_steps), replay, grid, grid_n, system.c, system.ic, float(system.omega),
         out.y_end, out.quad, out.extremes, out.status, out.jac, out.record, out.steps, out.h_next,
     )  # fmt: skip
+    if not replay:  # keep only the steps taken (the budget can be millions of rows)
+        grid = grid[:, : max(int(grid_n.max()), 1)].copy()
     out.grid, out.grid_n = grid, grid_n
     if not jacobian:
         out.jac = None

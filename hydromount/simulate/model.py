@@ -23,6 +23,7 @@ inner loops (the cycle integrator calls the compiled right-hand side directly).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -96,6 +97,25 @@ class System:
     def omega(self) -> float:
         """ω = 2π f [rad/s]."""
         return 2.0 * np.pi * self.frequency_hz
+
+    @cached_property
+    def fastest_rate_1_s(self) -> float:
+        """The spectral radius of the state Jacobian ∂f/∂y at the static state (y = 0,
+        x = ẋ = 0): the rate of the model's fastest mode [1/s] (the track resonance's 2π f_t for
+        the base model, the plate's mode with a decoupler).  An explicit integrator needs about
+        this × T / |hλ|_stable steps per period T at least (:func:`~.kernel.step_budget`).
+        NaN when the Jacobian is not finite there."""
+        S = self.n_states
+        # one call of the interpreted right-hand side (the same source; nothing to compile;
+        # ~40 us with the eigenvalues, once per frequency)
+        J = np.zeros((S + N_ROWS_EXTRA, S + 2))
+        sig = np.empty(SIG_HEAD + len(self.layout.losses))
+        bad = _kernel(self, "python").rhs(0.0, 0.0, np.zeros(S), self.c, self.ic, np.empty(S),
+                                          J, True, sig)  # fmt: skip
+        a = J[:S, :S]
+        if bad or not np.isfinite(a).all():
+            return np.nan
+        return float(np.abs(np.linalg.eigvals(a)).max())
 
     @property
     def n_paths(self) -> int:

@@ -185,7 +185,10 @@ def _cycle_lanes(v: dict) -> None:
     grid = None
     if not adaptive:
         width = int(grid_n[lanes].max())
-        grid = np.stack([grids[lane][:width] for lane in lanes])
+        grid = np.zeros((lanes.size, width))  # rows of different lengths: padded (unread)
+        for i, lane in enumerate(lanes):
+            n = int(grid_n[lane])
+            grid[i, :n] = grids[lane][:n]
     out = kernel.cycle(
         y[lanes], X[lanes], harmonics, v["system"], rtol=v["rtol"], atol_y=v["atol_y"][lanes],
         atol_f=v["atol_f"][lanes], h0=h[lanes], jacobian=jac, backend=v["backend"],
@@ -198,7 +201,7 @@ def _cycle_lanes(v: dict) -> None:
     if adaptive:
         grid_n[lanes] = out.grid_n
         for i, lane in enumerate(lanes):
-            grids[lane] = out.grid[i]  # the full row: the stack above pads
+            grids[lane] = out.grid[i]  # the call's steps taken (the replay above pads)
         h[lanes] = out.h_next
     # a replayed step that left the domain: adapt again from the same y
     again = (code == kernel.STATUS_READAPT) & (not adaptive)

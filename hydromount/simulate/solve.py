@@ -144,7 +144,10 @@ def solve_frequency(
         reason = (
             "a value became non-finite"
             if code == kernel.STATUS_NONFINITE
-            else ("the step control needed too many steps")
+            else (
+                "the step control needed too many steps (more than the cycle's budget of "
+                f"{kernel.step_budget(s)} accepted steps)"
+            )
         )
         raise DomainError(f"the integration failed: {reason} {where}")
 

@@ -10,12 +10,14 @@ import warnings
 
 import numpy as np
 import pytest
+from scipy.optimize import brentq
 
 from hydromount.cli import main
 from hydromount.datasets import load_params, save_params
 from hydromount.datasets.sweepfile import read_sweep
 from hydromount.errors import ConvergenceWarning, DomainError, InputError, RangeWarning
-from hydromount.simulate import steady_state, sweep
+from hydromount.simulate import linear_stiffness, steady_state, sweep
+from hydromount.simulate.model import lower_pressure, system, upper_pressure
 
 FREQS, AMPS = [5.0, 10.0, 20.0], [0.5e-3, 2e-3]
 
@@ -154,14 +156,70 @@ def test_energy_balance_closes_within_1_percent_up_to_500_hz(name, frequency):
     assert abs(ss.loop_area_J - loss) <= 0.01 * abs(ss.loop_area_J)
 
 
-@pytest.mark.xfail(
-    reason="quasi-static limit: at 0.01 Hz the explicit integrator needs more steps than its "
-    "limit (the track's inertia is stiff against a 100 s period); the fix belongs in the "
-    "kernel's step choice (issue 8's rewrite), not in steady.py's options",
-    raises=DomainError,
-    strict=True,
-)
-def test_quasi_static_limit_at_0_01_hz():
-    ss = steady_state(load_params("kim-singh-1993-N"), 0.01, 0.01e-3)
-    loss = ss.track_loss_J + ss.rubber_loss_J
-    assert abs(ss.loop_area_J - loss) <= 0.01 * abs(ss.loop_area_J)
+SETS = ["kim-singh-1993-N", "kim-singh-1993-A", "kim-singh-1993-N-decoupler",
+        "kim-singh-1993-N-gas"]  # fmt: skip
+
+
+def _quasi_static_K(params, frequency_hz, X, n=256):
+    """K of the static force–stroke curve: the fluid at rest (p1 = p2, no flow, the plate of a
+    decoupler centred), F(x) = k_r x + A_p (p̄ − p1) (Eq. 14) with V solving
+    p1(V̄1 + V − A_p x) = p2(V̄2 − V) at each x = X sin θ, filtered like Eq. 34 (an independent
+    computation: root finding on the chamber laws, no integration)."""
+    s = system(params, frequency_hz)
+    a = s.piston_area_m2
+    theta = 2 * np.pi * np.arange(n) / n
+    F = np.empty(n)
+    for i, x in enumerate(X * np.sin(theta)):
+
+        def gap(v, x=x):
+            p1 = upper_pressure(s.V1_bar_m3 + v - a * x, s, backend="python")
+            return float(p1 - lower_pressure(s.V2_bar_m3 - v, s, backend="python"))
+
+        v = brentq(gap, -2 * a * X, 2 * a * X, xtol=1e-18)
+        p1 = float(upper_pressure(s.V1_bar_m3 + v - a * x, s, backend="python"))
+        F[i] = s.k_r_N_m * x + a * (s.p_bar_pa - p1)
+    # the rubber's b_r ẋ is in quadrature: |F̂_1| = hypot(elastic part, b_r ω X)
+    f1 = 2 * np.abs(np.mean(F * np.exp(-1j * theta)))  # (uniform samples of a periodic curve)
+    return float(np.hypot(f1, s.b_r_N_s_m * s.omega * X) / X)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SETS)
+def test_quasi_static_limit_at_0_01_hz(name):
+    """At 0.01 Hz (a 100 s period against the track resonance's 21–28 Hz, the plate's 320 Hz)
+    the steady state converges, closes its energy balance and gives the static stiffness.
+
+    Before, the cycle's steps were capped at 20 000 (the step grid), and below 0.05 Hz the
+    explicit integrator needs more: the steps follow the fastest mode, ~1–8 ρ T per cycle
+    (kernel.step_budget).  Truth: the linearized K*(j 2π 0.01 Hz) at X = 0.01 mm (simulate.linear;
+    at f → 0 it is k_r + A_p² / (C1 + C2), checked below), and at 1 mm the first harmonic of the
+    static force–stroke curve (the chamber laws' curvature puts K 0.95 % above the linear value
+    there)."""
+    params = load_params(name)
+    k_lin = abs(linear_stiffness(params, 0.01))
+    s = system(params, 0.01)
+    _p, s1 = upper_pressure(s.V1_bar_m3, s, slope=True, backend="python")
+    _p, s2 = lower_pressure(s.V2_bar_m3, s, slope=True, backend="python")
+    k_static = s.k_r_N_m + s.piston_area_m2**2 / (1 / float(s1) + 1 / float(s2))
+    if "gas" not in name:  # (the free air's slow release and absorption soften it: −0.09 %)
+        # K* at 0.01 Hz against its f → 0 limit: the dynamic terms are O((f / f_t)^2),
+        # f / f_t ≈ 5e-4 (measured: 6e-7 below)
+        assert k_lin == pytest.approx(k_static, rel=1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ConvergenceWarning)
+        r = sweep(params, [0.01], [0.01e-3, 1e-3])
+    assert list(r.status.ravel()) == ["ok", "ok"]
+    for j, X in enumerate((0.01e-3, 1e-3)):
+        ss = steady_state(params, 0.01, X)
+        assert ss.converged
+        # the issue's criterion (measured: |balance| ≤ 3e-6, the gas set at 1 mm)
+        assert abs(ss.loop_area_J - ss.dissipated_J) <= 0.01 * abs(ss.loop_area_J)
+        # the sweep (its own solver path: Broyden's matrix) and the single point: both meet
+        # their tol 1e-7 (measured ≤ 3e-14 apart)
+        assert r.K[0, j] == pytest.approx(ss.K_N_m, rel=1e-6)
+        if X < 1e-4:
+            # the curvature's 0.95 % at 1 mm scales as X²: 1e-6 at 0.01 mm (measured 9e-7)
+            assert ss.K_N_m == pytest.approx(k_lin, rel=1e-5)
+        elif "gas" not in name:
+            assert ss.K_N_m == pytest.approx(_quasi_static_K(params, 0.01, X), rel=1e-5)
+            assert ss.K_N_m > 1.005 * k_lin  # (and the curve is not the linear one)
