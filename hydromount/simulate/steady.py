@@ -38,7 +38,7 @@ def frequency_rtol(rtol: float, frequency_hz: float) -> float:
     difference of large terms: at rtol = 1e-8 the energy balance (work against track + rubber
     loss) was off by 0.25 % at 150 Hz, 0.8 % at 300 Hz and 4 % at 500 Hz (X = 1 mm, code N),
     growing about as f^2.  With this rule it closes within 0.3 % from 100 to 500 Hz for codes
-    N and A, X = 0.01–2 mm (tests/simulate/test_reliability_sweep.py), at up to 1.9× the steps.
+    N and A, X = 0.01–2 mm (tests/reliability/test_sweep_status.py), at up to 1.9× the steps.
     """
     return float(rtol) * min(1.0, (RTOL_KNEE_HZ / float(frequency_hz)) ** 2)
 
