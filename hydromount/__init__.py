@@ -12,7 +12,7 @@ The ten verbs of the command line are at the top level (:mod:`hydromount.api`)::
 They are loaded on first use, so ``import hydromount`` imports neither scipy, lmfit nor numba.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 #: The notebook API's verbs and the modules that define them (loaded on first access).
 _VERBS = {
