@@ -13,7 +13,6 @@ outputs computed at initialization (pythonfmu writes none, which
 
 from __future__ import annotations
 
-import os
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
@@ -21,6 +20,7 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 
 from .. import __version__
+from ..datasets.atomic import atomic_path
 from ..datasets.paramfile import save_params
 from ..params import MountParams
 from .slave import PARAMS_FILE, fmi_name
@@ -99,14 +99,10 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
             project_files=[work / PARAMS_FILE],
         )  # fmt: skip
         name = params.name or source or "parameter set"
-        partial = out.with_name(f".{out.name}.partial")
-        try:
-            starts = {fmi_name(p): params.get(p) for p in params.numeric_paths()}
-            what = f"{name} (from {source})" if source else name
+        starts = {fmi_name(p): params.get(p) for p in params.numeric_paths()}
+        what = f"{name} (from {source})" if source else name
+        with atomic_path(out) as partial:  # complete or not at all
             _complete(Path(raw), partial, what, starts, outputs_of(params))
-            os.replace(partial, out)
-        finally:
-            partial.unlink(missing_ok=True)
     return out
 
 

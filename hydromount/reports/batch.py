@@ -25,7 +25,7 @@ from ..datasets.atomic import atomic_write
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
-from ..execute import atomic_path, run_tasks
+from ..execute import run_tasks
 from .cavitation import cavitation_warnings
 from .overview import case_points
 from .render import ERROR, FAIL, PASS, keep_figure, write_html, write_pdf
@@ -266,14 +266,12 @@ def run_report(
     )  # fmt: skip
     outcomes = _order(outcomes)
     versions = _versions()
-    # each file under a temporary name, renamed when complete (Ctrl-C leaves no partial file)
+    # each writer puts its file under a temporary name and renames it when complete
+    # (datasets.atomic: Ctrl-C leaves no partial file)
     html_path, csv_path, pdf_path = out / "index.html", out / "scores.csv", out / "report.pdf"
-    with atomic_path(html_path) as tmp:
-        write_html(tmp, manifest, outcomes, versions)
-    with atomic_path(csv_path) as tmp:
-        _write_scores_csv(tmp, outcomes)
-    with atomic_path(pdf_path) as tmp:
-        write_pdf(tmp, manifest, outcomes)
+    write_html(html_path, manifest, outcomes, versions)
+    _write_scores_csv(csv_path, outcomes)
+    write_pdf(pdf_path, manifest, outcomes)
     return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path)
 
 
