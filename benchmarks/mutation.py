@@ -45,7 +45,7 @@ ROOT = Path(__file__).resolve().parent.parent
 WORK = ROOT / ".mutation"
 MUTANTS = WORK / "mutants"
 #: What the copy in WORK holds: the package, the tests and what the tests read.
-COPIED = ("hydromount", "tests", "docs", "scripts", "benchmarks", "README.md")
+COPIED = ("hydromount", "tests", "docs", "scripts", "benchmarks", "examples", "README.md")
 
 #: The modules of issue 15's gaps that docs/testing.md gives scores for (issue 15's run).
 DEFAULT_SUBSET = (
