@@ -161,16 +161,21 @@ def _child(code: str, cache: str | None = None) -> tuple[float, str]:
 
 def cold_start() -> dict:
     """Whole-process times of ``import hydromount.simulate`` and of the first ``hydromount
-    sweep`` (10 x 10 points) with an empty numba cache, then with the cache it filled."""
+    sweep`` (10 x 10 points) with an empty numba cache, then with the cache it filled; then of
+    the first 50 x 10 sweep on that cache (its Newton iteration runs compiled: one more
+    compile), and again."""
     imp = "import time; t = time.perf_counter(); import hydromount.simulate; "
     imp += "print(time.perf_counter() - t)"
     cmd = ("from hydromount.cli import main; main(['sweep', 'kim-singh-1993-N', '--frequency', "
            "'5:50:10', '--amplitude', '0.1:1:10', '--json'])")  # fmt: skip
+    big = cmd.replace("'5:50:10'", "'1:50:50'")  # 500 points: the Newton iteration compiled too
     out = {}
     with tempfile.TemporaryDirectory() as cache:
         out["import_s"] = min(float(_child(imp, cache)[1].split()[-1]) for _ in range(3))
         out["first_sweep_s"] = _child(cmd, cache)[0]
         out["cached_sweep_s"] = _child(cmd, cache)[0]
+        out["first_big_sweep_s"] = _child(big, cache)[0]
+        out["cached_big_sweep_s"] = _child(big, cache)[0]
     return out
 
 
@@ -187,7 +192,9 @@ def main() -> None:
     print(f"cold start (child processes): import hydromount.simulate {cold['import_s']:.2f} s; "
           f"first `hydromount sweep` (10 x 10 points) with an empty numba cache "
           f"{cold['first_sweep_s']:.1f} s whole-process, with the cache "
-          f"{cold['cached_sweep_s']:.1f} s")  # fmt: skip
+          f"{cold['cached_sweep_s']:.1f} s; the first 50 x 10 sweep after it (compiles the "
+          f"Newton iteration, sweep_points.COMPILED_MIN_POINTS) {cold['first_big_sweep_s']:.1f} s, "
+          f"then {cold['cached_big_sweep_s']:.1f} s")  # fmt: skip
     sweep(params, [50.0], [1e-4])
 
     # serial and two threads, alternated so that both see the same load (the numbers agree bit

@@ -74,7 +74,7 @@ def _compiled_namespace() -> dict:
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
-    from . import components  # noqa: F401  (registers the kernel functions)
+    from . import components, periodic_kernel  # noqa: F401  (register the kernel functions)
 
     ns: dict = {}
     copies = []
@@ -95,7 +95,7 @@ def source_hash() -> int:
     """A hash of the kernel's source files (part of the compiled functions' cache key)."""
     here = Path(__file__).resolve().parent
     files = sorted([*here.glob("components/*.py"), here / "rhs.py", here / "kernel_dopri.py",
-                    here / "spec.py", here / "jit.py"])  # fmt: skip
+                    here / "spec.py", here / "jit.py", here / "periodic_kernel.py"])  # fmt: skip
     h = hashlib.sha256()
     for f in files:
         h.update(f.read_bytes())
@@ -106,22 +106,33 @@ class Kernel:
     """The compiled (or interpreted) model of one combination: ``rhs`` and ``cycle``, and the
     kernel functions by name (``fn``), for the wrappers in :mod:`.model`."""
 
-    def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict, special=None) -> None:
+    def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict, special=None,
+                 periodic=None) -> None:  # fmt: skip
         self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
+        self.periodic = periodic
         self._special = special
         self._cycles: dict = {}
         self._lock = threading.Lock()
 
-    def cycle_for(self, ic) -> object:
-        """The cycle integrator specialized for one integer table (numba: its slots and sizes
-        are then constants, ~10 % faster; compiled and cached once per model structure)."""
-        if self._special is None:
-            return self.cycle
+    def _for(self, ic) -> tuple:
         k = tuple(int(i) for i in ic)
         with self._lock:  # two sweep threads may ask for it first at once: compile it once
             if k not in self._cycles:
                 self._cycles[k] = self._special(k)
         return self._cycles[k]
+
+    def cycle_for(self, ic) -> object:
+        """The cycle integrator specialized for one integer table (numba: its slots and sizes
+        are then constants, ~10 % faster; compiled and cached once per model structure)."""
+        return self.cycle if self._special is None else self._for(ic)[0]
+
+    def periodic_for(self, ic, compiled: bool = True) -> object:
+        """The Newton iteration on the periodic orbit (:mod:`.periodic_kernel`) over
+        :meth:`cycle_for`'s integrator: compiled, or (``compiled=False``) the same source
+        interpreted around the compiled cycle."""
+        if self._special is None:
+            return self.periodic
+        return self._for(ic)[1 if compiled else 2]
 
 
 _BUILD_LOCK = threading.Lock()
@@ -139,6 +150,7 @@ def _build(key: tuple, backend: str) -> Kernel:
     from . import (
         components,  # noqa: F401
         kernel_dopri,
+        periodic_kernel,
         rhs,
     )
 
@@ -149,7 +161,8 @@ def _build(key: tuple, backend: str) -> Kernel:
     if backend == "python":
         fn = dict(_REGISTRY)
         cycle = _rebind(cycle_py, {"_rhs": rhs_py, "_rhs_jac": rhs_py})
-        return Kernel(key, backend, rhs_py, cycle, fn)
+        periodic = _rebind(periodic_kernel.make_periodic(full), {"_cycle": cycle})
+        return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic)
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
@@ -169,10 +182,17 @@ def _build(key: tuple, backend: str) -> Kernel:
                 _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
             )
         cycle = kernel_dopri.make_cycle(full, ic)
-        # nogil: a sweep's two halves of amplitudes run this on two threads (sweep.py)
-        return numba.njit(cache=True, error_model="numpy", nogil=True)(
+        # nogil: a sweep's two halves of amplitudes run these on two threads (sweep.py)
+        cycle_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
             _rebind(cycle, {**ns, **inline}, itag)
         )
+        periodic = periodic_kernel.make_periodic(full, ic)
+        periodic_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
+            _rebind(periodic, {**ns, "_cycle": cycle_nb}, itag + "_periodic")
+        )
+        # the same Newton iteration interpreted around the compiled cycle (no compile)
+        periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_cycle": cycle_nb})
+        return cycle_nb, periodic_nb, periodic_py
 
     return Kernel(key, backend, rhs_nb, None, ns, special)
 

@@ -96,6 +96,9 @@ class CycleOut:
     steps: np.ndarray  # (L, 2): accepted and rejected steps
     h_next: np.ndarray  # (L,) the step size the controller proposes next [rad]
     jac: np.ndarray | None = None  # (L, S, S) monodromy matrix
+    #: (L, 1 + 2M + 2NH, S) with the monodromy matrix: d/dy0 of the quadratures ∫F_T,
+    #: ∫F_T sin mθ, ∫F_T cos mθ (m = 1…M), then ∫s sin θ, ∫s cos θ per harmonic signal
+    sens: np.ndarray | None = None
     record: np.ndarray | None = None  # (L, n + 1, S + 5): states, p1, p2, V1, V2, F_T at θ_i
     grid: np.ndarray | None = None  # (L, G) the step sizes taken [rad]
     grid_n: np.ndarray | None = None  # (L,) how many
@@ -188,6 +191,9 @@ def cycle(
         steps=np.zeros((L, 2)),
         h_next=np.empty(L),
         jac=np.empty((L, S, S)) if jacobian else np.empty((L, 1, 1)),
+        sens=np.empty((L, 1 + 2 * harmonics + 2 * len(lay.signals), S))
+        if jacobian
+        else np.empty((L, 1, 1)),
         record=np.empty((L, n_samples + 1, n_rec)) if n_samples > 0 else np.empty((L, 1, 1)),
     )
     fn(
@@ -195,12 +201,13 @@ def cycle(
         np.ascontiguousarray(atol_f, float), int(harmonics), bool(jacobian), int(n_samples),
         int(max_steps), replay, grid, grid_n, system.c, system.ic, float(system.omega),
         out.y_end, out.quad, out.extremes, out.status, out.jac, out.record, out.steps, out.h_next,
+        out.sens,
     )  # fmt: skip
     if not replay:  # keep only the steps taken (the budget can be millions of rows)
         grid = grid[:, : max(int(grid_n.max()), 1)].copy()
     out.grid, out.grid_n = grid, grid_n
     if not jacobian:
-        out.jac = None
+        out.jac = out.sens = None
     if n_samples <= 0:
         out.record = None
     return out

@@ -27,6 +27,7 @@ from .spec import (
     IC_NL,
     IC_S,
     N_ROWS_EXTRA,
+    R_F,
     SIG_F,
     SIG_HEAD,
     SIG_P1,
@@ -78,7 +79,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
     def cycle(
         y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
         grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out,
-        h_out,
+        h_out, sens_out,
     ):  # fmt: skip
         _ = KEY  # part of the compiled function's cache key
         if CONST:
@@ -89,7 +90,11 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         NL = ic[IC_NL]
         NQ = 2 + 2 * M + 2 * NH + NL
         ND = S + (S * S if want_jac else 0)  # the components the right-hand side depends on
-        NZ = ND + NQ
+        # with the variational equations, also the quadratures' sensitivities to the start
+        # state: d/dy0 of ∫F_T, ∫F_T sin mθ, ∫F_T cos mθ, ∫s sin θ, ∫s cos θ (NSENS rows of S)
+        NSENS = 1 + 2 * M + 2 * NH
+        NZ = ND + NQ + (NSENS * S if want_jac else 0)
+        BS = ND + NQ  # where the sensitivities start
         n_ctrl = 1 + 2 * M
         G = grid.shape[1]
         k = np.zeros((7, NZ))
@@ -99,6 +104,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         zt = np.zeros(ND)
         zn = np.zeros(NZ)
         f = np.zeros(S)
+        gF = np.zeros(S)
         Jm = np.zeros((S + N_ROWS_EXTRA, S + 2))
         sig = np.zeros(SIG_HEAD + NL)
         for lane in range(L):
@@ -203,6 +209,12 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
                                 for m_ in range(S):
                                     acc += Jm[r, m_] * zt[S + m_ * S + col]
                                 k[st, S + r * S + col] = acc / w
+                        for col in range(S):  # dF_T/dy0 = ∂F_T/∂y · Φ
+                            acc = 0.0
+                            for m_ in range(S):
+                                acc += Jm[S + R_F, m_] * zt[S + m_ * S + col]
+                            gF[col] = acc
+                            k[st, BS + col] = acc
                     F = sig[SIG_F]
                     info[st, 0] = sig[SIG_P1]
                     info[st, 3] = F
@@ -218,6 +230,10 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
                     for m in range(M):
                         k[st, ND + 1 + m] = F * s_m
                         k[st, ND + 1 + M + m] = F * c_m
+                        if want_jac:
+                            for col in range(S):
+                                k[st, BS + (1 + m) * S + col] = gF[col] * s_m
+                                k[st, BS + (1 + M + m) * S + col] = gF[col] * c_m
                         s_next = s_m * cs + c_m * sn
                         c_m = c_m * cs - s_m * sn
                         s_m = s_next
@@ -227,6 +243,12 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
                         k[st, base + 2 * i] = h_i * sn
                         k[st, base + 2 * i + 1] = h_i * cs
                         info[st, _N_INFO_FIXED + i] = abs(h_i)
+                        if want_jac:
+                            slot = ic[IC_HTAB + i]
+                            for col in range(S):
+                                phi_ = zt[S + slot * S + col]
+                                k[st, BS + (1 + 2 * M + 2 * i) * S + col] = phi_ * sn
+                                k[st, BS + (2 + 2 * M + 2 * i) * S + col] = phi_ * cs
                     base += 2 * NH
                     k[st, base] = F * xd / w
                     for i in range(NL):
@@ -350,6 +372,9 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
                 for r in range(S):
                     for col in range(S):
                         jac_out[lane, r, col] = z[S + r * S + col]
+                for r in range(NSENS):
+                    for col in range(S):
+                        sens_out[lane, r, col] = z[BS + r * S + col]
             steps_out[lane, 0] = accepted
             steps_out[lane, 1] = rejected
             status_out[lane, 3] = err_max

@@ -13,6 +13,22 @@ fixed: iteration stops when both
   flows by A_p X ω,
 
 are below ``tol``.  The integrator's own tolerance ``rtol`` sits well below ``tol``.
+
+With ``reuse`` (the sweep) a lane may stop one cycle earlier, on the cycle *corrected* by
+Newton's next step n: the cycles with the variational equations also integrate the
+quadratures' sensitivities G = ∂(∫F_T, ∫F_T sin mθ, ∫F_T cos mθ, ∫q sin θ, …)/∂y0, so the
+quadratures of the orbit that starts at y + n are, to first order, those of the cycle plus G n.
+Their error is estimated from the last step: the previous cycle's corrected quadratures
+predicted this cycle's; what they missed by (the linearisation's remainder, in the norm of
+the cycle-to-cycle change) times |n| / |n_prev| bounds the error of the new correction
+(linear convergence; Newton's is faster).  The lane stops when that estimate is below ``tol``
+and |n| ≤ STEP_TOL · tol (the outputs not corrected, the extremes and the energies, move by
+that much); it then reports the corrected quadratures, the start y + n, and the estimate as
+``delta_F``.  On the benchmark map this takes 2.72 cycles a point instead of 4.13, at the same
+accuracy against the tight reference.
+
+The iteration runs per lane in one compiled call (:mod:`.periodic_kernel`); the lanes are
+independent, so a sweep may split them over threads.
 """
 
 from __future__ import annotations
@@ -35,6 +51,9 @@ REPLAY_ERROR = 4.0
 JACOBIAN_RESIDUAL = 1e-9
 #: While the periodicity residual is above this, every cycle adapts its own step grid.
 READAPT_RESIDUAL = 1e-3
+#: (reuse) A cycle corrected by Newton's step is accepted only when that step, scaled, is at
+#: most this many ``tol`` (the outputs not corrected, the extremes and the energies, move by it).
+STEP_TOL = 100.0
 
 
 def series(quad: np.ndarray, harmonics: int) -> np.ndarray:
@@ -81,6 +100,7 @@ def periodic_states(
     on_failure=None,
     matrix: np.ndarray | None = None,
     reuse: bool = False,
+    compiled: bool = False,
 ) -> PeriodicOut:
     """Periodic steady states for the lanes ``X`` of one system (one frequency).
 
@@ -111,6 +131,10 @@ def periodic_states(
         Keep Newton's matrix between cycles (see the notes; the sweep does).  Default: a
         monodromy matrix on every cycle until the residual is below 1e-9 (the steady state at
         one point, whose numbers are then those of the simulator before issue 8).
+    compiled : bool, optional
+        With numba, run the Newton iteration compiled (it then releases the GIL, and costs
+        ~1 ms less per point, but ~4 s of CPU to compile once per machine) instead of
+        interpreted around the compiled cycle; the numbers are the same.
 
     Notes
     -----
@@ -118,194 +142,57 @@ def periodic_states(
     where it is needed: on the first cycle (unless ``matrix`` is given), and after a step that
     failed to reduce the residual.  Between those, the matrix is kept and improved by Broyden's
     rank-one update from each cycle's change of state and residual, so most cycles integrate the
-    state and the quadratures alone (3 of 4 on the benchmark map).  Carrying the matrix from one
+    state and the quadratures alone, and a lane may stop on a cycle corrected by Newton's next
+    step (the module notes).  Carrying the matrix from one
     frequency to the next instead was measured slower: Broyden's updates from an old matrix
     converge linearly and cost more cycles than the one variational cycle saves.
     """
-    X = np.asarray(X, float)
+    X = np.ascontiguousarray(X, float)
     L, S = y_guess.shape
     lay = system.layout
-    scale = system.scales(X)  # each state's own scale (A_p X for V, A_p X ω for a flow, …)
+    if S != lay.n_states:
+        raise ValueError(f"y_guess has {S} states, the layout {lay.n_states} ({lay.state_names})")
+    backend = backend or kernel.default_backend()
+    if backend not in kernel.BACKENDS:
+        raise ValueError(f"backend {backend!r} is not one of {kernel.BACKENDS}")
+    if backend == "numba" and not kernel.HAVE_NUMBA:
+        raise ImportError(f"numba is not available: {kernel.NUMBA_ERROR}")
+    fn = kernel.build(lay.key, backend).periodic_for(system.ic, compiled)
+    scale = np.ascontiguousarray(system.scales(X), float)  # A_p X for V, A_p X ω for a flow, …
     atol_y = rtol * scale
     atol_f = rtol * 2.0 * np.pi * np.asarray(force_scale, float)
-    y = np.array(y_guess, float)
     h = np.full(L, 2.0 * np.pi / 256) if h0 is None else np.array(h0, float)
-    cycles = np.zeros(L, int)
-    delta = np.full(L, np.inf)
-    resid = np.full(L, np.inf)
-    steps = np.zeros(L, int)
-    done = np.zeros(L, bool)
-    adapt = np.ones(L, bool)  # adapt the step grid on the next cycle
-    grids: list[np.ndarray | None] = [None] * L  # each lane's step grid (a view)
-    grid_n = np.zeros(L, np.int64)
-    prev = np.full((L, 1 + 2 * harmonics), np.nan)
-    base_y = y.copy()  # line search: where the current Newton step was taken
-    base_r = np.full(L, np.inf)  # ... the residual there
-    step = np.zeros((L, S))  # ... the step, scaled
-    lam = np.ones(L)  # ... and the fraction of it being tried
     B = np.full((L, S, S), np.nan) if matrix is None else np.array(matrix, float)
-    have_B = np.isfinite(B).all(axis=(1, 2))
-    fresh = np.zeros(L, bool)  # the matrix is this point's own monodromy matrix
-    step_fresh = np.zeros(L, bool)  # ... and was when the step under test was taken
-    want_jac = ~have_B  # integrate the variational equations on the next cycle
-    last_y = np.full((L, S), np.nan)  # the previous cycle's start and residual (scaled),
-    last_r = np.full((L, S), np.nan)  # for Broyden's update
-    quad = np.zeros((L, lay.quad_layout(harmonics)["size"]))
-    extremes = np.zeros((L, 2, 6 + len(lay.signals)))
-    evaluations = np.zeros((L, 2), np.int64)
-    while not done.all():
-        for adaptive in (True, False):
-            for jac in (True, False):
-                group = ~done & (adapt == adaptive)
-                # not on a cycle that will most likely be the last (residual already far
-                # below the tolerance's square root)
-                group &= (want_jac & (resid >= JACOBIAN_RESIDUAL)) == jac
-                lanes = np.flatnonzero(group)
-                if lanes.size:
-                    _cycle_lanes(locals())
-    conv = (delta < tol) & (resid < tol)
-    out = PeriodicOut(y, quad, extremes, cycles, delta, resid, conv, steps, h)
-    out.matrix = B
-    out.evaluations = evaluations
+    budget = kernel.step_budget(system)
+    max_steps = max(10 * kernel.MAX_GRID, 2 * budget)
+    nq = lay.quad_layout(harmonics)["size"]
+    out = PeriodicOut(
+        y0=np.empty((L, S)), quad=np.empty((L, nq)),
+        extremes=np.full((L, 2, 6 + len(lay.signals)), np.nan), cycles=np.zeros(L, np.int64),
+        delta_F=np.full(L, np.inf), residual=np.full(L, np.inf), converged=np.zeros(L, bool),
+        steps=np.zeros(L, np.int64), h_next=np.empty(L), matrix=np.empty((L, S, S)),
+        evaluations=np.zeros((L, 2), np.int64),
+    )  # fmt: skip
+    fail = np.zeros((L, 4))
+    fn(
+        np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, np.ascontiguousarray(atol_f),
+        float(rtol), float(tol), int(harmonics), int(max_cycles), bool(reuse), B,
+        _sens_rows(lay, harmonics), int(budget), int(max_steps), system.c, system.ic,
+        float(system.omega), JACOBIAN_RESIDUAL, READAPT_RESIDUAL, REPLAY_ERROR, STEP_TOL,
+        out.y0, out.quad, out.extremes, out.cycles, out.delta_F, out.residual, out.converged,
+        out.steps, out.h_next, out.matrix, out.evaluations, fail,
+    )  # fmt: skip
+    if on_failure is not None:
+        for lane in np.flatnonzero(fail[:, 0] != 0):
+            on_failure(int(lane), fail[lane], X[lane], int(fail[lane, 3]))
     return out
 
 
-def _cycle_lanes(v: dict) -> None:
-    """One cycle for ``v["lanes"]`` of :func:`periodic_states` (its local variables), and the
-    next start state of each (Newton's step, a line-search step, or the plain map)."""
-    lanes, adaptive, jac = v["lanes"], v["adaptive"], v["jac"]
-    y, X, h, scale = v["y"], v["X"], v["h"], v["scale"]
-    grids, grid_n, adapt, cycles = v["grids"], v["grid_n"], v["adapt"], v["cycles"]
-    harmonics, tol, prev = v["harmonics"], v["tol"], v["prev"]
-    delta, resid, done, steps = v["delta"], v["resid"], v["done"], v["steps"]
-    B, have_B, fresh, want_jac = v["B"], v["have_B"], v["fresh"], v["want_jac"]
-    step_fresh = v["step_fresh"]
-    last_y, last_r = v["last_y"], v["last_r"]
-    base_y, base_r, step, lam = v["base_y"], v["base_r"], v["step"], v["lam"]
-    grid = None
-    if not adaptive:
-        width = int(grid_n[lanes].max())
-        grid = np.zeros((lanes.size, width))  # rows of different lengths: padded (unread)
-        for i, lane in enumerate(lanes):
-            n = int(grid_n[lane])
-            grid[i, :n] = grids[lane][:n]
-    out = kernel.cycle(
-        y[lanes], X[lanes], harmonics, v["system"], rtol=v["rtol"], atol_y=v["atol_y"][lanes],
-        atol_f=v["atol_f"][lanes], h0=h[lanes], jacobian=jac, backend=v["backend"],
-        grid=grid, grid_n=None if adaptive else grid_n[lanes],
-    )  # fmt: skip
-    cycles[lanes] += 1
-    # Dormand-Prince with FSAL: 6 evaluations per step, one more for the first
-    v["evaluations"][lanes, int(jac)] += 6 * out.steps.sum(axis=1).astype(np.int64) + 1
-    code = out.status[:, 0]
-    if adaptive:
-        grid_n[lanes] = out.grid_n
-        for i, lane in enumerate(lanes):
-            grids[lane] = out.grid[i]  # the call's steps taken (the replay above pads)
-        h[lanes] = out.h_next
-    # a replayed step that left the domain: adapt again from the same y
-    again = (code == kernel.STATUS_READAPT) & (not adaptive)
-    adapt[lanes[again]] = True
-    keep = ~again
-    for i in np.flatnonzero(keep & (code != kernel.STATUS_OK)):
-        if v["on_failure"] is not None:
-            v["on_failure"](lanes[i], out.status[i], X[lanes[i]], int(cycles[lanes[i]]))
-    lanes, out_i = lanes[keep], np.flatnonzero(keep)
-    if lanes.size == 0:
-        return
-    coef = series(out.quad[out_i], harmonics)
-    d = coef - prev[lanes]
-    f1 = np.hypot(coef[:, 1], coef[:, 1 + harmonics])
-    f1 = np.where(f1 > 0, f1, 1.0)
-    change = np.abs(d[:, 0]) + np.hypot(d[:, 1 : 1 + harmonics], d[:, 1 + harmonics :]).sum(1)
-    delta[lanes] = np.where(np.isfinite(change), change / f1, np.inf)
-    prev[lanes] = coef
-    y_end = out.y_end[out_i]
-    r = (y_end - y[lanes]) / scale[lanes]
-    resid[lanes] = np.abs(r).max(axis=1)
-    steps[lanes] = out.steps[out_i, 0]
-    v["quad"][lanes] = out.quad[out_i]
-    v["extremes"][lanes] = out.extremes[out_i]
-    # Newton's matrix: the monodromy matrix where it was integrated, else Broyden's update
-    ys = y[lanes] / scale[lanes]
-    if jac:
-        phi = out.jac[out_i]
-        B[lanes] = phi * scale[lanes, None, :] / scale[lanes, :, None] - np.eye(r.shape[1])
-        have_B[lanes] = True
-        fresh[lanes] = True
-    elif v["reuse"]:
-        ds = ys - last_y[lanes]
-        dr = r - last_r[lanes]
-        ss = (ds * ds).sum(axis=1)
-        upd = have_B[lanes] & np.isfinite(ss) & (ss > 0)
-        if upd.any():
-            li = lanes[upd]
-            bs = np.einsum("lij,lj->li", B[li], ds[upd])
-            B[li] += (dr[upd] - bs)[:, :, None] * ds[upd][:, None, :] / ss[upd][:, None, None]
-            fresh[li] = False
-    last_y[lanes] = ys
-    last_r[lanes] = r
-    want_jac[lanes] = not v["reuse"]
-    if not jac and not v["reuse"]:  # without the matrix: the plain map (no Broyden)
-        have_B[lanes] = False
-    finished = ((delta[lanes] < tol) & (resid[lanes] < tol)) | (cycles[lanes] >= v["max_cycles"])
-    done[lanes[finished]] = True
-    go = ~finished
-    lanes, y_end, r = lanes[go], y_end[go], r[go]
-    err_max = out.status[out_i[go], 3]
-    # adapt the grid again while the orbit still moves, or when the grid no longer meets the
-    # tolerance on it; otherwise replay it (a smooth, deterministic map)
-    adapt[lanes] = (resid[lanes] > READAPT_RESIDUAL) | ((not adaptive) & (err_max > REPLAY_ERROR))
-    prev[lanes[adapt[lanes]]] = np.nan
-    # the step did not reduce the residual: with a kept or updated matrix, go back and take the
-    # monodromy matrix there; with a fresh one, halve the step (a line search), and after a few
-    # halvings fall back on the plain map y <- P(y)
-    worse = resid[lanes] > (1.0 - 0.1 * lam[lanes]) * base_r[lanes]
-    redo = worse & ~step_fresh[lanes] & (resid[lanes] >= JACOBIAN_RESIDUAL)
-    rl = lanes[redo]
-    y[rl] = base_y[rl]
-    want_jac[rl] = True
-    have_B[rl] = False
-    base_r[rl] = np.inf
-    last_y[rl] = np.nan
-    worse &= ~redo
-    halve = worse & (lam[lanes] > 1.0 / 16.0)
-    hl = lanes[halve]
-    lam[hl] *= 0.5
-    y[hl] = base_y[hl] + lam[hl, None] * step[hl] * scale[hl]
-    usable = have_B[lanes] & ~redo
-    newton = np.full_like(r, np.nan)
-    if usable.any():
-        newton[usable] = _newton_steps(r[usable], B[lanes[usable]])
-    size = np.abs(np.where(np.isfinite(newton), newton, np.inf)).max(axis=1)
-    ok = ~worse & ~redo & usable & (size <= 10.0)
-    plain = (worse & ~halve) | (~worse & ~redo & ~ok)
-    pl = lanes[plain]
-    y[pl] = y_end[plain]
-    base_r[pl] = np.inf
-    lam[pl] = 1.0
-    # a lane without a matrix that took the plain map: integrate one on the next cycle
-    want_jac[pl] = ~have_B[pl] | fresh[pl]
-    nl = lanes[ok]
-    if nl.size:
-        base_y[nl] = y[nl]
-        base_r[nl] = resid[nl]
-        step[nl] = newton[ok]
-        step_fresh[nl] = fresh[nl]
-        lam[nl] = 1.0
-        y[nl] = y[nl] + newton[ok] * scale[nl]
-
-
-def _newton_steps(r, a):
-    """Newton's steps (Φ − I) Δ = −r on P(y) − y = 0 in scaled variables, per lane, for the
-    matrices ``a`` = Φ − I (NaN rows where a matrix is singular)."""
-    try:
-        return np.linalg.solve(a, -r[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        out = np.full_like(r, np.nan)
-        for i in range(len(r)):
-            try:
-                out[i] = np.linalg.solve(a[i], -r[i])
-            except np.linalg.LinAlgError:
-                pass
-        return out
+def _sens_rows(lay, harmonics: int) -> np.ndarray:
+    """The quadratures whose sensitivities the kernel integrates (:class:`.kernel.CycleOut`
+    ``sens``): F_T's series, then each harmonic signal's sin and cos."""
+    ql = lay.quad_layout(harmonics)
+    rows = list(range(1 + 2 * harmonics))
+    for name in lay.signals:
+        rows += [ql[f"{name}_sin"], ql[f"{name}_cos"]]
+    return np.array(rows, np.int64)

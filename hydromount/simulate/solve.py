@@ -111,6 +111,7 @@ def solve_frequency(
     backend: str | None = None,
     matrix: np.ndarray | None = None,
     reuse: bool = False,
+    compiled: bool = False,
 ) -> FrequencySolution:
     """Periodic steady states at ``frequency_hz`` for the amplitudes ``X`` [m].
 
@@ -154,7 +155,7 @@ def solve_frequency(
     po = periodic.periodic_states(
         s, X, y_guess, harmonics=harmonics, force_scale=force_scale(s, X), h0=h0, tol=tol,
         rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail, matrix=matrix,
-        reuse=reuse,
+        reuse=reuse, compiled=compiled,
     )  # fmt: skip
     ql = s.layout.quad_layout(harmonics)
     quad = po.quad

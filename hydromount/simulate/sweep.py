@@ -25,6 +25,7 @@ from .sweep_points import (
     STATUS_FAILED,
     STATUS_NOT_CONVERGED,
     STATUS_OK,
+    compiled_pays,
     solve_split,
     sweep_threads,
     threads_pay,
@@ -356,7 +357,7 @@ def sweep(
     ys: list[np.ndarray] = []
     h = None
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
-                  reuse=True)  # fmt: skip
+                  reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
     try:
         for i in range(nf):
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])

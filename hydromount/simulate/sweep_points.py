@@ -21,6 +21,7 @@ __all__ = [
     "STATUS_FAILED",
     "STATUS_NOT_CONVERGED",
     "STATUS_OK",
+    "compiled_pays",
     "solve_points",
     "sweep_threads",
     "threads_pay",
@@ -73,15 +74,16 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
     return out
 
 
-#: The smallest map that :func:`sweep_threads` splits over two threads by default: the
-#: amplitudes per frequency and the points (measured in docs/performance.md, "Both cores").
-THREADS_MIN_LANES, THREADS_MIN_POINTS = 6, 100
+#: The smallest map whose Newton iteration runs compiled (:func:`compiled_pays`), and that
+#: :func:`sweep_threads` then splits over two threads by default: below it the iteration runs
+#: interpreted around the compiled cycle (~0.4 ms more per point; no compile), above it the
+#: compiled iteration (~4 s of CPU to compile once per machine, then cached) releases the GIL
+#: (docs/performance.md, "Both cores").
+COMPILED_MIN_POINTS = 400
 #: ... and, by default, a frequency is split only if the previous one took at least this many
-#: accepted steps per cycle over all its amplitudes: below it, the compiled cycle is too short
-#: against the Python around it (~0.4 ms per call, under the GIL) for two threads to pay.  The
-#: code-N map takes 970–5,900 (two threads 0.86–0.96× its serial time), the decoupler map
-#: 9,800–58,000 (two threads 1.47× faster), docs/performance.md.
-THREADS_MIN_STEPS = 8000
+#: accepted steps per cycle over all its amplitudes (the code-N map takes 970–5,900; below
+#: ~500 the two threads' hand-over costs about what they save).
+THREADS_MIN_STEPS = 500
 
 
 def threads_pay(threads: int | None, previous_steps) -> bool:
@@ -93,14 +95,21 @@ def threads_pay(threads: int | None, previous_steps) -> bool:
     return previous_steps is not None and int(np.sum(previous_steps)) >= THREADS_MIN_STEPS
 
 
+def compiled_pays(threads: int, n_frequencies: int, n_amplitudes: int) -> bool:
+    """Whether a sweep runs its Newton iteration compiled: on more than one thread (only the
+    compiled iteration releases the GIL), or for maps of :data:`COMPILED_MIN_POINTS` points or
+    more.  The numbers do not depend on it."""
+    return threads > 1 or n_frequencies * n_amplitudes >= COMPILED_MIN_POINTS
+
+
 def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, backend: str) -> int:
     """How many threads a sweep splits its amplitudes over.
 
     ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 on a
-    machine with two cores or more for maps of at least :data:`THREADS_MIN_LANES` amplitudes
-    and :data:`THREADS_MIN_POINTS` points, whose frequencies are then split where the
+    machine with two cores or more for maps of at least two amplitudes and
+    :data:`COMPILED_MIN_POINTS` points, whose frequencies are then split where the
     integration is long enough to pay (:func:`threads_pay`); smaller maps stay serial.  Never
-    more than the amplitudes; 1 with the interpreted backend (only numba's compiled cycle
+    more than the amplitudes; 1 with the interpreted backend (only numba's compiled code
     releases the GIL).  The numbers do not depend on it, only the wall time.
     """
     if threads is None:
@@ -112,7 +121,7 @@ def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, ba
                 raise ValueError(f"HYDROMOUNT_THREADS must be an integer, got {env!r}") from None
     if threads is None:
         points = n_frequencies * n_amplitudes
-        big = n_amplitudes >= THREADS_MIN_LANES and points >= THREADS_MIN_POINTS
+        big = n_amplitudes >= 2 and points >= COMPILED_MIN_POINTS
         threads = 2 if big and (os.cpu_count() or 1) >= 2 else 1
     if threads < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
@@ -129,7 +138,8 @@ def solve_split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool,
     """
     if pool is None or threads < 2:
         return solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
-    parts = np.array_split(np.arange(len(X)), threads)
+    # interleaved (amplitudes ascend, and so does their cost): parts of about equal work
+    parts = [np.arange(k, len(X), threads) for k in range(threads)]
 
     def run(idx):
         got = solve_points(params, eq, frequency_hz, X[idx],

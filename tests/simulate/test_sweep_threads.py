@@ -10,9 +10,9 @@ from hydromount.datasets import load_params
 from hydromount.errors import ConvergenceWarning, DomainError
 from hydromount.simulate import sweep
 from hydromount.simulate.sweep_points import (
-    THREADS_MIN_LANES,
-    THREADS_MIN_POINTS,
+    COMPILED_MIN_POINTS,
     THREADS_MIN_STEPS,
+    compiled_pays,
     sweep_threads,
     threads_pay,
 )
@@ -31,6 +31,8 @@ def _same(a, b):
 
 
 def test_two_threads_give_the_serial_map_bit_for_bit():
+    """(Two threads also run the Newton iteration compiled, this small map on one thread runs
+    it interpreted: the same source gives the same numbers both ways.)"""
     p = load_params("kim-singh-1993-N")
     f, X = [5.0, 12.0, 20.0, 35.0], [0.1e-3, 0.3e-3, 0.5e-3, 0.7e-3, 1e-3]
     one, two = sweep(p, f, X, threads=1), sweep(p, f, X, threads=2)
@@ -64,8 +66,10 @@ def test_thread_count_rules(monkeypatch):
     with pytest.raises(ValueError, match="HYDROMOUNT_THREADS"):
         sweep_threads(None, 50, 10, "numba")
     monkeypatch.delenv("HYDROMOUNT_THREADS")
-    small = THREADS_MIN_LANES - 1, THREADS_MIN_POINTS // (THREADS_MIN_LANES - 1) + 1
-    assert sweep_threads(None, small[1], small[0], "numba") == 1  # small maps stay serial
+    assert sweep_threads(None, COMPILED_MIN_POINTS // 10 - 1, 10, "numba") == 1  # small: serial
+    assert not compiled_pays(1, COMPILED_MIN_POINTS // 10 - 1, 10)  # ... and interpreted
+    assert compiled_pays(1, COMPILED_MIN_POINTS // 10, 10)  # a big map: compiled
+    assert compiled_pays(2, 2, 2)  # two threads: compiled (it releases the GIL)
     monkeypatch.setattr("os.cpu_count", lambda: 2)
     assert sweep_threads(None, 50, 10, "numba") == 2
     monkeypatch.setattr("os.cpu_count", lambda: 1)

@@ -1,0 +1,343 @@
+"""Newton's method on the periodic orbit, lane by lane, in one compiled call.
+
+The function made by :func:`make_periodic` runs, for each lane (an amplitude) of one system,
+the iteration that :mod:`.periodic` describes: one cycle of the integrator
+(:mod:`.kernel_dopri`, the global ``_cycle`` bound by :func:`~.jit.build`) from the lane's
+state, the periodicity residual, Newton's step on P(y) − y = 0 with the monodromy matrix (or,
+with ``reuse``, that matrix kept and improved by Broyden's rank-one update), a line search, the
+plain map as the fallback, and the stopping rule, until the lane has converged or used its
+cycles.  The lanes are independent of each other, so a sweep may split them over threads (the
+compiled function releases the GIL) and get the serial numbers bit for bit.
+
+Like the cycle it is plain Python that numba compiles (``cache=True``, one compile per model
+structure); with ``backend="python"`` the same function runs interpreted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .jit import kernel_function
+
+__all__ = ["make_periodic"]
+
+_cycle = None  # bound by jit.build to the combination's cycle integrator
+
+STATUS_OK, STATUS_READAPT = 0, 4
+_TWO_PI = 2.0 * math.pi
+
+
+@kernel_function
+def _solve(A, r, out, W):
+    """``out`` = −A⁻¹ r by Gaussian elimination with partial pivoting (A small and square,
+    ``W`` its work matrix, shape (S, S + 1)); False, ``out`` untouched, when A is singular or
+    not finite."""
+    n = A.shape[0]
+    for i in range(n):
+        for j in range(n):
+            W[i, j] = A[i, j]
+        W[i, n] = -r[i]
+    for col in range(n):
+        piv = col
+        best = abs(W[col, col])
+        for i in range(col + 1, n):
+            if abs(W[i, col]) > best:
+                best = abs(W[i, col])
+                piv = i
+        if not best > 0.0 or not math.isfinite(best):
+            return False
+        if piv != col:
+            for j in range(n + 1):
+                W[col, j], W[piv, j] = W[piv, j], W[col, j]
+        for i in range(col + 1, n):
+            fac = W[i, col] / W[col, col]
+            for j in range(col, n + 1):
+                W[i, j] -= fac * W[col, j]
+    for i in range(n - 1, -1, -1):
+        acc = W[i, n]
+        for j in range(i + 1, n):
+            acc -= W[i, j] * out[j]
+        out[i] = acc / W[i, i]
+    return True
+
+
+def make_periodic(key: tuple, ic_const: tuple | None = None):
+    """The lane-by-lane Newton iteration for a layout key (see :func:`~.jit.build`)."""
+    KEY = (key, ic_const)
+
+    def periodic(
+        y_guess, X_all, h0, scale, atol_y, atol_f, rtol, tol, M, max_cycles, reuse, B_in,
+        sens_rows, budget, max_steps, c, ic, w, jac_residual, readapt_residual, replay_error,
+        step_tol, y_out, quad_out, ext_out, cycles_out, delta_out, resid_out, conv_out,
+        steps_out, h_out, B_out, evals_out, fail_out,
+    ):  # fmt: skip
+        """See :func:`.periodic.periodic_states`; the outputs are filled per lane.
+
+        ``fail_out[lane]``: the failing cycle's status row (code, phase, value, its number),
+        code 0 when the lane did not fail.
+        """
+        _ = KEY  # part of the compiled function's cache key
+        # (an int64, not a literal 0: the cycle is then the one compiled for the other callers)
+        no_samples = max_cycles - max_cycles
+        L, S = y_guess.shape
+        NQ = quad_out.shape[1]
+        NE = ext_out.shape[2]
+        NR = sens_rows.shape[0]
+        # one lane's arguments and outputs of the cycle integrator (lanes run one at a time)
+        y1 = np.zeros((1, S))
+        x1 = np.zeros(1)
+        h1 = np.zeros(1)
+        ay1 = np.zeros((1, S))
+        af1 = np.zeros(1)
+        grid = np.zeros((1, budget))
+        grid_n = np.zeros(1, np.int64)
+        yo = np.zeros((1, S))
+        qo = np.zeros((1, NQ))
+        eo = np.zeros((1, 2, NE))
+        so = np.zeros((1, 4))
+        jo = np.zeros((1, S, S))
+        ro = np.zeros((1, 1, 1))
+        sto = np.zeros((1, 2))
+        ho = np.zeros(1)
+        seo = np.zeros((1, NR, S))
+        # the iteration's state (one lane)
+        y = np.zeros(S)
+        r = np.zeros(S)
+        ys = np.zeros(S)
+        base_y = np.zeros(S)
+        step = np.zeros(S)
+        newton = np.zeros(S)
+        last_y = np.zeros(S)
+        last_r = np.zeros(S)
+        B = np.zeros((S, S))
+        Aw = np.zeros((S, S + 1))  # the linear solve's work matrix
+        G = np.zeros((NR, S))
+        pred = np.zeros(NR)
+        corrected = np.zeros(NR)
+        qrow = np.zeros(NR)
+        prev = np.zeros(1 + 2 * M)
+        coef = np.zeros(1 + 2 * M)
+        for lane in range(L):
+            for i in range(S):
+                y[i] = y_guess[lane, i]
+                ay1[0, i] = atol_y[lane, i]
+            x1[0] = X_all[lane]
+            af1[0] = atol_f[lane]
+            h = h0[lane]
+            cycles = 0
+            delta = math.inf
+            resid = math.inf
+            steps = 0
+            adapt = True
+            have_grid = False
+            for i in range(1 + 2 * M):
+                prev[i] = math.nan
+            base_r = math.inf
+            lam = 1.0
+            have_B = True
+            for i in range(S):
+                for j in range(S):
+                    B[i, j] = B_in[lane, i, j]
+                    if not math.isfinite(B[i, j]):
+                        have_B = False
+            fresh = False
+            step_fresh = False
+            want_jac = not have_B
+            have_last = False
+            have_G = False
+            have_pred = False
+            n_prev = math.nan
+            by_newton = False
+            ev0 = 0
+            ev1 = 0
+            fail_out[lane, 0] = 0.0
+            while True:
+                jac = want_jac and resid >= jac_residual
+                replay = (not adapt) and have_grid
+                for i in range(S):
+                    y1[0, i] = y[i]
+                h1[0] = h
+                _cycle(
+                    y1, x1, h1, rtol, ay1, af1, M, jac, no_samples, max_steps, replay, grid,
+                    grid_n, c,
+                    ic, w, yo, qo, eo, so, jo, ro, sto, ho, seo,
+                )  # fmt: skip
+                cycles += 1
+                n_ev = 6 * int(sto[0, 0] + sto[0, 1]) + 1  # FSAL: 6 per step, 1 more first
+                if jac:
+                    ev1 += n_ev
+                else:
+                    ev0 += n_ev
+                code = int(so[0, 0])
+                if not replay:
+                    have_grid = True
+                    h = ho[0]
+                if code == STATUS_READAPT and replay:  # a replayed step left the domain
+                    adapt = True
+                    if cycles >= max_cycles:
+                        break
+                    continue
+                if code != STATUS_OK:
+                    for i in range(4):
+                        fail_out[lane, i] = so[0, i]
+                    fail_out[lane, 3] = cycles
+                    break
+                # the cycle-to-cycle change of F_T's series (relative to F̂_T1)
+                coef[0] = qo[0, 0] / _TWO_PI
+                for i in range(1, 1 + 2 * M):
+                    coef[i] = qo[0, i] / math.pi
+                f1 = math.hypot(coef[1], coef[1 + M])
+                if not f1 > 0.0:
+                    f1 = 1.0
+                change = abs(coef[0] - prev[0])
+                for m in range(M):
+                    da = coef[1 + m] - prev[1 + m]
+                    change += math.hypot(da, coef[1 + M + m] - prev[1 + M + m])
+                delta = change / f1 if math.isfinite(change) else math.inf
+                for i in range(1 + 2 * M):
+                    prev[i] = coef[i]
+                resid = 0.0
+                for i in range(S):
+                    r[i] = (yo[0, i] - y[i]) / scale[lane, i]
+                    resid = max(resid, abs(r[i]))
+                    ys[i] = y[i] / scale[lane, i]
+                steps = int(sto[0, 0])
+                for i in range(NQ):
+                    quad_out[lane, i] = qo[0, i]
+                for a in range(2):
+                    for i in range(NE):
+                        ext_out[lane, a, i] = eo[0, a, i]
+                # Newton's matrix: the monodromy matrix where it was integrated, else Broyden
+                if jac:
+                    for i in range(S):
+                        for j in range(S):
+                            B[i, j] = jo[0, i, j] * scale[lane, j] / scale[lane, i]
+                        B[i, i] -= 1.0
+                        for k in range(NR):
+                            G[k, i] = seo[0, k, i] * scale[lane, i]
+                    have_B = True
+                    fresh = True
+                    have_G = True
+                elif reuse and have_B and have_last:
+                    ss = 0.0
+                    for i in range(S):
+                        ss += (ys[i] - last_y[i]) ** 2
+                    if math.isfinite(ss) and ss > 0.0:
+                        for i in range(S):
+                            bs = 0.0
+                            for j in range(S):
+                                bs += B[i, j] * (ys[j] - last_y[j])
+                            u = (r[i] - last_r[i]) - bs
+                            for j in range(S):
+                                B[i, j] += u * (ys[j] - last_y[j]) / ss
+                        fresh = False
+                for i in range(S):
+                    last_y[i] = ys[i]
+                    last_r[i] = r[i]
+                have_last = True
+                want_jac = not reuse
+                if not jac and not reuse:  # without the matrix: the plain map (no Broyden)
+                    have_B = False
+                # Newton's step from here and, with reuse, the cycle corrected by it
+                n_size = math.inf
+                if have_B and _solve(B, r, newton, Aw):  # (B) n = −r; False: singular
+                    n_size = 0.0
+                    for i in range(S):
+                        n_size = max(n_size, abs(newton[i]))
+                    if not math.isfinite(n_size):
+                        n_size = math.inf
+                est = math.inf
+                if reuse and have_G and math.isfinite(n_size):
+                    for k in range(NR):
+                        qrow[k] = qo[0, sens_rows[k]]
+                        acc = qrow[k]
+                        for i in range(S):
+                            acc += G[k, i] * newton[i]
+                        corrected[k] = acc
+                    if have_pred and n_prev > 0.0:
+                        d0 = (qrow[0] - pred[0]) / _TWO_PI
+                        dch = abs(d0)
+                        for m in range(M):
+                            da = (qrow[1 + m] - pred[1 + m]) / math.pi
+                            db = (qrow[1 + M + m] - pred[1 + M + m]) / math.pi
+                            dch += math.hypot(da, db)
+                        est = dch / f1 * n_size / n_prev
+                        if not math.isfinite(est):
+                            est = math.inf
+                if est < tol and n_size <= step_tol * tol:
+                    # converged on the corrected cycle: report it and the corrected start
+                    for k in range(NR):
+                        quad_out[lane, sens_rows[k]] = corrected[k]
+                    for i in range(S):
+                        y[i] = y[i] + newton[i] * scale[lane, i]
+                    delta = est
+                    by_newton = True
+                    break
+                if (delta < tol and resid < tol) or cycles >= max_cycles:
+                    break
+                err_max = so[0, 3]
+                # adapt the grid again while the orbit still moves, or when the replayed grid
+                # no longer meets the tolerance on it; otherwise replay it
+                adapt = resid > readapt_residual or (replay and err_max > replay_error)
+                if adapt:
+                    for i in range(1 + 2 * M):
+                        prev[i] = math.nan
+                # the step did not reduce the residual: with a kept or updated matrix, go back
+                # and take the monodromy matrix there; with a fresh one, halve the step (a line
+                # search); after a few halvings, fall back on the plain map y <- P(y)
+                worse = resid > (1.0 - 0.1 * lam) * base_r
+                redo = worse and not step_fresh and resid >= jac_residual
+                if redo:
+                    for i in range(S):
+                        y[i] = base_y[i]
+                    want_jac = True
+                    have_B = False
+                    base_r = math.inf
+                    have_last = False
+                worse = worse and not redo
+                halve = worse and lam > 1.0 / 16.0
+                if halve:
+                    lam *= 0.5
+                    for i in range(S):
+                        y[i] = base_y[i] + lam * step[i] * scale[lane, i]
+                usable = have_B and not redo
+                ok = (not worse) and (not redo) and usable and n_size <= 10.0
+                plain = (worse and not halve) or ((not worse) and (not redo) and (not ok))
+                if plain:
+                    for i in range(S):
+                        y[i] = yo[0, i]
+                    base_r = math.inf
+                    lam = 1.0
+                    # without a matrix after the plain map: integrate one on the next cycle
+                    want_jac = (not have_B) or fresh
+                have_pred = False
+                n_prev = math.nan
+                if ok:
+                    for i in range(S):
+                        base_y[i] = y[i]
+                        step[i] = newton[i]
+                        y[i] = y[i] + newton[i] * scale[lane, i]
+                    base_r = resid
+                    step_fresh = fresh
+                    lam = 1.0
+                    if reuse and have_G:
+                        for k in range(NR):
+                            pred[k] = corrected[k]
+                        have_pred = True
+                        n_prev = n_size
+            for i in range(S):
+                y_out[lane, i] = y[i]
+                for j in range(S):
+                    B_out[lane, i, j] = B[i, j] if have_B else math.nan
+            cycles_out[lane] = cycles
+            delta_out[lane] = delta
+            resid_out[lane] = resid
+            conv_out[lane] = (delta < tol and resid < tol) or (by_newton and delta < tol)
+            steps_out[lane] = steps
+            h_out[lane] = h
+            evals_out[lane, 0] = ev0
+            evals_out[lane, 1] = ev1
+
+    return periodic
