@@ -23,7 +23,7 @@ inner loops (the cycle integrator calls the compiled right-hand side directly).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -33,6 +33,11 @@ from ..params import MountParams
 from .equilibrium import Equilibrium, equilibrium
 from .jit import build, default_backend
 from .spec import (
+    C_BR,
+    C_KR,
+    C_W,
+    IC_NL,
+    IC_S,
     N_ROWS_EXTRA,
     SIG_F,
     SIG_HEAD,
@@ -104,18 +109,13 @@ class System:
         x = ẋ = 0): the rate of the model's fastest mode [1/s] (the track resonance's 2π f_t for
         the base model, the plate's mode with a decoupler).  An explicit integrator needs about
         this × T / |hλ|_stable steps per period T at least (:func:`~.kernel.step_budget`).
-        NaN when the Jacobian is not finite there."""
-        S = self.n_states
-        # one call of the interpreted right-hand side (the same source; nothing to compile;
-        # ~40 us with the eigenvalues, once per frequency)
-        J = np.zeros((S + N_ROWS_EXTRA, S + 2))
-        sig = np.empty(SIG_HEAD + len(self.layout.losses))
-        bad = _kernel(self, "python").rhs(0.0, 0.0, np.zeros(S), self.c, self.ic, np.empty(S),
-                                          J, True, sig)  # fmt: skip
-        a = J[:S, :S]
-        if bad or not np.isfinite(a).all():
-            return np.nan
-        return float(np.abs(np.linalg.eigvals(a)).max())
+        NaN when the Jacobian is not finite there.
+
+        ∂f/∂y does not depend on the frequency (k_r(f), b_r(f) and ω enter only F_T), so a
+        sweep computes it once per parameter set (memoized on the rest of ``c``)."""
+        c = np.array(self.c, float)
+        c[[C_KR, C_BR, C_W]] = 0.0
+        return _fastest_rate(self.layout.key, c.tobytes(), np.asarray(self.ic).tobytes())
 
     @property
     def n_paths(self) -> int:
@@ -174,6 +174,22 @@ def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = No
     object.__setattr__(s, "c", c)
     object.__setattr__(s, "ic", ic)
     return s
+
+
+@lru_cache(maxsize=64)
+def _fastest_rate(key: tuple, c_bytes: bytes, ic_bytes: bytes) -> float:
+    """:attr:`System.fastest_rate_1_s` for the tables ``c`` (without k_r, b_r, ω) and ``ic``."""
+    c = np.frombuffer(c_bytes, float).copy()
+    ic = np.frombuffer(ic_bytes, np.int64).copy()
+    S = int(ic[IC_S])
+    # one call of the interpreted right-hand side (the same source; nothing to compile)
+    J = np.zeros((S + N_ROWS_EXTRA, S + 2))
+    sig = np.empty(SIG_HEAD + int(ic[IC_NL]))
+    bad = build(key, "python").rhs(0.0, 0.0, np.zeros(S), c, ic, np.empty(S), J, True, sig)
+    a = J[:S, :S]
+    if bad or not np.isfinite(a).all():
+        return np.nan
+    return float(np.abs(np.linalg.eigvals(a)).max())
 
 
 def _kernel(s: System, backend: str | None = None):
