@@ -175,7 +175,7 @@ def _build(key: tuple, backend: str) -> Kernel:
         itag = tag + "_" + hashlib.sha256(repr(ic).encode()).hexdigest()[:12]
         inline = {}
         for name, with_jac in (("_rhs", False), ("_rhs_jac", True)):
-            # the plain copy is inlined (most stages); the Jacobian copy is called (28 % of
+            # the plain copy is inlined (most stages); the Jacobian copy is called (39 % of
             # the stages on a sweep), which halves what numba compiles
             how = "never" if with_jac else "always"
             inline[name] = numba.njit(error_model="numpy", inline=how)(

@@ -231,7 +231,8 @@ class SweepResult:
 
 
 #: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
-PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46)
+PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46), before
+# the corrected-cycle rule of periodic.py (2.72 now)
 
 
 def _predict(f_prev, ys, f_next):
