@@ -11,6 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from laws_reference import laws_rhs
 from numpy.testing import assert_allclose, assert_array_equal
 
 from hydromount import laws
@@ -45,40 +46,18 @@ def mixed():
     return replace(p, track=(t1, t2), rubber=rubber)
 
 
-def _laws_rhs(p, eq, f_hz, y, x, xd):
-    """Eqs. (14)–(26) written with laws.py: dy/dt, p1, p2, V1, V2, F_T, track and rubber loss."""
-    up, lo = p.upper_chamber, p.lower_chamber
-    p_atm = p.operating.p_atm_pa
-    k_r = np.interp(f_hz, p.rubber.frequency_Hz, p.rubber.stiffness_N_m)
-    b_r = np.interp(f_hz, p.rubber.frequency_Hz, p.rubber.damping_N_s_m)
-    a_p = p.rubber.piston_area_m2
-    V1 = eq.V1_m3 + y[0] - a_p * x  # Eq. (25)
-    V2 = eq.V2_m3 - y[0]  # Eq. (23)
-    p1 = laws.upper_chamber_pressure(V1, up.exponents, up.coefficients_kPa, p_atm,
-                                     up.trapped_air_cc * laws.CC_M3)  # fmt: skip
-    p2 = p_atm + laws.chamber_pressure(V2, lo.exponents, lo.coefficients_kPa)
-    f = np.empty_like(y)
-    f[0] = y[1:].sum(axis=0)  # Eq. (22)
-    loss = 0.0
-    for j, path in enumerate(p.track):
-        inert = laws.inertance(p.fluid.density_kg_m3, path.length_cm * 1e-2, path.area_cm2 * 1e-4)
-        drop = laws.track_pressure_drop(y[1 + j], *path.law_si())
-        f[1 + j] = (p2 - p1 - drop) / inert  # Eqs. (19)-(21)
-        loss = loss + y[1 + j] * drop
-    F = k_r * x + b_r * xd + a_p * (eq.p_pa - p1)  # Eq. (14)
-    return f, p1, p2, V1, V2, F, loss, b_r * xd**2
-
-
 def test_system_carries_the_parameter_set_in_si(mixed):
     """Every field of System against the file's numbers converted by hand (k_r, b_r
     interpolated in the table at 10 Hz: 180 + (220 − 180) · 9/19 kN/m, 50 + 70 · 9/19 N s/m)."""
     eq = equilibrium(mixed)
     s = system(mixed, 10)
-    assert type(s.frequency_hz) is float and s.frequency_hz == 10.0
+    assert type(s.frequency_hz) is float
+    assert s.frequency_hz == 10.0
     assert s.omega == 2 * np.pi * 10.0
     assert_allclose(s.k_r_N_m, 1.8e5 + 0.4e5 * 9 / 19, rtol=RT)
     assert_allclose(s.b_r_N_s_m, 50.0 + 70.0 * 9 / 19, rtol=RT)
-    assert type(s.k_r_N_m) is float and type(s.b_r_N_s_m) is float
+    assert type(s.k_r_N_m) is float
+    assert type(s.b_r_N_s_m) is float
     assert s.piston_area_m2 == 5.027e-3
     assert s.p_atm_pa == 101_325.0
     assert (s.p_bar_pa, s.V1_bar_m3, s.V2_bar_m3) == (eq.p_pa, eq.V1_m3, eq.V2_m3)
@@ -97,7 +76,8 @@ def test_system_carries_the_parameter_set_in_si(mixed):
     assert_allclose(s.lower_range_m3, (0.0, 63.6e-6), rtol=RT)
     assert s.path_names == ("N1", "N2")
     assert s.decoupler_area_m2 == 0.0
-    assert s.n_paths == 2 and s.n_states == 3
+    assert s.n_paths == 2
+    assert s.n_states == 3
     # the float table's head: the kernel reads these slots
     head = {C_AP: 5.027e-3, C_KR: s.k_r_N_m, C_BR: s.b_r_N_s_m, C_PATM: 101_325.0,
             C_PBAR: eq.p_pa, C_V1B: eq.V1_m3, C_V2B: eq.V2_m3, C_AIR: 0.025e-6,
@@ -144,8 +124,9 @@ def test_evaluate_is_the_laws_at_every_point_and_keeps_the_shape(mixed):
     assert ev.J.shape == (3 + 5, 3 + 2, 2, 3, 4)
     assert_array_equal(ev.status, 0)
     xb = np.broadcast_to(x, (2, 3, 4))
-    f, p1, p2, V1, V2, F, loss, rub = _laws_rhs(mixed, eq, 31.0, y, xb, xd)
-    assert (V1 < 0).any() and (V1 > 0).any()
+    f, p1, p2, V1, V2, F, loss, rub = laws_rhs(mixed, eq, 31.0, y, xb, xd)
+    assert (V1 < 0).any()
+    assert (V1 > 0).any()
     assert_allclose(ev.V1, V1, rtol=RT, atol=1e-20)
     assert_allclose(ev.V2, V2, rtol=RT)
     assert_allclose(ev.p1, p1, rtol=RT)
@@ -178,12 +159,16 @@ def test_a_point_outside_the_lower_law_is_flagged_and_nan(params_n):
     y[0, 1] = s.V2_bar_m3 + 1e-6
     ev = evaluate(s, y, 0.0, 0.0, jacobian=True)
     assert_array_equal(ev.status, [0, 1])
-    assert np.isnan(ev.f[:, 1]).all() and np.isnan(ev.J[..., 1]).all()
-    assert np.isnan(ev.p1[1]) and np.isnan(ev.p2[1]) and np.isnan(ev.F_T[1])
+    assert np.isnan(ev.f[:, 1]).all()
+    assert np.isnan(ev.J[..., 1]).all()
+    assert np.isnan(ev.p1[1])
+    assert np.isnan(ev.p2[1])
+    assert np.isnan(ev.F_T[1])
     assert np.isnan(ev.losses["track"][1])
     assert_allclose(ev.V2[1], -1e-6, rtol=1e-9)
     assert_allclose(ev.V1[1], s.V1_bar_m3 + y[0, 1], rtol=RT)
-    assert np.isfinite(ev.f[:, 0]).all() and np.isfinite(ev.J[..., 0]).all()
+    assert np.isfinite(ev.f[:, 0]).all()
+    assert np.isfinite(ev.J[..., 0]).all()
     assert_allclose(ev.F_T[0], 0.0, atol=1e-9)  # the static state: F_T = A_p (p̄ − p̄) = 0
     assert_allclose(ev.p1[0], s.p_bar_pa, rtol=1e-12)
 
@@ -191,7 +176,9 @@ def test_a_point_outside_the_lower_law_is_flagged_and_nan(params_n):
 def test_evaluate_names_a_wrong_state_size(params_n):
     """The message gives both sizes and the model's state names."""
     s = system(params_n, 5.0)
-    with pytest.raises(ValueError, match=r"state has 2 rows, the model 3 \(\('V', 'q_i1', 'q_i2'\)"):
+    with pytest.raises(
+        ValueError, match=r"state has 2 rows, the model 3 \(\('V', 'q_i1', 'q_i2'\)"
+    ):
         evaluate(s, np.zeros((2, 4)), 0.0, 0.0)
 
 
