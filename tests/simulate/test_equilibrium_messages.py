@@ -1,0 +1,140 @@
+"""The static equilibrium's representations and refusals: its repr and table in their units, the
+zero crossing of a chamber law against a search written with ``laws.py``, and each refusal's
+message naming the key, the file and the numbers."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from hydromount import laws
+from hydromount.errors import InputError
+from hydromount.params import EquilibriumOverride
+from hydromount.simulate.equilibrium import Equilibrium, _zero_crossing, equilibrium
+
+
+def test_repr_and_table_are_in_cc_kpa_and_mm():
+    """Made-up numbers, each in its display unit: 1.5 cc, 20 cc, 110 kPa, −3.25 mm."""
+    eq = Equilibrium(1.5e-6, 20e-6, 110e3, -3.25e-3, "exact", ("V2_cc",))
+    assert repr(eq) == "Equilibrium(V1_cc=1.5, V2_cc=20, p_kPa=110, x_mm=-3.25, method='exact')"
+    df = eq.to_pandas()
+    assert list(df.columns) == ["V1 [cc]", "V2 [cc]", "p [kPa]", "x [mm]"]
+    assert_allclose(df.iloc[0].to_numpy(), [1.5, 20.0, 110.0, -3.25], rtol=1e-12)
+    assert len(df) == 1
+    assert eq.to_dict() == pytest.approx({"V1_cc": 1.5, "V2_cc": 20.0, "p_kPa": 110.0})
+
+
+def _first_positive(exponents, coefficients):
+    """The first 1e-15 · 2^k m^3 where the law is positive (stopping at 1e-3 m^3)."""
+    v = 1e-15
+    while laws.chamber_pressure(v, exponents, coefficients) <= 0 and v < 1e-3:
+        v *= 2
+    return v
+
+
+def test_zero_crossing_is_the_first_doubling_step_above_zero(params_n):
+    """Eq. (15) dips below zero up to (6.4/29.2)^6 cc = 1.1e-4 cc: the search stops at the
+    first doubling step past it; Eq. (16) is positive from the start (1e-15 m^3); a law that is
+    negative up to 10 cc stops at the 1e-3 m^3 guard."""
+    up, lo = params_n.upper_chamber, params_n.lower_chamber
+    v = _zero_crossing(up)
+    assert v == _first_positive(up.exponents, up.coefficients_kPa)
+    assert 1.1e-10 < v < 2 * 1.12e-10
+    assert _zero_crossing(lo) == 1e-15
+    neg = replace(lo, exponents=(1.0, 2.0), coefficients_kPa=(-10.0, 1.0))  # positive above 10 cc
+    v = _zero_crossing(neg)
+    assert v == _first_positive((1.0, 2.0), (-10.0, 1.0))
+    assert 10e-6 < v < 20e-6
+    never = replace(lo, exponents=(1.0,), coefficients_kPa=(-1.0,))
+    assert 1e-3 <= _zero_crossing(never) < 2e-3
+
+
+def test_a_pressure_the_lower_law_cannot_reach(params_n):
+    """p̄ twice what Eq. (16) gives at four times its 63.6 cc, and p̄ = p_atm (the law is
+    positive above V = 0): refused, naming the key, the file and p̄ − p_atm."""
+    g_top = float(params_n.lower_chamber.gauge_pa(4 * 63.6e-6))
+    high = 2 * (101_325.0 + g_top)
+    for p_kpa, gauge in ((high / 1e3, high - 101_325.0), (101.325, 0.0)):
+        p = replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa))
+        with pytest.raises(InputError) as info:
+            equilibrium(p)
+        err = info.value
+        assert err.key == "equilibrium.p_kPa"
+        assert err.file == "<built-in kim-singh-1993-N>"
+        assert err.message == (
+            f"the lower chamber law (Eq. 16) does not reach p̄ − p_atm = {gauge / 1e3:.4g} kPa "
+            "for V2 up to four times its fitted range"
+        )
+
+
+def test_an_upper_law_that_never_reaches_the_static_pressure(params_n):
+    """Eq. (15) replaced by 1e-9 kPa/cc · V1 (1 Pa at 1 m^3): no V̄1 gives p̄ = 116.5 kPa; the
+    message gives p̄ − p_atm, the law's value at the top of its fitted range and the key."""
+    up = replace(params_n.upper_chamber, exponents=(1.0,), coefficients_kPa=(1e-9,))
+    p = replace(params_n, upper_chamber=up)
+    gauge = equilibrium(params_n).p_pa - 101_325.0
+    with pytest.raises(InputError) as info:
+        equilibrium(p)
+    err = info.value
+    assert err.key == "upper_chamber.coefficients_kPa"
+    assert err.file == "<built-in kim-singh-1993-N>"
+    assert err.message == (
+        "no static V̄1: the upper chamber law (Eq. 15) never reaches the static pressure "
+        f"p̄ − p_atm = {gauge / 1e3:.4g} kPa for V1 up to 1 m^3 (it gives "
+        f"{7.07e-9:.4g} kPa at V1 = 7.07 cc, the top of its fitted range); a chamber's pressure "
+        "must rise as it fills"
+    )
+
+
+def test_a_lower_law_below_atmosphere_where_the_rubber_alone_carries_the_load(params_n):
+    """Eq. (16) replaced by −1 kPa/cc · V2 + 5.26e-3 V2^2.5 (positive above 36 cc): the rubber
+    alone carries k̄_r V2 / A_p > 1200 N there, so no root; the message names the negative
+    coefficient, the crossing and the force (written with laws.py's search)."""
+    lo = replace(params_n.lower_chamber, exponents=(1.0, 2.5), coefficients_kPa=(-1.0, 5.26e-3))
+    p = replace(params_n, lower_chamber=lo)
+    v = _first_positive((1.0, 2.5), (-1.0, 5.26e-3))
+    assert 2e5 * v / 5.027e-3 > 1200.0
+    with pytest.raises(InputError) as info:
+        equilibrium(p)
+    err = info.value
+    assert err.key == "lower_chamber.coefficients_kPa"
+    assert err.file == "<built-in kim-singh-1993-N>"
+    assert err.message == (
+        "no static equilibrium: the lower chamber law (Eq. 16) gives p2 < p_atm for V2 "
+        f"below {v / 1e-6:.4g} cc (negative coefficients: lower_chamber.coefficients_kPa.0 = -1), "
+        f"and there the rubber alone, k̄_r V2 / A_p = {2e5 * v / 5.027e-3:.4g} N, already "
+        "exceeds the load −F̄ = 1200 N; a lower chamber's pressure rises from p_atm as it fills"
+    )
+
+
+def test_exact_and_paper_roots_against_brentq_on_the_laws(params_n):
+    """Eq. (18) as printed (V̄2 alone) and with V̄1 kept, solved by scipy's brentq on the laws
+    (V̄1 from Eq. 15 by laws.chamber_volume): the same V̄1, V̄2, p̄ to 1e-9."""
+    from scipy.optimize import brentq
+
+    up, lo = params_n.upper_chamber, params_n.lower_chamber
+    a_p, k, load = 5.027e-3, 2e5, 1200.0
+
+    def v1_of(g):
+        return laws.chamber_volume(g, up.exponents, up.coefficients_kPa, (2e-10, 7.07e-6))
+
+    for method in ("paper", "exact"):
+
+        def balance(v2, method=method):
+            g = laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa)
+            extra = float(v1_of(g)) if method == "exact" else 0.0
+            return a_p * g + k * (v2 + extra) / a_p - load
+
+        v2 = brentq(balance, 20e-6, 40e-6, xtol=1e-18, rtol=1e-14)
+        g = float(laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa))
+        eq = equilibrium(params_n, method)
+        assert eq.method == method
+        assert_allclose([eq.V2_m3, eq.p_pa, eq.V1_m3], [v2, 101_325.0 + g, float(v1_of(g))],
+                        rtol=1e-9)  # fmt: skip
+        assert_allclose(eq.x_m, (-load + a_p * g) / k, rtol=1e-9)  # Eq. (9)
+    with pytest.raises(
+        ValueError, match=r"method 'approximate' is not one of \('paper', 'exact'\)"
+    ):
+        equilibrium(params_n, "approximate")
+    assert np.isfinite(equilibrium(params_n).x_m)
