@@ -250,3 +250,52 @@ def test_transmitted_force_is_eq_14(mixed):
     F = transmitted_force(x, xd, p1, s)
     assert F.shape == (3,)
     assert_allclose(F, k_r * x + b_r * xd + 5.027e-3 * (s.p_bar_pa - p1), rtol=1e-12)
+
+
+def test_every_wrapper_runs_on_the_backend_asked_for(params_n, monkeypatch):
+    """backend="python" reaches the kernel builder as "python" from each wrapper (the backends
+    give the same numbers, so only the builder can tell); with none given, the default."""
+    import hydromount.simulate.model as model
+
+    asked = []
+    real = model.build
+
+    def spy(key, backend):
+        asked.append(backend)
+        return real(key, backend)
+
+    monkeypatch.setattr(model, "build", spy)
+    monkeypatch.setattr(model, "default_backend", lambda: "python-default")
+    s = system(params_n, 5.0)
+    calls = [
+        lambda b: evaluate(s, np.zeros(3), 0.0, 0.0, backend=b),
+        lambda b: upper_pressure(0.5e-6, s, backend=b),
+        lambda b: lower_pressure(20e-6, s, backend=b),
+        lambda b: track_drops(np.zeros((2, 1)), s, backend=b),
+        lambda b: transmitted_force(0.0, 0.0, 1e5, s, backend=b),
+    ]
+    for call in calls:
+        asked.clear()
+        call("python")
+        assert asked == ["python"]
+        asked.clear()
+        monkeypatch.setattr(
+            model, "build", lambda key, backend: asked.append(backend) or real(key, "python")
+        )
+        call(None)
+        assert asked == ["python-default"]
+        monkeypatch.setattr(model, "build", spy)
+
+
+def test_track_drops_of_integer_flows_are_not_truncated(params_n):
+    """Flows given as integers (0, 1, −2 m^3/s) with a tiny k (1e-12 kPa/lpm²: 3.6 Pa at
+    1 m^3/s) give the law's fractional drops, not drops cut to whole pascals."""
+    paths = tuple(replace(t, k_kPa_per_lpm2=1e-12 * (j + 1)) for j, t in enumerate(params_n.track))
+    p = replace(params_n, track=paths)
+    s = system(p, 5.0)
+    q = np.array([[0, 1, -2], [1, 1, 3]])
+    out = track_drops(q, s)
+    for j, path in enumerate(paths):
+        assert_allclose(out[j], laws.track_pressure_drop(q[j].astype(float), *path.law_si()),
+                        rtol=1e-12)  # fmt: skip
+    assert out.dtype == float
