@@ -134,7 +134,7 @@ def test_exact_and_paper_roots_against_brentq_on_the_laws(params_n):
                         rtol=1e-9)  # fmt: skip
         assert_allclose(eq.x_m, (-load + a_p * g) / k, rtol=1e-9)  # Eq. (9)
     with pytest.raises(
-        ValueError, match=r"method 'approximate' is not one of \('paper', 'exact'\)"
+        ValueError, match=r"^method 'approximate' is not one of \('paper', 'exact'\)$"
     ):
         equilibrium(params_n, "approximate")
     assert np.isfinite(equilibrium(params_n).x_m)

@@ -139,10 +139,14 @@ def test_outputs_have_their_documented_shapes(sampled):
     assert out.y_end.shape == (2, S)
     assert out.extremes.shape == (2, 2, 6 + 2)
     assert out.status.shape == (2, 4)
+    assert out.steps.shape == (2, 2)
+    assert out.h_next.shape == (2,)
+    assert out.quad.shape == (2, s.layout.quad_layout(3)["size"])
     assert_array_equal(out.status[:, 0], kernel.STATUS_OK)
     assert out.record.shape == (2, N_SAMPLES + 1, S + 5)
     assert out.jac is None
     n = out.grid_n
+    assert n.dtype == np.int64  # a count of steps
     assert out.grid.shape == (2, n.max())
     assert_array_equal(n, out.steps[:, 0])
     for lane in range(2):
@@ -216,16 +220,51 @@ def test_arguments_are_checked(damped, monkeypatch):
     s = system(damped, F_HZ)
     X = np.array([X_M])
     kw = dict(rtol=1e-6, atol_y=np.ones((1, 3)), atol_f=np.ones(1))
-    with pytest.raises(ValueError, match=r"backend 'fortran' is not one of \('numba', 'python'\)"):
+    with pytest.raises(
+        ValueError, match=r"^backend 'fortran' is not one of \('numba', 'python'\)$"
+    ):
         kernel.cycle(np.zeros((1, 3)), X, 1, s, backend="fortran", **kw)
     with pytest.raises(
-        ValueError, match=r"y0 has 2 states, the layout 3 \(\('V', 'q_i1', 'q_i2'\)\)"
+        ValueError, match=r"^y0 has 2 states, the layout 3 \(\('V', 'q_i1', 'q_i2'\)\)$"
     ):
         kernel.cycle(np.zeros((1, 2)), X, 1, s, **kw)
-    with pytest.raises(ValueError, match="a replayed grid cannot also land on sample points"):
+    with pytest.raises(ValueError, match="^a replayed grid cannot also land on sample points$"):
         kernel.cycle(np.zeros((1, 3)), X, 1, s, grid=np.ones((1, 3)), grid_n=np.array([3]),
-                     n_samples=8, **kw)  # fmt: skip
+                     n_samples=1, **kw)  # fmt: skip
     monkeypatch.setattr(kernel, "HAVE_NUMBA", False)
     monkeypatch.setattr(kernel, "NUMBA_ERROR", "no module named numba")
-    with pytest.raises(ImportError, match="numba is not available: no module named numba"):
+    with pytest.raises(ImportError, match="^numba is not available: no module named numba$"):
         kernel.cycle(np.zeros((1, 3)), X, 1, s, backend="numba", **kw)
+
+
+def test_one_sample_is_the_start_and_the_end(damped):
+    """n_samples = 1 records θ = 0 and θ = 2π: the start state and the end state."""
+    s = system(damped, F_HZ)
+    X = np.array([X_M])
+    sc = s.scales(X)
+    kw = dict(rtol=1e-8, atol_y=1e-8 * sc, atol_f=np.array([1e-4]))
+    y0 = 0.1 * sc
+    out = kernel.cycle(y0, X, 1, s, n_samples=1, **kw)
+    assert out.record.shape == (1, 2, 3 + 5)
+    assert_array_equal(out.record[0, 0, :3], y0[0])
+    assert_allclose(out.record[0, 1, :3], out.y_end[0], rtol=1e-12)
+    plain = kernel.cycle(y0, X, 1, s, **kw)
+    assert_allclose(plain.y_end / sc, out.y_end / sc, atol=1e-7)  # landing on 2π changes steps
+
+
+def test_a_lane_that_starts_outside_the_domain(damped):
+    """A start with V2 ≤ 0 (V = V̄2 + 1 cc) stops that lane at once with status 1 and the V2
+    reached; no step is taken, and the trimmed grid keeps one column; the other lane runs."""
+    s = system(damped, F_HZ)
+    X = np.array([X_M, X_M])
+    sc = s.scales(X)
+    y0 = np.zeros((2, 3))
+    y0[0, 0] = s.V2_bar_m3 + 1e-6
+    out = kernel.cycle(y0, X, 1, s, rtol=1e-6, atol_y=1e-6 * sc, atol_f=np.ones(2))
+    assert out.status[0, 0] == kernel.STATUS_DOMAIN
+    assert_allclose(out.status[0, 2], -1e-6, rtol=1e-9)
+    assert out.grid_n[0] == 0
+    assert out.status[1, 0] == kernel.STATUS_OK
+    assert out.grid.shape == (2, out.grid_n[1])
+    one = kernel.cycle(y0[:1], X[:1], 1, s, rtol=1e-6, atol_y=1e-6 * sc[:1], atol_f=np.ones(1))
+    assert one.grid.shape == (1, 1)

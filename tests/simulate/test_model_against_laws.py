@@ -177,7 +177,7 @@ def test_evaluate_names_a_wrong_state_size(params_n):
     """The message gives both sizes and the model's state names."""
     s = system(params_n, 5.0)
     with pytest.raises(
-        ValueError, match=r"state has 2 rows, the model 3 \(\('V', 'q_i1', 'q_i2'\)"
+        ValueError, match=r"^state has 2 rows, the model 3 \(\('V', 'q_i1', 'q_i2'\)\)$"
     ):
         evaluate(s, np.zeros((2, 4)), 0.0, 0.0)
 

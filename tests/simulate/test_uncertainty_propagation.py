@@ -126,17 +126,24 @@ def test_one_sided_steps_where_the_other_side_is_invalid(base, power):
     assert_allclose(dn.K_std, np.abs(k1 - k0), atol=KTOL * k0.max())
     assert_allclose(dn.dK[..., 0], -(k1 - k0) / 0.2, atol=KTOL * k0.max() / 0.2)
     assert_allclose(dn.dphi[..., 0], -(p1 - p0) / 0.2, atol=KTOL / 0.2)
-    with pytest.raises(InputError, match=r"along principal direction 1: both steps leave"):
+    with pytest.raises(InputError) as info:
         sweep_uncertainty(power, FREQS, AMPS, names=[name], cov=[[2.0**2]])
+    assert info.value.message == (
+        "cannot step the parameters by one standard deviation along principal direction 1: "
+        "both steps leave the model's valid range"
+    )
 
 
 def test_a_given_covariance_is_checked(base):
-    """A matrix without names, of the wrong shape, or naming an entry the set lacks."""
-    with pytest.raises(InputError, match="a covariance matrix needs the names of its entries"):
+    """A matrix without names, of the wrong shape, or naming an entry the set lacks: each
+    refused with its exact message."""
+    with pytest.raises(InputError) as info:
         sweep_uncertainty(base, FREQS, AMPS, cov=np.eye(1))
-    with pytest.raises(InputError, match=r"covariance must be 2×2, got \(3, 3\)"):
-        sweep_uncertainty(base, FREQS, AMPS, names=["rubber.damping_N_s_m",
-                          "rubber.stiffness_N_m"], cov=np.eye(3))  # fmt: skip
+    assert info.value.message == "a covariance matrix needs the names of its entries"
+    two = ["rubber.damping_N_s_m", "rubber.stiffness_N_m"]
+    with pytest.raises(InputError) as info:
+        sweep_uncertainty(base, FREQS, AMPS, names=two, cov=np.eye(3))
+    assert info.value.message == "covariance must be 2×2, got (3, 3)"
     with pytest.raises(InputError, match=r"rubber\.nope"):
         sweep_uncertainty(base, FREQS, AMPS, names=["rubber.nope"], cov=np.eye(1))
 
@@ -173,8 +180,9 @@ def test_monte_carlo_with_too_few_valid_draws_says_how_many_left(base, power):
     draws = 2.9 + 3.0 * np.array([rng.standard_normal(1)[0] for _ in range(4)])
     bad = int(((draws < 1) | (draws > 3)).sum())
     assert bad >= 3
-    with pytest.raises(InputError, match=f"Monte-Carlo: {bad} of 4 draws left the model's valid"):
+    with pytest.raises(InputError) as info:
         unc._monte_carlo(band, power, np.array([2.9]), 4, 1, {})
+    assert info.value.message == f"Monte-Carlo: {bad} of 4 draws left the model's valid range"
 
 
 def test_sweeps_of_the_steps_hide_range_and_convergence_warnings(base):
