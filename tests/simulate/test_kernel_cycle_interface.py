@@ -228,12 +228,12 @@ def test_arguments_are_checked(damped, monkeypatch):
         ValueError, match=r"^y0 has 2 states, the layout 3 \(\('V', 'q_i1', 'q_i2'\)\)$"
     ):
         kernel.cycle(np.zeros((1, 2)), X, 1, s, **kw)
-    with pytest.raises(ValueError, match="^a replayed grid cannot also land on sample points$"):
+    with pytest.raises(ValueError, match=r"^a replayed grid cannot also land on sample points$"):
         kernel.cycle(np.zeros((1, 3)), X, 1, s, grid=np.ones((1, 3)), grid_n=np.array([3]),
                      n_samples=1, **kw)  # fmt: skip
     monkeypatch.setattr(kernel, "HAVE_NUMBA", False)
     monkeypatch.setattr(kernel, "NUMBA_ERROR", "no module named numba")
-    with pytest.raises(ImportError, match="^numba is not available: no module named numba$"):
+    with pytest.raises(ImportError, match=r"^numba is not available: no module named numba$"):
         kernel.cycle(np.zeros((1, 3)), X, 1, s, backend="numba", **kw)
 
 

@@ -136,7 +136,7 @@ def test_state_scales_per_lane():
 def test_at_most_twelve_harmonic_signals(params_n):
     """IC_HTAB..IC_SIZE holds 12 slots: a 13-path track is refused, naming both numbers; 12
     paths fit."""
-    with pytest.raises(ValueError, match="^at most 12 harmonic signals, got 13$"):
+    with pytest.raises(ValueError, match=r"^at most 12 harmonic signals, got 13$"):
         layout(replace(params_n, track=params_n.track[:1] * 13))
     lay = layout(replace(params_n, track=params_n.track[:1] * 12))
     assert_array_equal(lay.ic[IC_HTAB:], np.arange(1, 13))
