@@ -202,3 +202,55 @@ def test_a_failed_cycle_says_where(damped, monkeypatch, code, says):
         assert msg.endswith(
             f"(V̄2 = {eq.V2_m3 / 1e-6:.4g} cc, A_p X = {5.027e-3 * 2e-3 / 1e-6:.4g} cc)"
         )
+
+
+def test_solve_frequency_passes_its_documented_defaults_and_keeps_the_results(damped, monkeypatch):
+    """Without options: 5 harmonics (F_T0 and 5 sine, 5 cosine terms), the periodic solver's
+    default tolerances, 60 cycles, no reuse, and the force scale (k_r + A_p² dp1/dV1) X; the
+    periodic solver's own outputs (states, matrix, evaluations, counters) are returned as they
+    came."""
+    eq = equilibrium(damped)
+    seen = {}
+    real = periodic.periodic_states
+
+    def spy(s, X, y_guess, **kw):
+        seen.update(kw, s=s, X=X, y_guess=y_guess)
+        seen["out"] = real(s, X, y_guess, **kw)
+        return seen["out"]
+
+    monkeypatch.setattr(periodic, "periodic_states", spy)
+    X2 = np.array([0.1e-3, 0.2e-3])
+    sol = solve.solve_frequency(damped, eq, 12.0, X2)
+    assert seen["harmonics"] == 5
+    assert seen["tol"] == periodic.DEFAULT_TOL
+    assert seen["rtol"] == periodic.DEFAULT_RTOL
+    assert seen["max_cycles"] == 60
+    assert seen["reuse"] is False
+    assert seen["matrix"] is None
+    assert seen["h0"] is None
+    assert seen["backend"] is None
+    assert callable(seen["on_failure"])
+    assert seen["s"].frequency_hz == 12.0
+    assert_allclose(seen["X"], X2, rtol=0)
+    assert_allclose(seen["y_guess"], 0.0)
+    assert seen["y_guess"].shape == (2, 3)
+    assert_allclose(seen["force_scale"], force_scale(seen["s"], X2), rtol=1e-15)
+    assert sol.coef.shape == (2, 11)
+    assert sol.harmonics == 5
+    po = seen["out"]
+    for name in ("y0", "extremes", "cycles", "delta_F", "residual", "converged", "steps",
+                 "h_next", "matrix", "evaluations"):  # fmt: skip
+        assert getattr(sol, name) is getattr(po, name), name
+    assert sol.system is seen["s"]
+    assert_allclose(sol.X, X2, rtol=0)
+    # options given are passed on
+    guess = sol.y0.copy()
+    solve.solve_frequency(damped, eq, 12.0, X2, y_guess=guess, h0=np.full(2, 0.01), harmonics=2,
+                          tol=1e-8, rtol=1e-9, max_cycles=7, backend="python", matrix=sol.matrix,
+                          reuse=True)  # fmt: skip
+    assert seen["y_guess"] is guess
+    assert_allclose(seen["h0"], 0.01)
+    assert (seen["harmonics"], seen["tol"], seen["rtol"], seen["max_cycles"]) == (2, 1e-8, 1e-9, 7)
+    assert seen["backend"] == "python"
+    assert seen["matrix"] is sol.matrix
+    assert seen["reuse"] is True
