@@ -76,6 +76,12 @@ def test_system_carries_the_parameter_set_in_si(mixed):
     assert_allclose(s.lower_range_m3, (0.0, 63.6e-6), rtol=RT)
     assert s.path_names == ("N1", "N2")
     assert s.decoupler_area_m2 == 0.0
+    # whole exponents written as integers are still held as floats (as every other law's)
+    ints = replace(mixed, upper_chamber=replace(mixed.upper_chamber, exponents=(1, 2)),
+                   lower_chamber=replace(mixed.lower_chamber, exponents=(2, 6, 7)))  # fmt: skip
+    si = system(ints, 10.0, eq)
+    assert si.upper_exponents.dtype == float
+    assert si.lower_exponents.dtype == float
     assert s.n_paths == 2
     assert s.n_states == 3
     # the float table's head: the kernel reads these slots
@@ -159,6 +165,7 @@ def test_a_point_outside_the_lower_law_is_flagged_and_nan(params_n):
     y[0, 1] = s.V2_bar_m3 + 1e-6
     ev = evaluate(s, y, 0.0, 0.0, jacobian=True)
     assert_array_equal(ev.status, [0, 1])
+    assert ev.status.dtype.kind == "i"  # a status code, not a number
     assert np.isnan(ev.f[:, 1]).all()
     assert np.isnan(ev.J[..., 1]).all()
     assert np.isnan(ev.p1[1])
