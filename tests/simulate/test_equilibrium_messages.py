@@ -9,7 +9,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from hydromount import laws
-from hydromount.errors import InputError
+from hydromount.errors import DomainError, InputError, RangeWarning
 from hydromount.params import EquilibriumOverride
 from hydromount.simulate.equilibrium import Equilibrium, _zero_crossing, equilibrium
 
@@ -138,3 +138,85 @@ def test_exact_and_paper_roots_against_brentq_on_the_laws(params_n):
     ):
         equilibrium(params_n, "approximate")
     assert np.isfinite(equilibrium(params_n).x_m)
+
+
+def test_the_upper_bracket_widens_to_about_one_cubic_metre_and_no_further(params_n):
+    """A linear upper law 1.5 kPa/cc reaches p̄ − p_atm = 15.16 kPa at 10.1 cc, beyond its
+    fitted 7.07 cc: the bracket widens and V̄1 = gauge / c (a RangeWarning names it, the range
+    and the preload that set it).  The bracket doubles from 7.07 cc while below 1 m^3, so it
+    ends at 7.07 cc · 2^18 = 1.85 m^3: a law that needs 2.5 m^3 is refused by the search."""
+    gauge = equilibrium(params_n).p_pa - 101_325.0
+    up = replace(params_n.upper_chamber, exponents=(1.0,), coefficients_kPa=(1.5,))
+    with pytest.warns(
+        RangeWarning, match=r"V̄1 = 10\.11 cc .*set by operating\.preload_N = -1200\)$"
+    ):
+        eq = equilibrium(replace(params_n, upper_chamber=up))
+    assert_allclose(eq.V1_m3, gauge / 1.5e3 * 1e-6, rtol=1e-9)
+    c = gauge / 1e3 / 2.5e6  # kPa per cc: p̄ reached at 2.5 m^3
+    far = replace(params_n.upper_chamber, exponents=(1.0,), coefficients_kPa=(c,))
+    with pytest.raises(InputError) as info:
+        equilibrium(replace(params_n, upper_chamber=far))
+    assert info.value.message.startswith("no static V̄1: the upper chamber law (Eq. 15) never")
+
+
+def _neg_law(params_n):
+    """Eq. (16) replaced by −1 kPa/cc · V2 + 5.26e-3 V2^2.5 + 0 · V2^3: negative up to 36 cc."""
+    lo = replace(params_n.lower_chamber, exponents=(1.0, 2.5, 3.0),
+                 coefficients_kPa=(-1.0, 5.26e-3, 0.0))  # fmt: skip
+    v = _first_positive((1.0, 2.5, 3.0), (-1.0, 5.26e-3, 0.0))
+    g = float(laws.chamber_pressure(v, (1.0, 2.5, 3.0), (-1.0, 5.26e-3, 0.0)))
+    rubber = 5.027e-3 * g + 2e5 * v / 5.027e-3  # the balance at the crossing, without the load
+    return replace(params_n, lower_chamber=lo), v, rubber
+
+
+def test_a_zero_coefficient_is_not_named_negative(params_n):
+    """Only c < 0 is listed (the 0 · V2^3 term is not)."""
+    p, _v, _ = _neg_law(params_n)
+    with pytest.raises(InputError) as info:
+        equilibrium(p)
+    assert "(negative coefficients: lower_chamber.coefficients_kPa.0 = -1)," in info.value.message
+
+
+@pytest.mark.parametrize("margin", [0.5, 1e-3])
+def test_the_law_below_atmosphere_is_blamed_whenever_the_balance_is_positive(params_n, margin):
+    """The balance at the crossing 0.5 N and 1 mN above zero (the load set just below what the
+    crossing carries): still the lower law's fault, an InputError, not the preload's."""
+    p, _v, rubber = _neg_law(params_n)
+    p = replace(p, operating=replace(p.operating, preload_N=-(rubber - margin)))
+    with pytest.raises(InputError) as info:
+        equilibrium(p)
+    assert info.value.key == "lower_chamber.coefficients_kPa"
+
+
+def test_a_tiny_compressive_preload_on_a_law_below_atmosphere(params_n):
+    """−F̄ = 0.5 N > 0 with the negative law: the law is blamed (InputError); −F̄ = 0: the
+    preload is (DomainError, Eq. 18 needs −F̄ > 0)."""
+    p, _v, _ = _neg_law(params_n)
+    with pytest.raises(InputError):
+        equilibrium(replace(p, operating=replace(p.operating, preload_N=-0.5)))
+    with pytest.raises(DomainError, match="does not compress the mount"):
+        equilibrium(replace(p, operating=replace(p.operating, preload_N=0.0)))
+
+
+def test_no_lower_root_between_one_and_two_cubic_metres(params_n):
+    """A soft lower law (1e-6 kPa/cc) whose root lies at 1.5 m^3 (−F̄ = 1.5 m^3 · (k̄/A_p + A_p ·
+    1 kPa/m^3)): beyond the 1 m^3 the search stops at, so refused."""
+    soft = replace(params_n.lower_chamber, exponents=(1.0,), coefficients_kPa=(1e-6,))
+    load = 1.5 * (2e5 / 5.027e-3 + 5.027e-3 * 1e-6 * 1e3 * 1e6)
+    p = replace(params_n, lower_chamber=soft,
+                operating=replace(params_n.operating, preload_N=-load))  # fmt: skip
+    with pytest.raises(DomainError) as info:
+        equilibrium(p)
+    assert str(info.value) == "no static equilibrium: Eq. (18) has no root below V2 = 1 m^3"
+
+
+def test_a_pressure_between_four_and_five_times_the_range_is_refused(params_n):
+    """p̄ − p_atm between Eq. (16) at 4 × 63.6 cc and at 5 ×: refused (the search is up to four
+    times the fitted range)."""
+    lo = params_n.lower_chamber
+    g4, g5 = float(lo.gauge_pa(4 * 63.6e-6)), float(lo.gauge_pa(5 * 63.6e-6))
+    assert g5 > g4
+    p_kpa = (101_325.0 + (g4 + g5) / 2) / 1e3
+    with pytest.raises(InputError) as info:
+        equilibrium(replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa)))
+    assert info.value.key == "equilibrium.p_kPa"
