@@ -30,8 +30,9 @@ def test_flag_at_below_and_just_above_the_vapour_pressure():
     """p1_min ≤ p_v cavitates; within 1e-9 above p_v counts as on the floor (the gas model
     holds p1 = p_v to rounding); 2e-9 above does not."""
     pv = 7.4e3
-    got = cavitates([3.03e3, pv, pv * (1 + 0.9e-9), pv * (1 + 2e-9), 56.5e3], pv)
-    assert_array_equal(got, [True, True, True, False, False])
+    edge = pv * (1.0 + 1e-9)  # the floor's top itself counts
+    got = cavitates([3.03e3, pv, pv * (1 + 0.9e-9), edge, pv * (1 + 2e-9), 56.5e3], pv)
+    assert_array_equal(got, [True, True, True, True, False, False])
     assert got.dtype == np.bool_
     assert cavitates(7.4e3, 7.4e3).shape == ()
     assert_array_equal(cavitates(np.array([[1, 8000]]), 7400), [[True, False]])  # ints too

@@ -285,3 +285,43 @@ def test_csv_of_a_made_up_band(base, tmp_path):
     text = anon.to_csv(tmp_path / "a.csv").read_text()
     assert "# params:" not in text
     assert anon.summary().startswith("uncertainty band of mount from 2")
+
+
+def test_a_step_whose_sweep_fails_is_left_out_like_an_invalid_one(base):
+    """F̄ = −1200 ± 1150 N: at −50 N the static V̄2 is 1.3 cc and a 1 mm stroke empties the lower
+    chamber (the sweep fails with a DomainError), so the band is the one-sided difference
+    K(θ + σ) − K(θ), finite."""
+    name = "operating.preload_N"
+    band = sweep_uncertainty(base, FREQS, AMPS, names=[name], cov=[[1150.0**2]])
+    k0 = _K(base)[0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RangeWarning)  # V1 beyond 7.07 cc at 20 Hz: known
+        k1 = sweep(base.with_values({name: -2350.0}), FREQS, AMPS).K
+    assert np.isfinite(band.K_std).all()
+    assert_allclose(band.K_std, np.abs(k1 - k0), atol=KTOL * k0.max())
+
+
+def test_monte_carlo_defaults_and_its_smallest_sample(base):
+    """The seed defaults to 0 (the same draws as seed=0 given); one draw cannot give a standard
+    deviation (refused); the band's seconds are the call's own wall time."""
+    import time
+
+    name = "rubber.damping_N_s_m"
+    kw = dict(names=[name], cov=[[20.0**2]])
+    t0 = time.perf_counter()
+    a = sweep_uncertainty(base, FREQS, AMPS, samples=3, **kw)
+    wall = time.perf_counter() - t0
+    b = sweep_uncertainty(base, FREQS, AMPS, samples=3, seed=0, **kw)
+    assert_array_equal(a.K_std_mc, b.K_std_mc)
+    assert 0 < a.seconds <= wall
+    with pytest.raises(InputError):
+        sweep_uncertainty(base, FREQS, AMPS, samples=1, **kw)
+
+
+def test_a_numerically_singular_correlation_is_cut_at_1e_12():
+    """Two entries with r = 1 − 1e-12 (eigenvalue 1e-12 of 2: below 1e-12 × the largest) keep
+    one direction; r = 1 − 1e-10 keeps both."""
+    sd = np.array([2.0, 5.0])
+    for r, cols in ((1 - 1e-12, 1), (1 - 1e-10, 2)):
+        cov = np.array([[1.0, r], [r, 1.0]]) * np.outer(sd, sd)
+        assert unc._root(cov).shape == (2, cols)
