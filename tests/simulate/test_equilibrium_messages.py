@@ -23,6 +23,10 @@ def test_repr_and_table_are_in_cc_kpa_and_mm():
     assert_allclose(df.iloc[0].to_numpy(), [1.5, 20.0, 110.0, -3.25], rtol=1e-12)
     assert len(df) == 1
     assert eq.to_dict() == pytest.approx({"V1_cc": 1.5, "V2_cc": 20.0, "p_kPa": 110.0})
+    # six digits of each, in its unit: 1.2345649 cc rounds down, 1 ppm more would round up
+    near = Equilibrium(1.2345649e-6, 28.765449e-6, 116.4872e3, -5.61894e-3, "paper")
+    assert repr(near) == ("Equilibrium(V1_cc=1.23456, V2_cc=28.7654, p_kPa=116.487, "
+                          "x_mm=-5.61894, method='paper')")  # fmt: skip
 
 
 def _first_positive(exponents, coefficients):

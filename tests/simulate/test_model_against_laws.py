@@ -227,6 +227,15 @@ def test_chamber_volumes_are_eqs_23_and_25():
     a_p, a_d = 5.027e-3, 12e-4
     assert_allclose(V1, s.V1_bar_m3 + V - a_p * x + a_d * 0.3e-3, rtol=1e-12)
     assert_allclose(V2, s.V2_bar_m3 - V - a_d * 0.3e-3 + 0 * x, rtol=1e-12)
+    # the plate centred by default; its travel broadcast with the other inputs
+    V1c, V2c = chamber_volumes(V, 0.0, s)
+    assert_allclose(V1c, s.V1_bar_m3 + V, rtol=1e-12)
+    assert_allclose(V2c, s.V2_bar_m3 - V, rtol=1e-12)
+    xd = np.array([-0.2e-3, 0.0, 0.4e-3])
+    V1d, V2d = chamber_volumes(1e-6, 0.0, s, x_d_m=xd)
+    assert V1d.shape == (3,)
+    assert_allclose(V1d, s.V1_bar_m3 + 1e-6 + a_d * xd, rtol=1e-12)
+    assert_allclose(V2d, s.V2_bar_m3 - 1e-6 - a_d * xd, rtol=1e-12)
     base = system(load_params("kim-singh-1993-N"), 5.0)
     V1, V2 = chamber_volumes(V, 0.4e-3, base)
     assert_allclose(V1, base.V1_bar_m3 + V - a_p * 0.4e-3, rtol=1e-12)

@@ -316,6 +316,13 @@ def test_monte_carlo_defaults_and_its_smallest_sample(base):
     assert 0 < a.seconds <= wall
     with pytest.raises(InputError):
         sweep_uncertainty(base, FREQS, AMPS, samples=1, **kw)
+    # two draws are enough: their sample deviation is |K1 − K2| / √2
+    two = sweep_uncertainty(base, FREQS, AMPS, samples=2, seed=4, **kw)
+    rng = np.random.default_rng(4)
+    d = 150.0 + 20.0 * np.array([rng.standard_normal(1)[0] for _ in range(2)])
+    k1, k2 = (_K(base, {name: v})[0] for v in d)
+    assert two.samples_used == 2
+    assert_allclose(two.K_std_mc, np.abs(k1 - k2) / np.sqrt(2), rtol=1e-3)
 
 
 def test_a_numerically_singular_correlation_is_cut_at_1e_12():
