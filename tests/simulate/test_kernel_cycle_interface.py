@@ -268,3 +268,44 @@ def test_a_lane_that_starts_outside_the_domain(damped):
     assert out.grid.shape == (2, out.grid_n[1])
     one = kernel.cycle(y0[:1], X[:1], 1, s, rtol=1e-6, atol_y=1e-6 * sc[:1], atol_f=np.ones(1))
     assert one.grid.shape == (1, 1)
+
+
+def test_default_step_limit_is_the_larger_of_ten_grids_and_twice_the_budget(damped, monkeypatch):
+    """max_steps, when not given, is max(10 · MAX_GRID, 2 · step_budget) for an adaptive cycle
+    and max(10 · MAX_GRID, 2 · the replayed grid's steps) for a replay (kernel.cycle's
+    docstring); MAX_GRID made small (10, then 100) so that each term is the larger once. The
+    value reaching the compiled cycle is read on its way in."""
+    seen = []
+    real = kernel.build
+
+    class Spy:
+        def __init__(self, k):
+            self.k = k
+
+        def cycle_for(self, ic):
+            fn = self.k.cycle_for(ic)
+
+            def rec(*args):
+                seen.append(args[9])  # max_steps (after y0, X, h0, rtol, atol_y, atol_f, M, jac, n)
+                return fn(*args)
+
+            return rec
+
+    monkeypatch.setattr(kernel, "build", lambda key, backend: Spy(real(key, backend)))
+    s = system(damped, F_HZ)
+    X = np.array([X_M])
+    sc = s.scales(X)
+    kw = dict(rtol=1e-10, atol_y=1e-10 * sc, atol_f=np.array([1e-8]))
+    full = kernel.cycle(np.zeros((1, 3)), X, 1, s, **kw)  # the real grid (MAX_GRID as shipped)
+    n = int(full.grid_n[0])
+    # MAX_GRID = 10: 2 · budget (16 ρ T ≈ 143 steps) and 2 n win; 30: 10 · 30 beats 2 · 143,
+    # and 2 n beats 300
+    for grid_size in (10, 30):
+        monkeypatch.setattr(kernel, "MAX_GRID", grid_size)
+        budget = kernel.step_budget(s)
+        seen.clear()
+        kernel.cycle(np.zeros((1, 3)), X, 1, s, **kw)
+        kernel.cycle(np.zeros((1, 3)), X, 1, s, grid=full.grid, grid_n=full.grid_n, **kw)
+        assert seen == [max(10 * grid_size, 2 * budget), max(10 * grid_size, 2 * n)]
+    assert 2 * budget < 10 * 30 < 2 * n
+    assert 10 * 10 < 2 * budget
