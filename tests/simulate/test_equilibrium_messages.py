@@ -224,3 +224,14 @@ def test_a_pressure_between_four_and_five_times_the_range_is_refused(params_n):
     with pytest.raises(InputError) as info:
         equilibrium(replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa)))
     assert info.value.key == "equilibrium.p_kPa"
+
+
+def test_every_negative_coefficient_is_named(params_n):
+    """Two negative terms (−1 kPa/cc · V2, −0.1 kPa/cc^1.5 · V2^1.5) are both listed, comma
+    separated, in the order of the file."""
+    lo = replace(params_n.lower_chamber, exponents=(1.0, 1.5, 2.5),
+                 coefficients_kPa=(-1.0, -0.1, 5.26e-3))  # fmt: skip
+    with pytest.raises(InputError) as info:
+        equilibrium(replace(params_n, lower_chamber=lo))
+    assert ("(negative coefficients: lower_chamber.coefficients_kPa.0 = -1, "
+            "lower_chamber.coefficients_kPa.1 = -0.1), and there") in info.value.message  # fmt: skip
