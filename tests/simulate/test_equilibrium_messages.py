@@ -233,5 +233,6 @@ def test_every_negative_coefficient_is_named(params_n):
                  coefficients_kPa=(-1.0, -0.1, 5.26e-3))  # fmt: skip
     with pytest.raises(InputError) as info:
         equilibrium(replace(params_n, lower_chamber=lo))
-    assert ("(negative coefficients: lower_chamber.coefficients_kPa.0 = -1, "
-            "lower_chamber.coefficients_kPa.1 = -0.1), and there") in info.value.message  # fmt: skip
+    listed = ("(negative coefficients: lower_chamber.coefficients_kPa.0 = -1, "
+              "lower_chamber.coefficients_kPa.1 = -0.1), and there")  # fmt: skip
+    assert listed in info.value.message
