@@ -205,7 +205,9 @@ def test_sweeps_of_the_steps_hide_range_and_convergence_warnings(base):
 def _made_up(base, mc):
     nominal = sweep(base, FREQS, [0.5e-3, 1e-3])
     K = nominal.K
-    K_std = K * np.array([[0.01, 0.02], [0.05, 0.03]])  # widest relative band: 20 Hz, 0.5 mm
+    # widest relative band at 8 Hz, 1 mm (the stiffer 20 Hz points have the widest absolute
+    # ones, so ranking by K_std or K_std · K would point elsewhere)
+    K_std = K * np.array([[0.01, 0.05], [0.04, 0.03]])
     phi_std = np.radians([[0.5, 1.5], [0.2, 0.1]])
     z = np.zeros((2, 2, 2))
     cov = np.array([[4.0, 0.0], [0.0, 1e-6]])
@@ -220,8 +222,8 @@ def _made_up(base, mc):
 
 
 def test_summary_numbers_and_text_of_a_made_up_band(base):
-    """to_dict: each entry's σ = √Σ_jj and source, the widest relative K band (5 % at 20 Hz,
-    0.5 mm), the widest φ band in degrees (1.5°), the MC/linear ratio range (0.9..1.1 and
+    """to_dict: each entry's σ = √Σ_jj and source, the widest relative K band (5 % at 8 Hz,
+    1 mm), the widest φ band in degrees (1.5°), the MC/linear ratio range (0.9..1.1 and
     0.8..1.2); summary: the same numbers as text."""
     band = _made_up(base, mc=True)
     d = band.to_dict()
@@ -230,7 +232,10 @@ def test_summary_numbers_and_text_of_a_made_up_band(base):
         "upper_chamber.trapped_air_cc": {"stderr": 1e-3, "source": "provenance.dynamic_fit"},
     }
     assert d["max_K_std_percent"] == pytest.approx(5.0, rel=1e-12)
-    assert d["max_K_std_at"] == {"frequency_Hz": 20.0, "amplitude_mm": 0.5}
+    assert d["max_K_std_at"] == {"frequency_Hz": 8.0, "amplitude_mm": 1.0}
+    K = band.nominal.K
+    assert np.unravel_index(np.argmax(band.K_std * K), K.shape) != (0, 1)
+    assert np.unravel_index(np.argmax(band.K_std), K.shape) != (0, 1)
     assert d["max_phi_K_std_deg"] == pytest.approx(1.5, rel=1e-12)
     assert (d["samples_used"], d["samples_left_out"], d["seconds"]) == (48, 2, 2.5)
     assert_allclose(d["mc_over_linear_K_std"], [0.9, 1.1], rtol=1e-12)
@@ -240,7 +245,7 @@ def test_summary_numbers_and_text_of_a_made_up_band(base):
         "uncertainty band of kim-singh-1993-N from 2 uncertain entries (2.5 s):",
         "  rubber.damping_N_s_m: ±2 (given)",
         "  upper_chamber.trapped_air_cc: ±0.001 (provenance.dynamic_fit)",
-        "  widest K band: ±5 % (1σ) at 20 Hz, 0.5 mm; widest phi_K band ±1.5 deg",
+        "  widest K band: ±5 % (1σ) at 8 Hz, 1 mm; widest phi_K band ±1.5 deg",
         "  Monte-Carlo check (48 draws, 2 left out): MC/linearized sigma of K 0.900..1.100, of "
         "phi_K 0.800..1.200",
     ]
