@@ -254,3 +254,14 @@ def test_solve_frequency_passes_its_documented_defaults_and_keeps_the_results(da
     assert seen["backend"] == "python"
     assert seen["matrix"] is sol.matrix
     assert seen["reuse"] is True
+
+
+def test_sampled_cycle_is_the_same_on_the_interpreted_backend(solved):
+    """sample_cycle on the interpreted kernel (the same source as the compiled one) gives the
+    compiled kernel's samples, to rounding (1e-9 of each signal's range: the two backends'
+    floating-point operations are ordered alike but not bit-identical everywhere)."""
+    sol = solved[1]
+    py = sample_cycle(sol, 0, 64, 1e-8, backend="python")
+    nb = sample_cycle(sol, 0, 64, 1e-8)
+    for a, b in ((py.F_T, nb.F_T), (py.p1, nb.p1), (py.V1, nb.V1), (py.q["q_i2"], nb.q["q_i2"])):
+        assert_allclose(a, b, rtol=0, atol=1e-9 * np.ptp(b))
