@@ -265,3 +265,18 @@ def test_sampled_cycle_is_the_same_on_the_interpreted_backend(solved):
     nb = sample_cycle(sol, 0, 64, 1e-8)
     for a, b in ((py.F_T, nb.F_T), (py.p1, nb.p1), (py.V1, nb.V1), (py.q["q_i2"], nb.q["q_i2"])):
         assert_allclose(a, b, rtol=0, atol=1e-9 * np.ptp(b))
+
+
+def test_sample_cycle_runs_on_the_backend_asked_for(solved, monkeypatch):
+    """The backend argument reaches the kernel (the backends agree, so only the call can tell)."""
+    seen = []
+    real = kernel.cycle
+
+    def spy(*args, **kw):
+        seen.append(kw.get("backend"))
+        return real(*args, **kw)
+
+    monkeypatch.setattr(kernel, "cycle", spy)
+    sample_cycle(solved[1], 0, 16, 1e-8, backend="python")
+    sample_cycle(solved[1], 0, 16, 1e-8)
+    assert seen == ["python", None]
