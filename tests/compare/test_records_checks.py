@@ -245,3 +245,36 @@ def test_mean_removed_from_the_samples_and_kept_in_F_T_mean():
     assert_allclose(rec.K_n_per_m, 600e3, rtol=1e-9)
     assert rec.keep_mean is False
     assert kept.keep_mean is True
+
+
+def _stepped(cycles, f_scale=1.0, x_scale=1.0, f_ripple=0.0, x_ripple=0.0):
+    """``cycles`` cycles at 200 samples per cycle: every cycle but the last has F_T's harmonics
+    ×f_scale and x ×x_scale; F_T and x carry a 20th harmonic (above M = 5, so exactly the
+    residual of each cycle's fit: rms ripple/√2 over a whole cycle of uniform samples)."""
+    th = record(cycles=cycles)
+    psi = 2 * np.pi * 10.0 * th.t
+    early = th.t < (cycles - 1) / 10.0 - 1e-9
+    th.F_T = force(psi) * np.where(early, f_scale, 1.0) + f_ripple * np.sin(20 * psi)
+    th.x = X_M * (np.sin(psi) * np.where(early, x_scale, 1.0) + x_ripple * np.sin(20 * psi))
+    th.amplitude_m = 0.0
+    return th
+
+
+def test_noise_limit_of_the_settledness_test_is_three_sigma():
+    """The documented limit 3 σ_F √(8M/N)/‖c_last‖ (module docstring), with σ_F made exact by
+    a 20th harmonic of 30 N (σ = 30/√2 over the last cycle), M = 5, N = 200 and
+    ‖c‖ = √(300² + 24² + 12²): a step of 0.8 of it between the earlier cycles and the last is
+    settled (all 6 cycles), 1.25 of it is not (the last only).  The same for x: a 2 % ripple
+    (σ_x = 0.02 X/√2) gives 3 σ_x √(8/N)/X = 8.5e-3; steps of 0.8 and 1.25 of it.  (A small
+    tol lets the noise limit decide: 1e-4 for F_T; 2e-3 for x, whose ripple moves the fitted
+    ω by 1.6e-5 and so turns F_T's phases by up to 5e-4 over the record.)"""
+    lim_f = 3 * (30 / np.sqrt(2)) * np.sqrt(8 * 5 / 200) / np.sqrt(300**2 + 24**2 + 12**2)
+    for k, used in ((0.8, 6), (1.25, 1)):
+        th = _stepped(6, f_scale=1 + k * lim_f, f_ripple=30.0)
+        rec = analyse_record(th, "measured", settle_tolerance=1e-4)
+        assert rec.cycles_used == used
+        assert_allclose(rec.cycle_changes[0], k * lim_f, rtol=1e-6)  # the step, exactly
+    lim_x = 3 * (0.02 / np.sqrt(2)) * np.sqrt(8 / 200)
+    for k, used in ((0.8, 6), (1.25, 1)):
+        th = _stepped(6.5, x_scale=1 + k * lim_x, x_ripple=0.02)  # 6 whole at the fitted ω
+        assert analyse_record(th, "measured", settle_tolerance=2e-3).cycles_used == used

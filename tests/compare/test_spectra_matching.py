@@ -184,3 +184,24 @@ def test_nothing_comparable_names_both_files_the_amplitudes_and_the_reason():
     out = _sweep([50.0], 1e-3, 3e5, 20.0, "m.csv")
     with pytest.raises(InputError, match=r"\(outside the predicted frequency range"):
         compare_spectra(out, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"))
+
+
+def test_two_predicted_frequencies_are_enough_to_interpolate():
+    """The smallest grid that can be interpolated: two points, K and φ linear between them
+    (exact); a measured point beyond either end is left out."""
+    pred = _sweep([10.0, 20.0], 1e-3, [3e5, 4e5], [20.0, 30.0], "p.csv")
+    meas = _sweep([12.5, 25.0], 1e-3, 3.25e5, 22.5, "m.csv")
+    res = compare_spectra(meas, pred)
+    (p,) = res.points
+    assert p["interpolated"] is True
+    assert_allclose([p["K_error_percent"], p["phi_error_deg"]], 0.0, atol=1e-9)
+    assert [q["frequency_hz"] for q in res.left_out] == [25.0]
+
+
+def test_measured_columns_of_different_lengths_are_refused():
+    """A measured sweep whose K column is one short cannot be paired row by row: an error,
+    not a silently dropped point."""
+    meas = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "m.csv")
+    meas.values["K"] = meas.values["K"][:1]
+    with pytest.raises(ValueError, match="zip"):
+        compare_spectra(meas, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"))
