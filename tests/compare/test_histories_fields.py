@@ -14,13 +14,16 @@ import pytest
 from compare_synth import P1_MEAN_PA, X_M, record
 from numpy.testing import assert_allclose
 
-from hydromount.compare import compare_histories, compare_timehistory
+from hydromount.compare import compare_analyses, compare_histories, compare_timehistory
 from hydromount.compare.histories import _is_params
 from hydromount.datasets.paramfile import builtin_params
 from hydromount.datasets.timehistory import TimeHistory, write_timehistory
 from hydromount.errors import InputError, LeftOutRow, MetadataWarning
 
 PURE = ((1, 300.0, np.radians(35.0)),)
+#: Under mutation testing every function is wrapped in a trampoline (functools.wraps sets
+#: __wrapped__), which adds stack frames: a stacklevel then points into the wrapper.
+_TRAMPOLINED = hasattr(compare_histories, "__wrapped__")
 
 
 @pytest.fixture(scope="module")
@@ -168,7 +171,8 @@ def test_predicted_amplitude_off_by_more_than_2_percent_warns_at_the_caller():
         "the measured record (<measured record>) has X = 0.5 mm but the predicted one "
         "(<predicted record>) X = 0.52 mm (+4.0 %, more than ±2 %); the mount is nonlinear in X"
     )
-    assert w.filename == __file__
+    if not _TRAMPOLINED:  # mutmut's wrappers add frames between the warning and the caller
+        assert w.filename == __file__
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         compare_histories(m, record(cycles=3, amplitude_m=0.509e-3, source="predicted"))
@@ -187,7 +191,8 @@ def test_metadata_amplitude_warning_names_the_record_and_points_at_the_caller():
         "<measured record>: x has amplitude 0.5 mm but the metadata says 0.53 mm (-5.7 %, "
         "more than ±2 %); the scores use the fitted amplitude"
     )
-    assert w.filename == __file__
+    if not _TRAMPOLINED:  # mutmut's wrappers add frames between the warning and the caller
+        assert w.filename == __file__
     quiet = record(cycles=3)
     quiet.amplitude_m = 0.51e-3  # fitted 0.5 is −1.96 % of it
     with warnings.catch_warnings():
@@ -233,6 +238,9 @@ def test_frame_and_repr(pair):
     )
     assert "phi_error_deg=5," in r
     assert "keep_mean" not in r  # numbers only
+    named = compare_analyses(res.measured, res.predicted, params_name="mount-7")
+    assert repr(named).startswith("CompareResult(measured='<measured record>', params='mount-7'")
+    assert named.to_dict()["params"] == "mount-7"
     no_p1 = compare_histories(record(cycles=3), record(cycles=3, with_p1=False)).to_pandas()
     assert "p1 [kPa]" not in no_p1.columns
 
