@@ -205,3 +205,64 @@ def test_measured_columns_of_different_lengths_are_refused():
     meas.values["K"] = meas.values["K"][:1]
     with pytest.raises(ValueError, match="zip"):
         compare_spectra(meas, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"))
+
+
+def test_both_tolerances_are_inclusive():
+    """ "Within" the tolerance includes it: binary fractions make the differences exact.  An
+    amplitude X = 1000/2^20 m (0.954 mm) against 1001/2^20 m differs by exactly 1e-3 X; a
+    frequency 1e9/2^26 Hz (14.9 Hz) against (1e9 + 1)/2^26 Hz by exactly 1e-9 f.  Both
+    match (the frequency as a hit, not interpolated)."""
+    a, f = 1000 / 2**20, 1e9 / 2**26
+    assert abs(1001 / 2**20 - a) == AMPLITUDE_RTOL * a  # exactly at the tolerance
+    assert abs((1e9 + 1) / 2**26 - f) == 1e-9 * f
+    meas = _sweep([f], a, 3e5, 20.0, "m.csv")
+    pred = _sweep([(1e9 + 1) / 2**26, 20.0], 1001 / 2**20, [3e5, 4e5], 20.0, "p.csv")
+    (p,) = compare_spectra(meas, pred).points
+    assert p["interpolated"] is False
+    assert_allclose(p["K_error_percent"], 0.0, atol=1e-12)
+
+
+def test_only_a_measured_K_of_exactly_zero_is_left_out():
+    """K = 1 N/m is small but has a relative error (+100 % against 2 N/m predicted); the
+    points after a left-out one are still compared (the loop goes on)."""
+    meas = _sweep([5.0, 10.0, 20.0], 1e-3, [0.0, 1.0, 3e5], 20.0, "m.csv")
+    pred = _sweep([5.0, 10.0, 20.0], 1e-3, [3e5, 2.0, 3e5], 20.0, "p.csv")
+    res = compare_spectra(meas, pred)
+    assert [p["frequency_hz"] for p in res.points] == [10.0, 20.0]
+    assert_allclose(res.points[0]["K_error_percent"], 100.0, rtol=1e-12)
+
+
+def test_repr_and_the_frame_of_one_point_and_of_none():
+    """repr counts the points; a one-point result's frame has that point's fields as columns,
+    an empty result (made directly) an empty frame."""
+    from hydromount.compare import SpectraResult
+
+    meas = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "m.csv")
+    res = compare_spectra(meas, _sweep([5.0], 1e-3, 3.3e5, 20.0, "p.csv"))
+    assert repr(res) == "SpectraResult(points=1, left_out=1)"
+    df = res.to_pandas()
+    assert len(df) == 1
+    assert_allclose(df["K_error [%]"], [10.0], rtol=1e-12)
+    assert "interpolated" in df.columns
+    empty = SpectraResult(meas, meas).to_pandas()
+    assert len(empty) == 0
+    assert len(empty.columns) == 0
+
+
+def test_nothing_comparable_message_rounds_amplitudes_and_reports_the_first_reason():
+    """Amplitudes in mm to 6 decimals (1 nm: no float noise, 1.23456789 mm → 1.234568); the
+    first left-out point's reason (here: outside the frequency range, the second point's is
+    another); an empty measured sweep says 'no points'."""
+    meas = _sweep([50.0, 10.0], [1.23456789e-3, 2e-3], 3e5, 20.0, "m.csv")
+    pred = _sweep([5.0, 10.0], [1.23456789e-3, 0.51234567e-3], 3e5, 20.0, "p.csv")
+    with pytest.raises(InputError) as err:
+        compare_spectra(meas, pred)
+    assert str(err.value) == (
+        "m.csv: no measured point can be compared with the prediction p.csv: measured "
+        "amplitudes [1.234568, 2.0] mm, predicted [0.512346, 1.234568] mm (outside the "
+        "predicted frequency range at this amplitude)"
+    )
+    none = SweepData({k: np.empty(0) for k in ("frequency", "amplitude", "K", "phi_K")},
+                     path="e.csv")  # fmt: skip
+    with pytest.raises(InputError, match=r"measured amplitudes \[\] mm, .* \(no points\)$"):
+        compare_spectra(none, pred)
