@@ -307,3 +307,45 @@ def test_compare_timehistory_passes_its_options_on(tmp_path):
     assert compare_timehistory(drift, p).to_dict()["measured"]["cycles_used"] < 6
     loose = compare_timehistory(drift, p, settle_tolerance=0.5).to_dict()
     assert loose["measured"]["cycles_used"] == 6
+
+
+def test_scores_do_not_depend_on_an_offset_of_x_a_preload_or_the_start_time():
+    """The same test point logged with an LVDT offset of 3 mm, a −800 N preload and a clock
+    starting at 12.3 s gives the same scores as the plain record (known invariances: the sine
+    fit's offset is removed from x, F_T's mean from F_T, and phases are taken against x).
+    1e-7: the fitted offset and t0 are exact to ~1e-12 of their size."""
+    m = record(cycles=4.3)
+    p = record(cycles=5, harmonics=((1, 330.0, 0.7), (2, 20.0, 0.1)), source="predicted")
+    plain = compare_histories(m, p).to_dict()
+    moved = record(cycles=4.3, t_start=12.3, mean_n=-800.0)
+    moved.x = moved.x + 3e-3
+    d = compare_histories(moved, p).to_dict()
+    keys = ("K_error_percent", "phi_error_deg", "loop_area_error_percent", "loop_shape_distance",
+            "loss_angle_energy_error_deg", "harmonic_ratio_2")  # fmt: skip
+    for key in keys:
+        assert_allclose(d[key], plain[key], rtol=1e-7, atol=1e-9)
+    for sig in ("F_T", "p1"):
+        # p1 was not changed: its nrmse is ~1e-14 on both, rounding (atol)
+        assert_allclose(d[sig]["fit_percent"], plain[sig]["fit_percent"], rtol=1e-7)
+        assert_allclose(d[sig]["nrmse"], plain[sig]["nrmse"], rtol=1e-7, atol=1e-9)
+    assert_allclose(d["measured"]["F_T_mean_N"], -800.0, rtol=1e-9)
+    assert_allclose(d["measured"]["amplitude_mm"], 0.5, rtol=1e-9)  # not 3.5
+    # and the prediction's own offset is removed from its loop
+    p_off = record(cycles=5, harmonics=((1, 330.0, 0.7), (2, 20.0, 0.1)), source="predicted")
+    p_off.x = p_off.x - 1e-3
+    shifted = compare_histories(m, p_off).to_dict()
+    assert_allclose(shifted["loop_shape_distance"], plain["loop_shape_distance"], rtol=1e-7)
+
+
+def test_the_flag_is_raised_when_either_record_is_nonlinear():
+    """Only the measured loop is not described by its first harmonic (x's second harmonic
+    doing work, as in test_histories): the comparison is flagged; either way round."""
+    m = record(cycles=4, harmonics=((1, 300.0, 0.3), (2, 200.0, 0.2)))
+    psi = 2 * np.pi * 10.0 * m.t
+    m.x = X_M * (np.sin(psi) + 0.04 * np.sin(2 * psi + 0.2 - np.pi / 2))
+    plain = record(cycles=4, harmonics=((1, 300.0, 0.3), (2, 200.0, 0.2)), source="predicted")
+    d = compare_histories(m, plain).to_dict()
+    assert d["loss_angle_flag"] is True
+    assert d["measured"]["loss_angle_flag"] is True
+    assert d["predicted"]["loss_angle_flag"] is False
+    assert compare_histories(plain, m).to_dict()["loss_angle_flag"] is True

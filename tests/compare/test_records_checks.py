@@ -278,3 +278,23 @@ def test_noise_limit_of_the_settledness_test_is_three_sigma():
     for k, used in ((0.8, 6), (1.25, 1)):
         th = _stepped(6.5, x_scale=1 + k * lim_x, x_ripple=0.02)  # 6 whole at the fitted ω
         assert analyse_record(th, "measured", settle_tolerance=2e-3).cycles_used == used
+
+
+def test_a_phase_step_is_a_change_too():
+    """Every cycle but the last with F_T's first harmonic turned by 3° (its amplitude the
+    same): the change is |e^{j3°} − 1| F̂_1/‖c‖ = 5.2 % against the last cycle, so only the
+    last is settled; x turned by 3° while F_T follows it (the loop unchanged) moves x̂ by
+    5.2 % too."""
+    th = record(cycles=5)
+    psi = 2 * np.pi * 10.0 * th.t
+    early = th.t < 0.4 - 1e-9
+    turned = ((1, 300.0, np.radians(35.0) + np.radians(3.0)), (2, 24.0, 0.7), (3, 12.0, -1.1))
+    th.F_T = np.where(early, force(psi, turned), force(psi))
+    rec = analyse_record(th, "measured")
+    assert rec.cycles_used == 1
+    step = abs(np.exp(1j * np.radians(3.0)) - 1) * 300 / np.sqrt(300**2 + 24**2 + 12**2)
+    assert_allclose(rec.cycle_changes[:4], step, rtol=1e-3)
+    th.F_T = force(psi)
+    th.x = X_M * np.sin(psi + np.where(early, np.radians(3.0), 0.0))
+    rec_x = analyse_record(th, "measured", settle_tolerance=0.03)
+    assert rec_x.cycles_used == 1
