@@ -277,6 +277,7 @@ def test_a_record_file_without_the_csv_suffix_is_read_as_a_record(tmp_path):
     txt.write_text(path.read_text(encoding="utf-8"), encoding="utf-8")
     d = compare_timehistory(path, txt, harmonics=4).to_dict()
     assert d["params"] is None
+    assert d["keep_mean"] is False
     assert d["predicted"]["file"] == str(txt)
     assert_allclose(d["K_error_percent"], 0.0, atol=1e-9)
     assert sorted(d["predicted"]["F_T_harmonics_percent"]) == ["2", "3", "4"]
@@ -349,3 +350,64 @@ def test_the_flag_is_raised_when_either_record_is_nonlinear():
     assert d["measured"]["loss_angle_flag"] is True
     assert d["predicted"]["loss_angle_flag"] is False
     assert compare_histories(plain, m).to_dict()["loss_angle_flag"] is True
+
+
+def test_defaults_of_compare_timehistory():
+    """Called with two records only: the mean removed, M = 5 (harmonics 2–5 reported), gaps
+    refused (as documented)."""
+    d = compare_timehistory(record(cycles=3), record(cycles=3, source="predicted")).to_dict()
+    assert d["keep_mean"] is False
+    assert sorted(d["measured"]["F_T_harmonics_percent"]) == ["2", "3", "4", "5"]
+    assert d["params"] is None
+
+
+def test_a_nameless_parameter_set_is_named_by_what_was_passed(monkeypatch):
+    """A MountParams without a name: ``params`` is its text form (the simulator is replaced
+    by a stand-in that returns a record at the requested point, as in test_compare_params)."""
+    from dataclasses import replace as dc_replace
+
+    import hydromount.simulate
+
+    class _Steady:
+        def __init__(self, f, x):
+            self.f, self.x = f, x
+
+        def to_timehistory(self):
+            return record(frequency_hz=self.f, amplitude_m=self.x, cycles=3, source="predicted")
+
+    monkeypatch.setattr(
+        hydromount.simulate, "steady_state", lambda p, f, x: _Steady(f, x), raising=False
+    )
+    nameless = dc_replace(builtin_params("kim-singh-1993-N"), name=None)
+    d = compare_timehistory(record(cycles=3), nameless).to_dict()
+    assert d["params"] == str(nameless)
+    assert d["predicted"]["file"] == f"<simulated from {nameless}>"
+    named = compare_timehistory(record(cycles=3), "kim-singh-1993-N").to_dict()
+    assert named["params"] == "kim-singh-1993-N"
+
+
+def test_parameter_files_by_suffix_and_unreadable_files(tmp_path, monkeypatch):
+    """A .toml is a parameter file whatever its first line says; a file of bytes that are not
+    UTF-8 is read with replacement (not a hydromount header: a parameter file); only '#',
+    spaces and tabs may precede 'hydromount:'; a file that cannot be opened is left to
+    load_params to report."""
+    odd = tmp_path / "looks-like-a-record.toml"
+    odd.write_text("# hydromount: timehistory\n", encoding="utf-8")
+    assert _is_params(odd)
+    binary = tmp_path / "blob.dat"
+    binary.write_bytes(b"\xff\xfe\x00\x81 not text\n")
+    assert _is_params(binary)
+    x_first = tmp_path / "x.txt"
+    x_first.write_text("X hydromount: timehistory\n", encoding="utf-8")
+    assert _is_params(x_first)
+    tabbed = tmp_path / "tabbed.txt"
+    tabbed.write_text("\t# \thydromount: sweep\n", encoding="utf-8")
+    assert not _is_params(tabbed)
+    locked = tmp_path / "locked.txt"
+    locked.write_text("# hydromount: timehistory\n", encoding="utf-8")
+
+    def refuse(self, *args, **kwargs):
+        raise PermissionError(13, "Permission denied", str(self))
+
+    monkeypatch.setattr(type(locked), "open", refuse)
+    assert _is_params(locked)
