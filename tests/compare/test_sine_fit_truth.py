@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from hydromount.compare.sine import SineFit, _spectral_seed, fit_sine
+from hydromount.compare.sine import SineFit, _fit_from, _spectral_seed, fit_sine
 
 
 def _sine(t, f=12.3, amp=0.7e-3, phase=-2.4, offset=3.1e-3):
@@ -91,25 +91,24 @@ def test_constant_x_does_not_divide_by_zero():
     assert not np.isnan(fit.relative_residual)
 
 
-@pytest.mark.parametrize("n", [100, 1000, 5000])
-def test_spectral_seed_lands_within_a_bin_of_the_true_frequency(n):
-    """A sine at 7.7 Hz with an offset, over 30.3 cycles unevenly sampled: the peak of the
-    zero-padded spectrum lies within one padded bin, 1/(8 · 2^⌈log2 n⌉ Δt), of 7.7 Hz (a
-    Hann window's main lobe is 4 bins of the unpadded record wide; its peak is biased by the
-    negative-frequency image by far less than a bin at 30 cycles).  Without the 8x padding
-    the grid step is 8 times coarser; without removing the mean the peak is at bin 0 (here
-    the offset is 20 X)."""
+@pytest.mark.parametrize("n", [1500, 2000, 5000, 262145])
+def test_spectral_seed_is_the_padded_grid_point_nearest_the_true_frequency(n):
+    """A sine at 7.7 Hz with an offset of 20 X, over 30.3 cycles unevenly sampled from
+    t = 1.5 s: the peak of the zero-padded Hann spectrum is the grid point k/(nfft Δt) nearest
+    7.7 Hz, within half a padded bin (the negative-frequency image biases the true peak by far
+    less than a bin at 30 cycles), with nfft = 8 · 2^⌈log2 n⌉, at most 2^21 (the 262145-sample
+    record is capped).  Without removing the mean the peak would sit at the first bins; a bin
+    off or a coarser grid is more than half a bin away."""
     rng = np.random.default_rng(n)
     span = 30.3 / 7.7
-    t = np.sort(np.concatenate([[0.0, span], rng.uniform(0, span, n - 2)]))
+    t = 1.5 + np.sort(np.concatenate([[0.0, span], rng.uniform(0, span, n - 2)]))
     x = 20.0 + np.sin(2 * np.pi * 7.7 * t + 1.0)
     seed = _spectral_seed(t, x)
     dt = span / (n - 1)  # the uniform resampling's step
-    nfft = 8 * int(2 ** np.ceil(np.log2(n)))
+    nfft = min(8 * int(2 ** np.ceil(np.log2(n))), 1 << 21)
     padded_bin = 1.0 / (nfft * dt)
-    assert abs(seed - 7.7) <= padded_bin
-    # the seed is on the padded grid k/(nfft Δt) (8x padding, not less)
-    k = seed / padded_bin
+    assert abs(seed - 7.7) <= 0.5 * padded_bin
+    k = seed / padded_bin  # on the padded grid
     assert_allclose(k, round(k), atol=1e-6)
 
 
@@ -122,11 +121,18 @@ def test_spectral_seed_needs_eight_samples_and_a_span():
     assert _spectral_seed(np.zeros(10), np.arange(10.0)) is None
 
 
-def test_spectral_seed_rescues_a_seed_far_off():
-    """A 60-cycle record seeded 10 % off (six side lobes of the residual away): the spectral
-    seed finds the true frequency to 1e-9; seeded within half a bin the spectral seed is not
-    needed and the same answer comes out."""
-    t = np.arange(6000) / 6000 * (60 / 10.0)
-    x = _sine(t, f=10.0)
-    assert_allclose(fit_sine(t, x, 11.0).frequency_hz, 10.0, rtol=1e-9)
-    assert_allclose(fit_sine(t, x, 10.05).frequency_hz, 10.0, rtol=1e-9)
+@pytest.mark.parametrize("f", [10.0, 0.5])
+@pytest.mark.parametrize("bins", [1.2, 6.0])
+def test_spectral_seed_rescues_a_seed_outside_the_main_lobe(f, bins):
+    """A 60-cycle record seeded 1.2 or 6 bins (1/span) off: from there alone the fit lands in
+    a side lobe of the residual (checked below for the seed alone), the spectral seed finds
+    the true frequency to 1e-9, at 10 Hz as at 0.5 Hz.  Seeded 0.4 bin off, within the main
+    lobe, the same answer comes out."""
+    t = np.arange(6000) / 6000 * (60 / f)
+    x = _sine(t, f=f)
+    seed = f * (1 + bins / 60)
+    tc = t - 0.5 * (t[0] + t[-1])
+    alone = _fit_from(tc, (x - x.mean()) / x.std(), 2 * np.pi * seed).x[0] / (2 * np.pi)
+    assert abs(alone - f) > 1e-3 * f  # the metadata seed alone fails
+    assert_allclose(fit_sine(t, x, seed).frequency_hz, f, rtol=1e-9)
+    assert_allclose(fit_sine(t, x, f * (1 + 0.4 / 60)).frequency_hz, f, rtol=1e-9)
