@@ -140,3 +140,17 @@ def test_loop_shape_distance_of_concentric_scaled_ellipses():
         ),
         atol=1e-4,  # 400 vs 4000 vertices: chords sag by < 0.6 (1 − cos(π/400)) = 2e-5
     )
+
+
+def test_distance_to_random_tangled_polylines_with_few_neighbours():
+    """Random closed polylines of 3–8 vertices (self-intersecting, hairpins) and points
+    around them, searched with 1, 2 and 3 neighbours: the certified search is exact (against
+    the brute force, 1e-12) however few vertices it starts from — the candidate segments are
+    the two at each nearest vertex, before and after it."""
+    rng = np.random.default_rng(2026)
+    for _ in range(30):
+        verts = rng.uniform(-1, 1, (int(rng.integers(3, 9)), 2))
+        pts = rng.uniform(-1.5, 1.5, (60, 2))
+        want = _brute(pts, verts)
+        for k in (1, 2, 3):
+            assert_allclose(polyline_distance(pts, verts, k), want, rtol=1e-12, atol=1e-15)
