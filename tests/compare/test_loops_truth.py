@@ -154,3 +154,12 @@ def test_distance_to_random_tangled_polylines_with_few_neighbours():
         want = _brute(pts, verts)
         for k in (1, 2, 3):
             assert_allclose(polyline_distance(pts, verts, k), want, rtol=1e-12, atol=1e-15)
+
+
+def test_distance_with_integer_coordinates():
+    """A unit square and points given as integers (a list and an int array): the same
+    distances as in floats (1 from (2, 0) and (0, −1); 0 at a vertex and on an edge)."""
+    square = np.array([[0, 0], [1, 0], [1, 1], [0, 1]])
+    pts = np.array([[2, 0], [0, -1], [1, 1], [0, 0]])
+    assert_allclose(polyline_distance(pts, square), [1.0, 1.0, 0.0, 0.0], atol=1e-15)
+    assert_allclose(polyline_distance(pts, square.tolist()), [1.0, 1.0, 0.0, 0.0], atol=1e-15)
