@@ -8,6 +8,7 @@ with the exact message, which names both records.
 """
 
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -171,7 +172,10 @@ def test_predicted_amplitude_off_by_more_than_2_percent_warns_at_the_caller():
         "the measured record (<measured record>) has X = 0.5 mm but the predicted one "
         "(<predicted record>) X = 0.52 mm (+4.0 %, more than ±2 %); the mount is nonlinear in X"
     )
-    if not _TRAMPOLINED:  # mutmut's wrappers add frames between the warning and the caller
+    # attributed to the caller, not to the library's own line (stacklevel); exactly the
+    # caller's file except under mutmut, whose wrappers add frames in between
+    assert Path(w.filename).name not in ("histories.py", "records.py")
+    if not _TRAMPOLINED:
         assert w.filename == __file__
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -191,7 +195,10 @@ def test_metadata_amplitude_warning_names_the_record_and_points_at_the_caller():
         "<measured record>: x has amplitude 0.5 mm but the metadata says 0.53 mm (-5.7 %, "
         "more than ±2 %); the scores use the fitted amplitude"
     )
-    if not _TRAMPOLINED:  # mutmut's wrappers add frames between the warning and the caller
+    # attributed to the caller, not to the library's own line (stacklevel); exactly the
+    # caller's file except under mutmut, whose wrappers add frames in between
+    assert Path(w.filename).name not in ("histories.py", "records.py")
+    if not _TRAMPOLINED:
         assert w.filename == __file__
     quiet = record(cycles=3)
     quiet.amplitude_m = 0.51e-3  # fitted 0.5 is −1.96 % of it
