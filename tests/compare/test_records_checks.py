@@ -298,3 +298,22 @@ def test_a_phase_step_is_a_change_too():
     th.x = X_M * np.sin(psi + np.where(early, np.radians(3.0), 0.0))
     rec_x = analyse_record(th, "measured", settle_tolerance=0.03)
     assert rec_x.cycles_used == 1
+
+
+def test_x_turned_in_its_last_cycle_alone_is_a_change():
+    """6.5 cycles of a pure sine at 20 samples per cycle whose last cycle is 2° behind the
+    others: the fit spreads the step over the record as a frequency, and x̂ of the earlier
+    cycles differs from the last one's by percents, far over tol = 1e-3, while x has no noise
+    (σ_x = 0: the last cycle's own sine fit leaves nothing), so only the last cycle is
+    settled.  F_T carries a 7th harmonic of 15 N (3σ limit ≈ 10 % for F_T), so x decides.
+    (The last cycle's x is out of phase with the fitted sine: a residual taken with the wrong
+    basis columns would read that as noise, 3 σ √(8/20) above every change, and call all six
+    cycles settled.)"""
+    th = record(cycles=6.5, samples_per_cycle=20)
+    psi = 2 * np.pi * 10.0 * th.t
+    last = th.t >= 0.55 - 1e-9
+    th.x = X_M * np.sin(psi - np.where(last, np.radians(2.0), 0.0))
+    th.F_T = force(psi) + 15.0 * np.sin(7 * psi)
+    th.amplitude_m = 0.0
+    rec = analyse_record(th, "measured", settle_tolerance=1e-3)
+    assert rec.cycles_used == 1
