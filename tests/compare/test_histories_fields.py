@@ -93,8 +93,13 @@ def test_sine_fit_residual_in_percent():
     m = record(cycles=4)
     psi = 2 * np.pi * 10.0 * m.t
     m.x = X_M * (np.sin(psi) + 0.03 * np.sin(3 * psi + 0.5))
-    d = compare_histories(m, record(cycles=3)).to_dict()["measured"]
+    res = compare_histories(m, record(cycles=3))
+    d = res.to_dict()["measured"]
     assert_allclose(d["sine_fit_residual_percent"], 3.0, rtol=1e-2)
+    # in percent of the fit's own relative residual, exactly (the definition)
+    rel = np.sqrt(np.mean((res.measured.x - res.measured.sine(res.measured.t)) ** 2))
+    x_rms = res.measured.sine.amplitude_m / np.sqrt(2)
+    assert_allclose(d["sine_fit_residual_percent"], 100 * rel / x_rms, rtol=1e-9)
 
 
 def test_errors_between_the_records(pair):
