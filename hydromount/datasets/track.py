@@ -232,7 +232,7 @@ def read_track(path: str | Path) -> TrackData:
                     )
                 )
     elif meters:
-        q_unit = table.require("q").unit or "lpm"  # the readings' own unit
+        q_unit = table.require("q").unit  # the readings' own unit (numeric() required one)
         inside = np.zeros(len(q), dtype=bool)
         for m in meters.values():
             inside |= m.holds(q)
