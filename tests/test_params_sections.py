@@ -473,3 +473,34 @@ def test_with_values_replaces_list_items_and_numpy_numbers(n_set):
     assert n_set.upper_chamber.coefficients_kPa == (-6.4, 29.2)  # the original is unchanged
     with pytest.raises(InputError, match="not plausible"):
         n_set.with_values({"fluid.density_kg_m3": 5.0})
+
+
+def test_small_positive_values_pass_the_sections_own_bounds():
+    """The sections' bounds are > 0 (docs/formats.md), not ≥ 1: a value of 0.5 in the unit of
+    the key is read (plausible ranges are a separate check, of a whole set)."""
+    assert EquilibriumOverride.from_dict({"V2_cc": 0.5, "p_kPa": 0.5}).to_dict() == {
+        "V2_cc": 0.5,
+        "p_kPa": 0.5,
+    }
+    assert Operating.from_dict({"preload_N": 0.5, "p_atm_kPa": 0.5}).p_atm_kPa == 0.5
+    assert TrackPath.from_dict({**N1, "length_cm": 0.5}).length_cm == 0.5
+    r = {"piston_area_m2": 0.5, "stiffness_N_m": 0.5, "damping_N_s_m": 0.5,
+         "static_stiffness_N_m": 0.5}  # fmt: skip
+    assert Rubber.from_dict(r).to_dict() == r
+    assert Chamber.from_dict({**UPPER, "trapped_air_cc": 0.5}).trapped_air_cc == 0.5
+
+
+def test_numeric_paths_leave_out_provenance_numbers_and_need_none(n_dict):
+    """A fitted set's provenance holds numbers (r², standard errors): they are not parameters;
+    a set without provenance has the same 33 names as code N."""
+    d = copy.deepcopy(n_dict)
+    d["provenance"] = {"fit": {"r2": 0.99, "rows": 12}, "stderr": [0.1, 0.2]}
+    with_prov = MountParams.from_dict(d).numeric_paths()
+    del d["provenance"]
+    without = MountParams.from_dict(d).numeric_paths()
+    assert with_prov == without
+    assert len(without) == 33
+    fitted = MountParams.from_dict({**d, "provenance": {"fit": {"r2": 0.99}}})
+    with pytest.raises(InputError) as info:  # a number in provenance is no parameter
+        fitted.get("provenance.fit.r2")
+    assert info.value.key == "provenance.fit.r2"
