@@ -41,6 +41,11 @@ def test_range_ends_are_inside_and_beyond_them_outside(tmp_path):
     assert_allclose(d.out_of_range_q_m3_s, [0.18 * LPM, 3 * LPM], rtol=1e-15)
     m = Flowmeter("t", 0.0, 1.0, "0..1 m^3/s", "m^3/s")
     assert list(m.holds([0.0, 1.0, -1.0, 1.0 + 1e-6, -1.0 - 1e-6])) == [1, 1, 1, 0, 0]
+    # the ends widened by 1e-9 of the high end (a reading written in another unit) are inside,
+    # up to and including the widened ends themselves
+    m = Flowmeter("t", 0.5, 1.0, "0.5..1 m^3/s", "m^3/s")
+    inside = [0.5 - 1e-9 * 1.0, 1.0 + 1e-9 * 1.0, 0.5 - 3e-9, 1.0 + 3e-9]
+    assert list(m.holds(inside)) == [1, 1, 0, 0]
 
 
 def test_flows_are_shown_in_the_meters_own_unit(tmp_path):
