@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from hydromount import laws
 from hydromount.datasets import load_params, save_params
 from hydromount.errors import InputError
 from hydromount.params import (
@@ -317,8 +316,11 @@ def test_rubber_checks_name_the_key():
             "0.0 is out of range: expected > 0.0")  # fmt: skip
     _raises(lambda: Rubber.from_dict({**const, "static_stiffness_N_m": 0.0}),
             "rubber.static_stiffness_N_m", "0.0 is out of range: expected > 0.0")  # fmt: skip
-    _raises(lambda: Rubber.from_dict({**const, "colour": 1}), "rubber.colour",
-            "unknown key; the keys read here are: damping_N_s_m, piston_area_m2, stiffness_N_m")
+    _raises(
+        lambda: Rubber.from_dict({**const, "colour": 1}),
+        "rubber.colour",
+        "unknown key; the keys read here are: damping_N_s_m, piston_area_m2, stiffness_N_m",
+    )
 
 
 # --------------------------------------------------------------------------- Operating, overrides
@@ -414,7 +416,9 @@ def test_whole_set_round_trip_keeps_every_section(n_set, tmp_path):
     assert load_params(save_params(p, tmp_path / "p.toml")) == p
     del d["name"], d["provenance"]
     q = MountParams.from_dict(d)
-    assert q.name is None and q.file is None and dict(q.provenance) == {}
+    assert q.name is None
+    assert q.file is None
+    assert dict(q.provenance) == {}
     assert q.to_dict() == d
     dec = load_params("kim-singh-1993-N-decoupler")
     assert dec.decoupler is not None
@@ -435,7 +439,8 @@ def test_numeric_paths_of_code_n(n_set):
                  "upper_chamber.trapped_air_cc"):  # fmt: skip
         assert name in paths
     assert not [p for p in paths if p.startswith(("schema", "name", "provenance"))]
-    assert "track.paths.0.name" not in paths and "track.paths.0.law" not in paths
+    assert "track.paths.0.name" not in paths
+    assert "track.paths.0.law" not in paths
     for name in ("track.paths.1.k_kPa_per_lpm2", "lower_chamber.coefficients_kPa.2"):
         assert isinstance(n_set.get(name), float)
     assert n_set.get("lower_chamber.coefficients_kPa.2") == 1.41e-8  # Eq. (16)
@@ -467,7 +472,8 @@ def test_with_values_replaces_list_items_and_numpy_numbers(n_set):
         "lower_chamber.volume_range_cc.1": np.int64(70),
     })  # fmt: skip
     assert q.upper_chamber.coefficients_kPa == (-6.4, 30.0)
-    assert q.track[1].length_cm == 6.0 and q.track[0].length_cm == 16.1
+    assert q.track[1].length_cm == 6.0
+    assert q.track[0].length_cm == 16.1
     assert q.rubber.stiffness_N_m == 2.5e5
     assert q.lower_chamber.volume_range_cc == (0.0, 70.0)
     assert n_set.upper_chamber.coefficients_kPa == (-6.4, 29.2)  # the original is unchanged

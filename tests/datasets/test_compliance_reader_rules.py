@@ -35,7 +35,7 @@ def test_bare_numbers_take_the_documented_units(tmp_path):
     (section 3.1's C_2 sight glass: V = π 0.03²/4 · drop); '# temperature: 23' is 296.15 K."""
     text = (TOP + "# p_atm: 99\n# tube_diameter: 30\n# temperature: 23\n"
             "p_abs [kPa],level_drop [cm]\n100,2\n110,4\n")  # fmt: skip
-    f, d = _read(tmp_path, text)
+    _f, d = _read(tmp_path, text)
     assert_allclose(d.p_atm_pa, 99e3, rtol=1e-15)
     assert_allclose(d.gauge_pa, [1e3, 11e3], rtol=1e-12)
     assert_allclose(d.tube_diameter_m, 0.03, rtol=1e-15)
@@ -44,7 +44,8 @@ def test_bare_numbers_take_the_documented_units(tmp_path):
     assert_allclose(d.temperature_k, 296.15, rtol=1e-15)
     assert (d.pressure_column, d.volume_column) == ("p_abs [kPa]", "level_drop [cm]")
     assert d.chamber == "lower"
-    assert d.lines.dtype.kind == "i" and list(d.lines) == [7, 8]
+    assert d.lines.dtype.kind == "i"
+    assert list(d.lines) == [7, 8]
     assert len(d) == 2
 
 
@@ -52,15 +53,16 @@ def test_gauge_pressure_ignores_p_atm_and_a_volume_column_ignores_the_tube(tmp_p
     """With p_gauge the barometer is not used; with a volume column the tube is only recorded;
     with neither line the defaults are 101.325 kPa and None."""
     text = TOP + "# p_atm: 90 kPa\n# tube_diameter: 10 mm\np_gauge [bar],volume [L]\n0.5,0.002\n"
-    f, d = _read(tmp_path, text)
+    _, d = _read(tmp_path, text)
     assert_allclose(d.gauge_pa, [0.5e5], rtol=1e-15)  # 1 bar = 1e5 Pa
     assert_allclose(d.volume_m3, [2e-6], rtol=1e-15)  # 1 L = 1e-3 m^3
     assert_allclose(d.p_atm_pa, 90e3, rtol=1e-15)
     assert_allclose(d.tube_diameter_m, 0.01, rtol=1e-15)
-    f, d = _read(tmp_path, TOP + "p_gauge [kPa],volume [cc]\n1,1\n", "bare.csv")
+    _f, d = _read(tmp_path, TOP + "p_gauge [kPa],volume [cc]\n1,1\n", "bare.csv")
     assert d.p_atm_pa == 101325.0
     assert (d.tube_diameter_m, d.temperature_k, d.specimen) == (None, None, None)
-    assert d.metadata == {} and d.all_metadata == {"chamber": "lower"}
+    assert d.metadata == {}
+    assert d.all_metadata == {"chamber": "lower"}
 
 
 def test_metadata_not_read_is_kept_and_all_of_it_recorded(tmp_path):
@@ -68,7 +70,7 @@ def test_metadata_not_read_is_kept_and_all_of_it_recorded(tmp_path):
     goes into metadata; all_metadata holds every line as text."""
     text = (TOP + "# tube_diameter: 1 cm\n# p_atm: 1 bar\n# temperature: 300 K\n# specimen: S1\n"
             "# synthetic: true\np_gauge [kPa],volume [cc]\n1,1\n")  # fmt: skip
-    f, d = _read(tmp_path, text)
+    _f, d = _read(tmp_path, text)
     assert d.metadata == {"synthetic": "true"}
     assert d.all_metadata == {"chamber": "lower", "tube_diameter": "1 cm", "p_atm": "1 bar",
                               "temperature": "300 K", "specimen": "S1",
@@ -81,7 +83,7 @@ def test_run_labels_follow_the_rows_kept_and_empty_labels_are_counted(tmp_path):
     """A row dropped for a bad number does not shift the labels of the rows after it; an empty
     label leaves its row out; the reasons come in line order whichever check found them."""
     rows = "1,1,\nx,2,loading\n3,3,loading\n4,,unloading\n5,5,unloading\n"
-    f, d = _read(tmp_path, TOP + "p_gauge [kPa],volume [cc],run\n" + rows)
+    _f, d = _read(tmp_path, TOP + "p_gauge [kPa],volume [cc],run\n" + rows)
     assert [(r.row, r.reason) for r in d.rows_left_out] == [
         (4, "column 'run': empty"),
         (5, "column 'p_gauge [kPa]': 'x' is not a number"),
@@ -125,7 +127,7 @@ def test_bad_metadata_values_name_the_line(tmp_path, meta, line, why):
 
 def test_a_wide_tube_below_the_limit_is_read(tmp_path):
     """9.5 m is below the 10 m limit: read, and used (V = π d²/4 · drop)."""
-    f, d = _read(tmp_path, TOP + "# tube_diameter: 9.5 m\np_gauge [kPa],level_drop [mm]\n1,1\n")
+    _f, d = _read(tmp_path, TOP + "# tube_diameter: 9.5 m\np_gauge [kPa],level_drop [mm]\n1,1\n")
     assert_allclose(d.volume_m3, [math.pi * 9.5**2 / 4 * 1e-3], rtol=1e-14)
 
 
@@ -145,4 +147,5 @@ def test_two_columns_of_one_quantity_name_the_header_line(tmp_path, header, why)
     both columns."""
     f, e = _error(tmp_path, TOP + "# tube_diameter: 10 mm\n" + header + "\n1,1,1\n")
     assert str(e) == f"{f}:4: {why}"
-    assert np.isscalar(e.row) and e.row == 4
+    assert np.isscalar(e.row)
+    assert e.row == 4

@@ -34,7 +34,7 @@ def test_range_ends_are_inside_and_beyond_them_outside(tmp_path):
     """Section 3.2: turbine 1 reads 0.19-1.9 lpm, ends included; 0.18 and 3 lpm on turbine 1
     are left out; a negative flow is judged by |q|."""
     rows = "0.19,1,turbine1\n1.9,1,turbine1\n-1.9,1,turbine1\n0.18,1,turbine1\n3,1,turbine1\n"
-    f, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa],flowmeter\n" + rows)
+    _f, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa],flowmeter\n" + rows)
     assert list(d.lines) == [9, 10, 11]
     assert_allclose(d.q_m3_s, [0.19 * LPM, 1.9 * LPM, -1.9 * LPM], rtol=1e-15)
     assert [r.row for r in d.rows_left_out] == [12, 13]
@@ -52,7 +52,7 @@ def test_flows_are_shown_in_the_meters_own_unit(tmp_path):
     """A meter declared in gpm shows the reading in gpm to 4 digits: 1 lpm = 1/3.785411784 gpm
     = 0.2642 gpm; in_unit of 1 gpm in SI gives back '1 gpm'."""
     text = TOP + "# flowmeter.big: 1..5 gpm\nq [lpm],dp [kPa],flowmeter\n1,1,big\n4,1,big\n"
-    f, d = _read(tmp_path, text)
+    _f, d = _read(tmp_path, text)
     assert [(r.row, r.reason) for r in d.rows_left_out] == [
         (8, "q = 0.2642 gpm is outside flowmeter 'big' range 1..5 gpm")
     ]
@@ -66,7 +66,7 @@ def test_flows_are_shown_in_the_meters_own_unit(tmp_path):
 def test_without_a_meter_column_the_reason_uses_the_columns_unit(tmp_path):
     """No flowmeter column: a reading outside every range is shown in the q column's unit
     (25 gpm = 94.64 lpm, beyond 19 lpm), the ranges listed in file order."""
-    f, d = _read(tmp_path, TOP + METERS + "q [gpm],dp [kPa]\n0.1,1\n25,1\n")
+    _f, d = _read(tmp_path, TOP + METERS + "q [gpm],dp [kPa]\n0.1,1\n25,1\n")
     assert [(r.row, r.reason) for r in d.rows_left_out] == [
         (10, "q = 25 gpm is outside every declared flowmeter range "
             "(turbine1 0.19..1.9 lpm, turbine2 1.9..19 lpm)"),
@@ -80,7 +80,7 @@ def test_rows_left_out_are_counted_in_line_order_with_their_reasons(tmp_path):
     """A non-numeric row, an out-of-range row and an empty meter cell, interleaved: every one
     is reported once, in line order; only the out-of-range reading is kept for plots."""
     rows = "0.1,7,turbine1\nx,1,turbine1\n1,0.5,turbine1\n2,1,\n30,9,turbine2\n5,13,turbine2\n"
-    f, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa],flowmeter\n" + rows)
+    _, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa],flowmeter\n" + rows)
     assert [(r.row, r.reason) for r in d.rows_left_out] == [
         (9, "q = 0.1 lpm is outside flowmeter 'turbine1' range 0.19..1.9 lpm"),
         (10, "column 'q [lpm]': 'x' is not a number"),
@@ -93,7 +93,7 @@ def test_rows_left_out_are_counted_in_line_order_with_their_reasons(tmp_path):
     assert_allclose(d.out_of_range_dp_pa, [7e3, 9e3])
     assert_allclose(d.dp_pa, [0.5e3, 13e3])
     # without a meter column the non-numeric row still comes in its place
-    f, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa]\n0.1,1\nx,1\n1,1\n", "u.csv")
+    _f, d = _read(tmp_path, TOP + METERS + "q [lpm],dp [kPa]\n0.1,1\nx,1\n1,1\n", "u.csv")
     assert [r.row for r in d.rows_left_out] == [9, 10]
 
 
@@ -101,9 +101,7 @@ def test_no_usable_row_counts_them_and_gives_the_first(tmp_path):
     """Every reading out of range: the error counts the rows and quotes the first reason."""
     f, e = _error(tmp_path, TOP + METERS + "q [lpm],dp [kPa],flowmeter\n,1,turbine1\n"
                   "0.1,1,turbine1\n")  # fmt: skip
-    assert str(e) == (
-        f"{f}: no usable row (2 left out; first: line 9: column 'q [lpm]': empty)"
-    )
+    assert str(e) == (f"{f}: no usable row (2 left out; first: line 9: column 'q [lpm]': empty)")
 
 
 def test_metadata_units_defaults_and_the_rest(tmp_path):
@@ -129,15 +127,17 @@ def test_metadata_units_defaults_and_the_rest(tmp_path):
     assert d.source == str(f)
     f, d = _read(tmp_path, TOP + "q [lpm],dp [kPa]\n1,1\n", "plain.csv")
     assert d.density_kg_m3 == 1059.0
-    assert d.temperature_K is None and d.fluid is None
-    assert d.flowmeters == {} and d.meters is None
+    assert d.temperature_K is None
+    assert d.fluid is None
+    assert d.flowmeters == {}
+    assert d.meters is None
 
 
 def test_flowmeter_ranges_written_every_way(tmp_path):
     """A decimal comma (0,19..1,9), spaces around '..', and a range from 0 are ranges; the meter
     keeps its text and unit."""
     text = TOP + "# flowmeter.a: 0,19..1,9 lpm\n# flowmeter.b:  0 .. 5e-5  m^3/s \n"
-    f, d = _read(tmp_path, text + "q [lpm],dp [kPa],flowmeter\n1,1,a\n0,0,b\n")
+    _f, d = _read(tmp_path, text + "q [lpm],dp [kPa],flowmeter\n1,1,a\n0,0,b\n")
     a, b = d.flowmeters["a"], d.flowmeters["b"]
     assert_allclose([a.low_m3_s, a.high_m3_s], [0.19 * LPM, 1.9 * LPM], rtol=1e-15)
     assert (b.low_m3_s, b.high_m3_s, b.unit, b.text) == (0.0, 5e-5, "m^3/s", "0 .. 5e-5  m^3/s")
