@@ -266,6 +266,7 @@ def test_rubber_constants_and_table():
     assert_allclose(c.stiffness([1.0, 50.0]), [2e5, 2e5])
     assert c.stiffness(np.ones((2, 3))).shape == (2, 3)
     assert_allclose(c.damping(np.array([3.0])), [0.0])
+    assert c.damping(np.ones((2, 3))).shape == (2, 3)  # one b_r per frequency asked
     assert c.static_stiffness() == 2e5
     t = Rubber.from_dict({"piston_area_m2": 5e-3, "frequency_Hz": [10, 20, 40],
                           "stiffness_N_m": [1e5, 2e5, 4e5], "damping_N_s_m": [0, 100, 300],
@@ -385,6 +386,13 @@ def test_whole_set_checks_name_the_key_and_the_file(n_dict):
     _raises(read(lambda d: d.update(comment="x")), "comment",
             "unknown key; the keys read here are: fluid, lower_chamber, name, operating, "
             "provenance, rubber, schema, track, upper_chamber", f)  # fmt: skip
+    for chamber in ("upper_chamber", "lower_chamber"):  # each chamber's own errors
+        _raises(
+            read(lambda d, c=chamber: d[c].update(volume_range_cc=[1.0, 0.0])),
+            f"{chamber}.volume_range_cc",
+            "expected [low, high] with low < high, got [1.0, 0.0]",
+            f,
+        )
     with pytest.raises(InputError) as info:  # plausibility (ρ in 500-2500 kg/m^3) names the file
         read(lambda d: d["fluid"].update(density_kg_m3=5.0))()
     assert (info.value.file, info.value.key) == (f, "fluid.density_kg_m3")

@@ -125,6 +125,14 @@ def test_bad_metadata_values_name_the_line(tmp_path, meta, line, why):
     assert str(e) == f"{f}:{line}: {why}"
 
 
+def test_any_positive_barometer_is_read(tmp_path):
+    """The reader asks only p_atm > 0 (plausibility is the fit's check): 0.5 Pa is read."""
+    text = TOP + "# p_atm: 0.5 Pa\np_abs [Pa],volume [cc]\n2.5,1\n"
+    _, d = _read(tmp_path, text)
+    assert d.p_atm_pa == 0.5
+    assert_allclose(d.gauge_pa, [2.0], rtol=1e-15)
+
+
 def test_a_wide_tube_below_the_limit_is_read(tmp_path):
     """9.5 m is below the 10 m limit: read, and used (V = π d²/4 · drop)."""
     _f, d = _read(tmp_path, TOP + "# tube_diameter: 9.5 m\np_gauge [kPa],level_drop [mm]\n1,1\n")
