@@ -518,3 +518,15 @@ def test_numeric_paths_leave_out_provenance_numbers_and_need_none(n_dict):
     with pytest.raises(InputError) as info:  # a number in provenance is no parameter
         fitted.get("provenance.fit.r2")
     assert info.value.key == "provenance.fit.r2"
+
+
+def test_a_decoupler_error_names_the_file():
+    """[decoupler] read as part of a file: its errors name the file and the dotted key."""
+    d = load_params("kim-singh-1993-N-decoupler").to_dict()
+    d["decoupler"]["mass_g"] = 0.0
+    _raises(
+        lambda: MountParams.from_dict(d, file="dec.toml"),
+        "decoupler.mass_g",
+        "0.0 is out of range: expected > 0.0",
+        "dec.toml",
+    )
