@@ -530,3 +530,22 @@ def test_a_decoupler_error_names_the_file():
         "0.0 is out of range: expected > 0.0",
         "dec.toml",
     )
+
+
+def test_a_path_of_zero_length_and_a_lower_chambers_gas_are_named():
+    """l > 0 (open bound) read alone; a gas table under the lower chamber is reported under
+    lower_chamber.gas (not under the upper chamber's name)."""
+    _raises(
+        lambda: TrackPath.from_dict({**N1, "length_cm": 0.0}, "t.toml", "track.paths.0"),
+        "track.paths.0.length_cm",
+        "0.0 is out of range: expected > 0.0",
+        "t.toml",
+    )
+    _raises(
+        lambda: Chamber.from_dict(
+            {**UPPER, "gas": {"liquid_volume_cc": 40.0}}, "l.toml", "lower_chamber"
+        ),
+        "lower_chamber.gas.bunsen_coefficient",
+        "missing (required)",
+        "l.toml",
+    )
