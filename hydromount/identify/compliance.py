@@ -200,11 +200,12 @@ def fit_compliance(
 
 
 def _source_of(i: int, datasets: Sequence[ComplianceData]) -> str:
-    for d in datasets:
+    """The file of reading ``i`` of the readings of all the files, one file after another."""
+    for d in datasets[:-1]:
         if i < len(d):
             return d.path
         i -= len(d)
-    return datasets[-1].path  # pragma: no cover
+    return datasets[-1].path
 
 
 def _runs(v, p, residuals, runs, exps):
