@@ -308,3 +308,80 @@ def test_a_linear_fit_dataclass_by_hand():
     assert fit.residual_std == 2.0
     fit.dof = 0  # an exact fit has no residual standard deviation
     assert np.isnan(fit.residual_std)
+
+
+def _exact_scaled_solution(a, y):
+    """The exact least-squares solution of the column-scaled double problem A_s = A / ‖A_j‖:
+    the normal equations solved in rational arithmetic (fractions), then unscaled."""
+    from fractions import Fraction
+
+    norms = np.linalg.norm(a, axis=0)
+    a_s = a / norms
+    p = a.shape[1]
+    rows = [[Fraction(v) for v in row] for row in a_s]
+    yf = [Fraction(v) for v in y]
+    m = [[sum(r[i] * r[j] for r in rows) for j in range(p)] for i in range(p)]
+    rhs = [sum(r[i] * yi for r, yi in zip(rows, yf, strict=True)) for i in range(p)]
+    for k in range(p):  # Gauss elimination, exact (the matrix is positive definite)
+        for i in range(k + 1, p):
+            f = m[i][k] / m[k][k]
+            m[i] = [mi - f * mk for mi, mk in zip(m[i], m[k], strict=True)]
+            rhs[i] -= f * rhs[k]
+    b = [Fraction(0)] * p
+    for i in range(p - 1, -1, -1):
+        b[i] = (rhs[i] - sum(m[i][j] * b[j] for j in range(i + 1, p))) / m[i][i]
+    return np.array([float(v) for v in b]) / norms
+
+
+@pytest.mark.parametrize("name", ["Wampler4", "Wampler5"])
+def test_refinement_reaches_the_exact_least_squares_solution(name):
+    """Iterative refinement in extended precision brings the QR solution to the exact
+    least-squares solution of the scaled problem it solves (computed here in rational
+    arithmetic).  Bound 1e-10 relative: the forward error of a refined LS solution is of order
+    u κ² (r/‖A‖‖b‖) ≈ 5e-10 × that ratio for κ = 2220 (measured 2e-11 and 6e-12); without
+    refinement the QR solution is 3e-6 (Wampler5) and 3e-8 (Wampler4) away."""
+    from test_regression_nist import read_strd
+
+    certified, data = read_strd(name)
+    y, x = data[:, 0], data[:, 1]
+    a = x[:, None] ** np.arange(len(certified))
+    exact = _exact_scaled_solution(a, y)
+    fit = linear_least_squares(a, y, solver="qr")
+    assert np.max(np.abs(fit.coefficients - exact) / np.abs(exact)) < 1e-10
+    raw = linear_least_squares(a, y, solver="qr", refine_steps=0)
+    assert np.max(np.abs(raw.coefficients - exact) / np.abs(exact)) > 1e-8
+    # unit weights are the unweighted problem to the bit (w a = a, w y = y exactly), with the
+    # refinement asked for passed on: no refinement stays as far from the exact solution
+    weighted = linear_least_squares(a, y, solver="qr", refine_steps=0, weights=np.ones_like(y))
+    np.testing.assert_array_equal(weighted.coefficients, raw.coefficients)
+
+
+def test_three_columns_one_a_sum_of_the_others_are_dependent():
+    """V, V², V + V²: the third column is the sum of the others, σ_min of the scaled design is
+    at rounding level; the message gives σ_max/σ_min of that design (numpy's SVD)."""
+    x = np.linspace(0.5, 3.0, 8)
+    a = np.column_stack([x, x**2, x + x**2])
+    with pytest.raises(RankDeficient) as err:
+        linear_least_squares(a, 1.0 + x, names=["V", "V^2", "V+V^2"])
+    sv = np.linalg.svd(a / np.linalg.norm(a, axis=0), compute_uv=False)
+    assert sv[-1] < 1e-13 * sv[0] < sv[1]
+    assert str(err.value) == (
+        "the columns V, V^2, V+V^2 are linearly dependent on these data (condition number of "
+        f"the scaled design {sv[0] / max(sv[-1], 1e-300):.3g})"
+    )
+
+
+@pytest.mark.parametrize(("t", "refused"), [(1.5e-13, True), (3e-13, False)])
+def test_rank_threshold_is_relative_to_the_largest_singular_value(t, refused):
+    """A = [[1, 1], [0, t], [0, 0]]: unit columns (to rounding), σ_max ≈ √2, σ_min = t/σ_max,
+    so σ_min/σ_max = t/2: refused when t/2 ≤ 1e-13, i.e. t = 1.5e-13 is refused (σ_min = 1.06e-13,
+    above 1e-13 in absolute terms) and t = 3e-13 is not."""
+    a = np.array([[1.0, 1.0], [0.0, t], [0.0, 0.0]])
+    sv = np.linalg.svd(a / np.linalg.norm(a, axis=0), compute_uv=False)
+    assert_allclose(sv[-1] / sv[0], t / 2, rtol=1e-3)  # LAPACK resolves the bidiagonal σ_min
+    if refused:
+        with pytest.raises(RankDeficient, match="linearly dependent"):
+            linear_least_squares(a, np.array([1.0, 1.0, 0.0]), solver="qr")
+    else:
+        fit = linear_least_squares(a, np.array([2.0, t, 0.0]), solver="qr")  # b = (1, 1)
+        assert_allclose(fit.condition_scaled, 2 / t, rtol=1e-3)
