@@ -385,3 +385,19 @@ def test_rank_threshold_is_relative_to_the_largest_singular_value(t, refused):
     else:
         fit = linear_least_squares(a, np.array([2.0, t, 0.0]), solver="qr")  # b = (1, 1)
         assert_allclose(fit.condition_scaled, 2 / t, rtol=1e-3)
+
+
+def test_refinement_on_an_ill_conditioned_polynomial_basis():
+    """Degree 7 on x = 1..29 (integer powers, exact in double; κ of the scaled design 1e5),
+    y = Σ x^k + noise 1e-3: the refined solution is within 10 u κ ≈ 1e-10 of the exact
+    least-squares solution of the scaled problem (measured 2.6 u κ = 2.9e-11; a refinement
+    whose later steps or stopping rate are off lands at 3e-10)."""
+    x = np.arange(1.0, 30.0)
+    a = x[:, None] ** np.arange(8)
+    y = a @ np.ones(8) + 1e-3 * np.random.default_rng(0).standard_normal(len(x))
+    fit = linear_least_squares(a, y, solver="qr")
+    u = 2.0**-53
+    assert 5e4 < fit.condition_scaled < 2e5
+    exact = _exact_scaled_solution(a, y)
+    err = np.max(np.abs(fit.coefficients - exact) / np.abs(exact))
+    assert err < 10 * u * fit.condition_scaled, err
