@@ -463,3 +463,12 @@ def test_to_path_of_a_quadratic_fit():
     assert p.discharge_coefficient == 0.3103
     assert p.flow_range_lpm == (0.19, 23.0)
     assert p.linear_kPa_per_lpm is None
+
+
+def test_to_path_validation_names_the_path_in_the_key():
+    """An entry the parameter file would refuse (k ≤ 0) is refused with the key of that path's
+    entry, track.paths[A2].k_kPa_per_lpm2, so the message says which path."""
+    with pytest.raises(InputError) as err:
+        _chosen(coefficients={"k_kPa_per_lpm2": -2.0}).to_path()
+    assert err.value.key == "track.paths[A2].k_kPa_per_lpm2"
+    assert err.value.message == "-2.0 is out of range: expected > 0.0"
