@@ -319,3 +319,19 @@ def test_auto_selection_is_reported():
     assert fit2.rows_used == 12
     assert [r.row for r in fit2.rows_left_out] == [4]
     assert fit2.exponents == fit.exponents
+
+
+def test_a_zero_volume_is_a_reading_and_the_check_starts_above_it():
+    """V = 0 is a valid reading even for non-integer exponents (0^(7/6) = 0): kept.  The
+    compliance check runs from the smallest positive volume: p = −V + 2V² read at 0, 0.5..3 cc
+    has dp/dV = −1 + 4V ≥ 1 there (positive; C_min = 1/11 at 3 cc), though it is negative
+    below 0.25 cc, between the readings 0 and 0.5."""
+    v = np.array([0.0, 0.5, 1.0, 1.5, 2.0, 3.0])
+    fit = fit_compliance(_cd(v, 29.2 * v ** (7 / 6) - 6.4 * v), (1, 7 / 6))
+    assert fit.rows_used == 6
+    assert fit.rows_left_out == []
+    assert fit.volume_range_cc == (0.0, 3.0)
+    fit = fit_compliance(_cd(v, -v + 2 * v**2), (1, 2))
+    assert_allclose(fit.coefficients_kPa, [-1.0, 2.0], rtol=TOL)
+    assert fit.compliance_positive
+    assert_allclose(fit.min_compliance_cc_per_kPa, 1 / 11, rtol=1e-12)
