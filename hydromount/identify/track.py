@@ -265,12 +265,12 @@ def summarize(fits: Sequence[TrackFit]) -> str:
 # --------------------------------------------------------------------------- grouping
 def _group(datas: Sequence[TrackData]) -> dict[tuple[str, int], list[TrackData]]:
     groups: dict[tuple[str, int], list[TrackData]] = {}
-    seen: dict[str, str] = {}
+    seen: set[str] = set()
     for d in datas:
         real = str(Path(d.source).resolve())
         if real in seen:
             raise InputError("the same file is given twice", file=d.source)
-        seen[real] = d.source
+        seen.add(real)
         groups.setdefault((d.channel, d.path), []).append(d)
     for group in groups.values():
         first = group[0]
