@@ -8,6 +8,7 @@ out and their reasons (chosen here); the documented table and JSON contents of c
 the errors, which must name the path, the file and the numbers at fault.
 """
 
+import json
 import math
 
 import numpy as np
@@ -178,6 +179,12 @@ def test_rows_left_out_by_reader_and_fit_are_named_by_file_and_sorted(tmp_path):
         {"row": 9, "reason": "a.csv: q = 0 carries no weight in a relative fit"},
     ]
     assert fit.rows_used == 4
+    # the rows are plain ints: the JSON output (DESIGN.md) takes them as they are
+    assert all(type(r.row) is int for r in fit.rows_left_out)
+    assert json.loads(json.dumps(fit.to_dict()))["rows_left_out"][0] == {
+        "row": 7,
+        "reason": "b.csv: q = 0 carries no weight in a relative fit",
+    }
     assert_allclose(np.sort(fit.q_lpm), [1.0, 3.0, 4.0, 5.0], rtol=1e-15)
     assert fit.sources == [str(tmp_path / "b.csv"), str(tmp_path / "a.csv")]
     # without weights the zero flows are fitted (they carry an absolute residual)
