@@ -10,6 +10,7 @@ the errors, which must name the path, the file and the numbers at fault.
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -479,3 +480,44 @@ def test_to_path_validation_names_the_path_in_the_key():
         _chosen(coefficients={"k_kPa_per_lpm2": -2.0}).to_path()
     assert err.value.key == "track.paths[A2].k_kPa_per_lpm2"
     assert err.value.message == "-2.0 is out of range: expected > 0.0"
+
+
+def test_relative_power_fit_is_the_fixed_point_of_its_weights():
+    """weights='relative' for the power law is iteratively reweighted least squares with
+    w = 1/|Δp̂|: its (k, n) minimize Σ(w (Δp − k|q|^n sign q))² with w from (k, n) itself,
+    checked by scipy's least_squares from a 1 % offset start (measured agreement 1e-8; the
+    unweighted fit is 0.8 % away in k)."""
+    from scipy.optimize import least_squares
+
+    r = track_readings(law="power", truth={"k_kPa_per_lpm_n": 0.8, "exponent": 1.8}, seed=32)
+    m = r.in_range
+    q, dp = r.q_m3_s[m] / laws.LPM_M3_S, r.dp_pa[m] / laws.KPA_PA
+    fit = fit_track(_td(q, dp), law="power", weights="relative")[0]
+    theta = np.array([fit.coefficients["k_kPa_per_lpm_n"], fit.coefficients["exponent"]])
+    w = 1.0 / np.abs(fit.predict_kPa(q))
+    sol = least_squares(
+        lambda p: (p[0] * np.sign(q) * np.abs(q) ** p[1] - dp) * w,
+        theta * 1.01, xtol=1e-15, ftol=1e-15, gtol=1e-15,
+    )  # fmt: skip
+    assert_allclose(sol.x, theta, rtol=1e-6)
+    # the solver's own result is kept: lmfit's, with the same parameters
+    assert fit.result.params["exponent"].value == fit.coefficients["exponent"]
+    assert fit.result.success
+
+
+def test_the_linear_laws_keep_their_regression_result():
+    """TrackFit.result of a linear law is the LinearFit whose coefficients it reports."""
+    fit = fit_track(_td(Q, DP))[0]
+    assert_allclose(fit.result.coefficients, [fit.k_kPa_per_lpm2], rtol=0)
+    assert fit.result.dof == 3
+
+
+def test_a_zero_quadratic_coefficient_is_refused():
+    """Δp = 0 at every flow: k̂ = 0 (−0.0 by rounding) is no resistance either."""
+    with pytest.raises(InputError) as err:
+        fit_track(_td([1.0, 2.0, 3.0], [0.0, 0.0, 0.0]))
+    # the sign of a zero depends on the Householder reflection's sign: either is refused
+    assert re.fullmatch(
+        r"path N1: the fitted quadratic coefficient -?0 kPa/lpm² is not positive",
+        err.value.message,
+    )
