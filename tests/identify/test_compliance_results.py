@@ -203,7 +203,8 @@ def test_several_files_tag_runs_and_rows_with_the_file_name():
     out get the file's name in front; a negative volume (non-integer exponent) is left out with
     its file named, sorted by file then line."""
     a = _cd(V, 3 * V + 2 * V**1.5, ["up"] * 6, path="dir/a.csv",
-            left=[LeftOutRow(12, "column 'p': 'x' is not a number")])  # fmt: skip
+            left=[LeftOutRow(20, "empty cell"),
+                  LeftOutRow(12, "column 'p': 'x' is not a number")])  # fmt: skip
     vb = np.r_[V, -0.02]
     b = _cd(vb, np.r_[3 * V + 2 * V**1.5, 0.0], path="dir/b.csv",
             left=[LeftOutRow(3, "empty cell")])  # fmt: skip
@@ -214,6 +215,7 @@ def test_several_files_tag_runs_and_rows_with_the_file_name():
     assert fit.run_labels == ["b.csv:(no run)"] * 6 + ["a.csv:up"] * 6
     assert [(r.row, r.reason) for r in fit.rows_left_out] == [
         (12, "a.csv: column 'p': 'x' is not a number"),
+        (20, "a.csv: empty cell"),
         (3, "b.csv: empty cell"),
         (10, "b.csv: volume -0.02 cc is negative: V^e with a non-integer exponent is not real"),
     ]
