@@ -337,3 +337,35 @@ def test_a_zero_volume_is_a_reading_and_the_check_starts_above_it():
     assert_allclose(fit.coefficients_kPa, [-1.0, 2.0], rtol=TOL)
     assert fit.compliance_positive
     assert_allclose(fit.min_compliance_cc_per_kPa, 1 / 11, rtol=1e-12)
+
+
+def test_minimum_compliance_where_dp_dv_is_largest_at_small_or_inner_volumes():
+    """p = 4 √V on 0.25..3 cc: dp/dV = 2/√V is largest at the smallest volume, C_min = 0.25
+    cc/kPa at 0.25 cc.  p = 2V² − V³/3 on 0.5..3.5 cc: dp/dV = 4V − V² peaks inside, at 2 cc,
+    C_min = 1/4; on the check's 200 volumes (step h = 3/199) the peak is missed by at most
+    (h/2)² = 5.7e-5 kPa/cc, so C_min is 1/4 to 2e-5 relative (50 volumes would miss by 2e-4)."""
+    v = np.array([0.25, 0.5, 1.0, 2.0, 3.0])
+    fit = fit_compliance(_cd(v, 4 * np.sqrt(v)), (0.5, 1))
+    assert_allclose(fit.min_compliance_cc_per_kPa, 0.25, rtol=1e-9)
+    v = np.linspace(0.5, 3.5, 7)
+    fit = fit_compliance(_cd(v, 2 * v**2 - v**3 / 3), (2, 3))
+    assert fit.compliance_positive
+    assert abs(4 * fit.min_compliance_cc_per_kPa - 1) < 2e-5
+
+
+def test_run_curves_are_compared_on_200_volumes_and_from_the_lowest_one():
+    """Exponents (1, 2): run A p = 2V and run B p = V² on the same volumes 0.5..1.7 cc differ
+    by 2V − V², largest (1 kPa) at 1 cc, inside the range: found on 200 volumes to
+    (h/2)² = 9e-6 kPa (50 volumes: 1.5e-4).  Runs that do not overlap, A = 3 + V on
+    0.5..1 cc and B = 1 + 2V on 2..3 cc, differ by |2 − V|, largest (1.5 kPa) at the lowest
+    volume of either, 0.5 cc."""
+    v = np.linspace(0.5, 1.7, 7)
+    fit = fit_compliance(_cd(np.r_[v, v], np.r_[2 * v, v**2], ["A"] * 7 + ["B"] * 7), (1, 2))
+    assert_allclose(fit.runs[0].coefficients_kPa, [2.0, 0.0], atol=1e-12)
+    assert_allclose(fit.runs[1].coefficients_kPa, [0.0, 1.0], atol=1e-12)
+    assert abs(fit.max_run_curve_difference_kPa - 1.0) < 2e-5
+    va, vb = np.linspace(0.5, 1.0, 5), np.linspace(2.0, 3.0, 5)
+    fit = fit_compliance(
+        _cd(np.r_[va, vb], np.r_[3 + va, 1 + 2 * vb], ["A"] * 5 + ["B"] * 5), (0, 1)
+    )
+    assert_allclose(fit.max_run_curve_difference_kPa, 1.5, rtol=TOL)
