@@ -369,3 +369,26 @@ def test_run_curves_are_compared_on_200_volumes_and_from_the_lowest_one():
         _cd(np.r_[va, vb], np.r_[3 + va, 1 + 2 * vb], ["A"] * 5 + ["B"] * 5), (0, 1)
     )
     assert_allclose(fit.max_run_curve_difference_kPa, 1.5, rtol=TOL)
+
+
+def test_rows_left_out_sort_by_file_name_then_line():
+    """The file is the text before the first ': ' of the reason: 'x.csv' sorts before
+    'x.csv2' (a prefix), and within a file the rows go by line, whatever their reasons say."""
+    reasons = [(5, "column 'q': 'y' is not a number"), (12, "empty cell"),
+               (20, "column 'p': 'x' is not a number")]  # fmt: skip
+    a = _cd(V, 2 * V, path="x.csv2", left=[LeftOutRow(r, t) for r, t in reasons])
+    b = _cd(V, 2 * V, path="x.csv", left=[LeftOutRow(r, t) for r, t in reasons])
+    fit = fit_compliance([a, b], (0, 1))
+    assert [(r.reason.split(":")[0], r.row) for r in fit.rows_left_out] == [
+        ("x.csv", 5), ("x.csv", 12), ("x.csv", 20), ("x.csv2", 5), ("x.csv2", 12),
+        ("x.csv2", 20),
+    ]  # fmt: skip
+
+
+def test_auto_on_volumes_below_one_cc():
+    """A top element's small volumes (0.05..0.9 cc) are positive readings: 'auto' fits them."""
+    v = np.linspace(0.05, 0.9, 12)
+    p = 30 * v + 0.01 * np.random.default_rng(6).standard_normal(12)
+    fit = fit_compliance(_cd(v, p), "auto")
+    assert fit.rows_used == 12
+    assert fit.volume_range_cc == pytest.approx((0.05, 0.9), rel=1e-14)
