@@ -1,0 +1,217 @@
+"""sweep(): its arguments, its points against single steady states (an independent start from
+rest), and the continuation it promises (each frequency starts from the cubic extrapolation of
+the previous four frequencies' periodic states, with their step sizes)."""
+
+import importlib
+import warnings
+
+import numpy as np
+import pytest
+
+from hydromount.datasets import load_params
+from hydromount.errors import RangeWarning
+from hydromount.simulate import equilibrium, steady_state, sweep
+from hydromount.simulate.model import system
+
+sweep_module = importlib.import_module("hydromount.simulate.sweep")
+
+F_GIVEN = [13.0, 5.0, 9.0, 7.0, 11.0, 5.0, 15.0]  # unsorted, 5 Hz twice
+F = np.array([5.0, 7.0, 9.0, 11.0, 13.0, 15.0])
+X = [1e-3, 0.4e-3]  # descending: kept in the given order
+
+
+@pytest.fixture(scope="module")
+def spied(params_n):
+    """The sweep with its predictor and its per-frequency solver watched (calls recorded, the
+    real functions run)."""
+    calls = {"predict": [], "split": []}
+    predict, split = sweep_module._predict, sweep_module.solve_split
+
+    def spy_predict(f_prev, ys, f_next):
+        out = predict(f_prev, ys, f_next)
+        calls["predict"].append((np.array(f_prev), [np.array(y) for y in ys], f_next, out))
+        return out
+
+    def spy_split(params, eq, frequency_hz, X, guess, h, *args):
+        parts = split(params, eq, frequency_hz, X, guess, h, *args)
+        calls["split"].append((frequency_hz, None if guess is None else np.array(guess),
+                               None if h is None else np.array(h), parts))  # fmt: skip
+        return parts
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sweep_module, "_predict", spy_predict)
+        mp.setattr(sweep_module, "solve_split", spy_split)
+        r = sweep(params_n, F_GIVEN, X)
+    return r, calls
+
+
+def test_argument_messages(params_n):
+    """Empty, non-finite or non-positive frequencies or amplitudes, each on its own, and an
+    unknown on_failure are refused before anything is integrated, with what is wrong."""
+    finite = "frequencies and amplitudes must be non-empty and finite"
+    positive = "frequencies and amplitudes must be positive"
+    for f, x, msg in (([], [1e-3], finite), ([5.0], [], finite), ([np.nan], [1e-3], finite),
+                      ([5.0], [np.inf], finite), ([0.0, 5.0], [1e-3], positive),
+                      ([5.0], [1e-3, 0.0], positive), ([-5.0], [1e-3], positive),
+                      ([5.0], [-1e-3], positive)):  # fmt: skip
+        with pytest.raises(ValueError) as info:
+            sweep(params_n, f, x)
+        assert str(info.value) == msg, (f, x)
+    with pytest.raises(ValueError, match=r"^on_failure must be 'flag' or 'raise', got 'skip'$"):
+        sweep(params_n, [5.0], [1e-3], on_failure="skip")
+
+
+def test_frequencies_sorted_once_amplitudes_as_given(spied):
+    """The map's frequencies are the given ones sorted ascending without repeats (the order of
+    the continuation); the amplitudes keep their order; every point converged."""
+    r, calls = spied
+    assert r.frequencies_hz.tolist() == F.tolist()
+    assert r.amplitudes_m.tolist() == X
+    assert [c[0] for c in calls["split"]] == F.tolist()
+    assert r.converged.all()
+    assert r.status_counts() == {"ok": 12, "not-converged": 0, "failed": 0}
+    assert (r.delta_F < r.tol).all() and r.tol == 1e-7
+    assert r.threads == 1  # a small map: serial
+    assert r.seconds > 0
+
+
+def test_every_point_is_the_single_point_steady_state(params_n, spied):
+    """Each point against steady_state from rest (another start, the same periodic orbit):
+    both meet tol = 1e-7, so K, φ_K, F_T0, Q agree far inside 1e-5."""
+    r, _calls = spied
+    eq = equilibrium(params_n)
+    assert r.equilibrium.V2_m3 == eq.V2_m3
+    for i, f in enumerate(F):
+        for j, x in enumerate(X):
+            ss = steady_state(params_n, f, x, samples_per_cycle=16)
+            assert r.K[i, j] == pytest.approx(ss.K_N_m, rel=1e-6)
+            assert r.phi_K[i, j] == pytest.approx(ss.phi_K_rad, abs=1e-6)
+            assert r.F_T0[i, j] == pytest.approx(ss.F_T0_N, abs=1e-5 * ss.harmonics.amplitude[0])
+            np.testing.assert_allclose(r.Q[i, j], ss.Q, rtol=1e-5)
+            # p1's extremes: each is taken over its own integrator's steps (points of the
+            # orbit; the single point's also over its samples), which miss the orbit's extreme
+            # by up to 0.3 % at 5 Hz, 1 mm (seen): 1 % allowed (min and max swapped: 30 %)
+            assert r.p1_min[i, j] == pytest.approx(ss.p1_min_pa, rel=1e-2)
+            assert r.p1_max[i, j] == pytest.approx(ss.p1_max_pa, rel=1e-2)
+            assert r.cycles[i, j] >= 1 and r.steps[i, j] > 20
+            assert (r.evaluations[i, j] >= 0).all() and r.evaluations[i, j].sum() > r.steps[i, j]
+
+
+def test_each_frequency_starts_from_the_cubic_extrapolation(params_n, spied):
+    """Frequency i is started from _predict over the previous min(i, 4) frequencies (cubic
+    predictor) and their periodic states, which are the steady states' starts (V, q_i1, q_i2)
+    at θ = 0 (to the solvers' tol in the scaling A_p X, A_p X ω: 1e-5 of it allowed); the first
+    frequency starts from rest with the default first step; each later one with the steps the
+    previous frequency proposed."""
+    r, calls = spied
+    order = sweep_module.PREDICTOR_ORDER
+    a_p = params_n.rubber.piston_area_m2
+    starts = {}
+    for i, f in enumerate(F):
+        s = system(params_n, f)
+        for j, x in enumerate(X):
+            ss = steady_state(params_n, f, x, samples_per_cycle=8)
+            y = np.array([ss.V1[0] - s.V1_bar_m3, ss.q_i1[0], ss.q_i2[0]])
+            starts[i, j] = y, np.array([a_p * x, a_p * x * s.omega, a_p * x * s.omega])
+    assert len(calls["predict"]) == len(F)
+    for i, (f_prev, ys, f_next, out) in enumerate(calls["predict"]):
+        assert f_next == F[i]
+        assert f_prev.tolist() == F[max(i - order - 1, 0) : i].tolist()
+        assert len(ys) == len(f_prev)
+        for k, yk in enumerate(ys):  # the previous frequencies' periodic states
+            i_k = i - len(ys) + k
+            for j in range(len(X)):
+                y, scale = starts[i_k, j]
+                assert np.max(np.abs(yk[j] - y) / scale) < 1e-5, (i, k, j)
+        freq, guess, h, parts = calls["split"][i]
+        if i == 0:
+            assert out is None and guess is None and h is None
+            continue
+        np.testing.assert_array_equal(guess, out)
+        prev_parts = calls["split"][i - 1][3]
+        h_prev = np.empty(len(X))
+        for lanes, sol, _reason in prev_parts:
+            h_prev[lanes] = sol.h_next
+        np.testing.assert_array_equal(h, h_prev)
+
+
+def test_range_warning_once_per_law_at_the_worst_point(params_a):
+    """Code A leaves its track law's fitted flow range (23 lpm) at the high frequencies: one
+    RangeWarning for the law, naming the point of the largest flow (found here from the single
+    points' sampled flows) and the key."""
+    f, x = [20.0, 26.0, 30.0], [0.5e-3, 1e-3]
+    with warnings.catch_warnings(record=True) as rec:
+        warnings.simplefilter("always")
+        sweep(params_a, f, x)
+    range_w = [str(w.message) for w in rec if issubclass(w.category, RangeWarning)]
+    flows = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RangeWarning)
+        for fi in f:
+            for xj in x:
+                ss = steady_state(params_a, fi, xj, samples_per_cycle=256)
+                flows[fi, xj] = np.abs(ss.q_i1).max()
+    fw, xw = max(flows, key=flows.get)
+    paths = [m for m in range_w if "path A1" in m]
+    assert len(paths) == 1, range_w
+    assert f"f = {fw:g} Hz, X = {xw * 1e3:g} mm" in paths[0]
+    assert paths[0].endswith("(worst point of the sweep; track.paths.0.flow_range_lpm)")
+
+
+def test_progress_bar_counts_the_frequencies(params_n, monkeypatch):
+    """progress=True: one bar over the map's frequencies (total = their number, one update per
+    frequency, closed at the end), labelled with the parameter set, off the screen after."""
+    import tqdm
+
+    bars = []
+
+    class Bar:
+        def __init__(self, **kw):
+            self.kw, self.n, self.closed = kw, 0, False
+            bars.append(self)
+
+        def update(self, n):
+            self.n += n
+
+        def close(self):
+            self.closed = True
+
+    monkeypatch.setattr(tqdm, "tqdm", Bar)
+    sweep(params_n, [6.0, 8.0, 6.0], [1e-3], progress=True)
+    (bar,) = bars
+    assert bar.kw == {"total": 2, "unit": "freq", "desc": "sweep kim-singh-1993-N",
+                      "leave": False}  # fmt: skip
+    assert bar.n == 2 and bar.closed
+    sweep(params_n, [6.0], [1e-3])
+    assert len(bars) == 1  # progress off: no bar
+
+
+def test_options_reach_the_solver(params_n):
+    """tol, rtol, max_cycles and equilibrium_method reach every point: the result holds the tol;
+    a tighter rtol takes more steps per cycle (the step control's tolerance); one cycle is too
+    few to converge; the 'exact' static state is the one used."""
+    f, x = [8.0, 10.0], [0.5e-3]
+    loose = sweep(params_n, f, x, tol=1e-5)
+    tight = sweep(params_n, f, x, rtol=1e-10)
+    assert loose.tol == 1e-5 and loose.converged.all()
+    assert (tight.steps > loose.steps).all()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        one = sweep(params_n, f, x, max_cycles=1)
+    assert (one.cycles == 1).all() and not one.converged.any()
+    ex = sweep(params_n, [8.0], x, equilibrium_method="exact")
+    assert ex.equilibrium.V2_m3 == equilibrium(params_n, "exact").V2_m3
+
+
+def test_gas_model_columns_and_vapour_pressure():
+    """With [upper_chamber.gas]: the sweep's gas_mean is the single point's mean free air, and
+    the cavitation threshold is the gas section's vapour pressure (set here to 9 kPa)."""
+    p = load_params("kim-singh-1993-N-gas")
+    p = p.with_values({"upper_chamber.gas.vapour_pressure_kPa": 9.0})
+    r = sweep(p, [20.0], [1e-3])
+    assert r.vapour_pressure_pa == 9e3
+    assert r.X_d is None
+    ss = steady_state(p, 20.0, 1e-3, samples_per_cycle=16)
+    # both converged to tol 1e-7 on the same orbit: the mean air agrees to 1e-5
+    assert r.gas_mean[0, 0] == pytest.approx(ss.gas_mean_m3, rel=1e-5)
+    assert r.values["gas_mean"][0] == r.gas_mean[0, 0]
