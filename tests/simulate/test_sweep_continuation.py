@@ -215,3 +215,60 @@ def test_gas_model_columns_and_vapour_pressure():
     # both converged to tol 1e-7 on the same orbit: the mean air agrees to 1e-5
     assert r.gas_mean[0, 0] == pytest.approx(ss.gas_mean_m3, rel=1e-5)
     assert r.values["gas_mean"][0] == r.gas_mean[0, 0]
+
+
+def _watch_split(mp, pool_seen=None):
+    calls = []
+    split = sweep_module.solve_split
+
+    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
+        calls.append((frequency_hz, None if guess is None else np.array(guess),
+                      None if h is None else np.array(h), pool is not None))  # fmt: skip
+        return split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads)
+
+    mp.setattr(sweep_module, "solve_split", spy)
+    return calls
+
+
+def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
+    """The stiff rubber (5 Hz, 2 mm leaves V2's domain; 20 Hz, 2 mm does not): the next frequency starts that lane
+    from rest with the default first step 2π/256 (the others from their solutions); a first
+    frequency with no result at all leaves the continuation empty, so the next one starts
+    from rest, and the map keeps its other points."""
+    stiff = load_params("kim-singh-1993-N").with_values({"rubber.stiffness_N_m": 6e5})
+    with pytest.MonkeyPatch.context() as mp, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        calls = _watch_split(mp)
+        r = sweep(stiff, [5.0, 20.0], [0.5e-3, 2e-3])
+        (_f0, g0, h0, _p0), (_f1, g1, h1, _p1) = calls
+        assert g0 is None and h0 is None
+        assert r.failed.tolist() == [[False, True], [False, False]]
+        np.testing.assert_array_equal(g1[1], np.zeros(3))  # the failed lane: rest
+        assert np.abs(g1[0]).max() > 0  # the good lane: its periodic state (extrapolated)
+        assert h1[1] == 2 * np.pi / 256 and h1[0] != h1[1]
+        calls.clear()
+        r2 = sweep(stiff, [5.0, 20.0], [2e-3])
+        assert r2.failed.tolist() == [[True], [False]]
+        assert calls[1][1] is None  # nothing to continue from
+        assert r2.status_counts() == {"ok": 1, "not-converged": 0, "failed": 1}
+        assert r2.K[1, 0] == pytest.approx(r.K[1, 1], rel=1e-6)  # the same point, other start
+
+
+def test_a_frequency_is_split_after_a_long_one(params_n):
+    """With two threads available and none asked for, frequency i is split over them exactly
+    when frequency i − 1 took THREADS_MIN_STEPS accepted steps or more over its amplitudes
+    (never the first); the result says two threads were used; the numbers are the serial ones."""
+    from hydromount.simulate.sweep_points import THREADS_MIN_STEPS
+
+    f, x = [1.0, 3.0, 10.0], [0.3e-3, 1e-3]  # ~1180, ~480, ~370 steps
+    serial = sweep(params_n, f, x)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sweep_module, "sweep_threads", lambda *a: 2)
+        calls = _watch_split(mp)
+        r = sweep(params_n, f, x)
+    split = [c[3] for c in calls]
+    want = [False] + [int(serial.steps[i - 1].sum()) >= THREADS_MIN_STEPS for i in (1, 2)]
+    assert split == want
+    assert any(want) and not all(want[1:])  # (the map has both cases)
+    assert r.threads == (2 if any(want) else 1)
+    np.testing.assert_array_equal(r.K, serial.K)
