@@ -26,7 +26,7 @@ def test_series_of_known_quadratures():
         quad = [F.sum() * 2 * np.pi / n]
         quad += [(F * np.sin((m + 1) * theta)).sum() * 2 * np.pi / n for m in range(M)]
         quad += [(F * np.cos((m + 1) * theta)).sum() * 2 * np.pi / n for m in range(M)]
-        rows.append(quad + [123.0, -7.0])  # the signals' and energies' quadratures after
+        rows.append([*quad, 123.0, -7.0])  # the signals' and energies' quadratures after
         want.append([c, *a, *b])
     out = periodic.series(np.array(rows), M)
     np.testing.assert_allclose(out, want, rtol=0, atol=1e-13)
@@ -46,10 +46,10 @@ def test_arguments_are_checked(sys10, monkeypatch):
     """A guess of the wrong state size names both sizes and the states; an unknown backend
     names the known ones; numba asked for where it is missing says why."""
     s, x, kw = sys10
-    with pytest.raises(ValueError) as info:
+    with pytest.raises(ValueError, match="y_guess has") as info:
         periodic.periodic_states(s, x, np.zeros((2, 4)), **kw)
     assert str(info.value) == "y_guess has 4 states, the layout 3 (('V', 'q_i1', 'q_i2'))"
-    with pytest.raises(ValueError) as info:
+    with pytest.raises(ValueError, match="backend") as info:
         periodic.periodic_states(s, x, np.zeros((2, 3)), backend="fortran", **kw)
     assert str(info.value) == "backend 'fortran' is not one of ('numba', 'python')"
     monkeypatch.setattr(kernel, "HAVE_NUMBA", False)
@@ -66,9 +66,12 @@ def test_the_orbit_is_the_steady_states(params_n, sys10):
     s, x, kw = sys10
     out = periodic.periodic_states(s, x, np.zeros((2, 3)), **kw)
     assert out.converged.all()
-    assert (out.residual < 1e-7).all() and (out.delta_F < 1e-7).all()
-    assert out.cycles.dtype == np.int64 and (out.cycles >= 2).all()
-    assert (out.evaluations.sum(axis=1) > out.steps).all() and (out.steps > 0).all()
+    assert (out.residual < 1e-7).all()
+    assert (out.delta_F < 1e-7).all()
+    assert out.cycles.dtype == np.int64
+    assert (out.cycles >= 2).all()
+    assert (out.evaluations.sum(axis=1) > out.steps).all()
+    assert (out.steps > 0).all()
     a_p = params_n.rubber.piston_area_m2
     for j, xj in enumerate(x):
         ss = steady_state(params_n, 10.0, xj, samples_per_cycle=8)
@@ -98,11 +101,14 @@ def test_failure_is_reported_per_lane():
     assert len(calls) == 1
     lane, row, x_lane, cycle = calls[0]
     assert (lane, x_lane) == (1, 2e-3)
-    assert type(lane) is int and type(cycle) is int and cycle >= 1
+    assert type(lane) is int
+    assert type(cycle) is int
+    assert cycle >= 1
     assert int(row[0]) == kernel.STATUS_DOMAIN
     assert row[2] <= 0.0  # the lower chamber's volume reached
     assert cycle == int(row[3])
-    assert out.converged[0] and not out.converged[1]
+    assert out.converged[0]
+    assert not out.converged[1]
 
 
 def test_sensitivity_rows_are_the_series_and_the_first_harmonics(params_n):

@@ -34,7 +34,9 @@ def dense(params_n):
 
 @pytest.fixture(scope="module")
 def dec():
-    return steady_state(load_params("kim-singh-1993-N-decoupler"), 20.0, 1e-3, samples_per_cycle=256)
+    return steady_state(
+        load_params("kim-singh-1993-N-decoupler"), 20.0, 1e-3, samples_per_cycle=256
+    )
 
 
 @pytest.fixture(scope="module")
@@ -60,8 +62,10 @@ def test_eq_34_36_quantities_from_the_harmonics_and_q(ss, dense):
     assert ss.K_N_m == h.amplitude[0] / X
     assert ss.phi_K_rad == h.phase[0]
     assert ss.F_T0_N == h.mean
-    assert ss.Q_i1_m2 == abs(ss.Q[0]) and ss.phi_qi1_rad == np.angle(ss.Q[0])
-    assert ss.Q_i2_m2 == abs(ss.Q[1]) and ss.phi_qi2_rad == np.angle(ss.Q[1])
+    assert ss.Q_i1_m2 == abs(ss.Q[0])
+    assert ss.phi_qi1_rad == np.angle(ss.Q[0])
+    assert ss.Q_i2_m2 == abs(ss.Q[1])
+    assert ss.phi_qi2_rad == np.angle(ss.Q[1])
     assert ss.Q_i1_m2 != ss.Q_i2_m2
     np.testing.assert_array_equal(ss.q_i1, ss.q["q_i1"])
     np.testing.assert_array_equal(ss.q_i2, ss.q["q_i2"])
@@ -81,9 +85,11 @@ def test_one_path_track_has_no_second_q(params_n):
     p = replace(params_n, track=params_n.track[:1])
     one = steady_state(p, F, X, samples_per_cycle=16)
     assert len(one.Q) == 1
-    assert one.Q_i2_m2 == 0.0 and one.phi_qi2_rad == 0.0
+    assert one.Q_i2_m2 == 0.0
+    assert one.phi_qi2_rad == 0.0
     d = one.to_dict()
-    assert "Q_i1_cm2" in d and "Q_i2_cm2" not in d
+    assert "Q_i1_cm2" in d
+    assert "Q_i2_cm2" not in d
     assert d["path1_name"] == "N1"
 
 
@@ -92,7 +98,8 @@ def test_p1_extremes_cover_the_samples(dense, ss):
     the integrator's steps and the samples); with 64 samples they still reach the extremes of
     4096 (the steps' extremes: within 1 %)."""
     for s in (dense, ss):
-        assert s.p1_min_pa <= s.p1.min() and s.p1_max_pa >= s.p1.max()
+        assert s.p1_min_pa <= s.p1.min()
+        assert s.p1_max_pa >= s.p1.max()
     assert dense.p1_min_pa == dense.p1.min() or dense.p1_min_pa < dense.p1.min()
     assert ss.p1_min_pa == pytest.approx(dense.p1.min(), rel=1e-2)
     assert ss.p1_max_pa == pytest.approx(dense.p1.max(), rel=1e-2)
@@ -109,7 +116,8 @@ def test_energy_identity_with_a_decoupler_and_with_gas(ss, dec, gas):
         assert s.energy_balance == (s.loop_area_J - s.dissipated_J) / s.loop_area_J
     assert dec.decoupler_loss_J > 1e-3 * dec.loop_area_J
     assert gas.gas_loss_J > 1e-3 * gas.loop_area_J
-    assert ss.decoupler_loss_J == 0.0 and ss.gas_loss_J == 0.0
+    assert ss.decoupler_loss_J == 0.0
+    assert ss.gas_loss_J == 0.0
     assert replace(ss, loop_area_J=0.0).energy_balance == 0.0  # no work: no ratio
 
 
@@ -140,7 +148,10 @@ def test_decoupler_and_gas_outputs_against_their_samples(dec, gas):
         a = getattr(s, extra)
         np.testing.assert_array_equal(th.signals[extra][:256], a[:-1])
         np.testing.assert_array_equal(th.signals[extra][256:], a)
-    assert dec.to_timehistory().metadata["model"] == "Kim & Singh (1993) Eqs. 14, 19-26 with a decoupler"
+    assert (
+        dec.to_timehistory().metadata["model"]
+        == "Kim & Singh (1993) Eqs. 14, 19-26 with a decoupler"
+    )
     assert gas.to_timehistory().metadata["model"] == (
         "Kim & Singh (1993) Eqs. 14, 19-26 with gas release (docs/gas-release.md)"
     )
@@ -162,10 +173,12 @@ def test_timehistory_tiles_whole_cycles(ss, params_n):
         for name, a in (("p1", ss.p1), ("p2", ss.p2), ("V1", ss.V1), ("V2", ss.V2),
                         ("q_i1", ss.q_i1), ("q_i2", ss.q_i2)):  # fmt: skip
             np.testing.assert_array_equal(th.signals[name][k * n_s : (k + 1) * n_s], a[:-1])
-    assert th.F_T[-1] == ss.F_T[-1] and th.signals["p1"][-1] == ss.p1[-1]
+    assert th.F_T[-1] == ss.F_T[-1]
+    assert th.signals["p1"][-1] == ss.p1[-1]
     assert set(th.signals) == {"p1", "p2", "V1", "V2", "q_i1", "q_i2"}
     assert (th.frequency_hz, th.amplitude_m) == (F, X)
-    assert th.source == "predicted" and th.channel == "N"
+    assert th.source == "predicted"
+    assert th.channel == "N"
     assert th.preload_n == params_n.operating.preload_N
     assert th.metadata == {"params": "kim-singh-1993-N",
                            "model": "Kim & Singh (1993) Eqs. 14, 19-26",
@@ -188,7 +201,8 @@ def test_to_dict_summary_and_repr_in_their_units(ss):
     d = json.loads(json.dumps(ss.to_dict(), allow_nan=False))
     h = ss.harmonics
     assert d["params"] == "kim-singh-1993-N"
-    assert d["frequency_Hz"] == F and d["amplitude_mm"] == pytest.approx(0.8, rel=1e-15)
+    assert d["frequency_Hz"] == F
+    assert d["amplitude_mm"] == pytest.approx(0.8, rel=1e-15)
     assert d["equilibrium"] == ss.equilibrium.to_dict()
     assert d["F_T0_N"] == ss.F_T0_N
     assert [e["m"] for e in d["harmonics"]] == [1, 2, 3, 4, 5]
@@ -199,7 +213,8 @@ def test_to_dict_summary_and_repr_in_their_units(ss):
     assert d["phi_K_deg"] == pytest.approx(np.degrees(ss.phi_K_rad), rel=1e-15)
     assert d["p1_min_kPa"] == pytest.approx(ss.p1_min_pa / 1e3, rel=1e-15)
     assert d["p1_max_kPa"] == pytest.approx(ss.p1_max_pa / 1e3, rel=1e-15)
-    assert d["loop_area_J"] == ss.loop_area_J and d["dissipated_J"] == ss.dissipated_J
+    assert d["loop_area_J"] == ss.loop_area_J
+    assert d["dissipated_J"] == ss.dissipated_J
     assert d["convergence"] == {"converged": True, "cycles": ss.cycles, "delta_F": ss.delta_F,
                                 "residual": ss.residual, "tol": 1e-7,
                                 "steps_per_cycle": ss.steps_per_cycle}  # fmt: skip
@@ -207,7 +222,8 @@ def test_to_dict_summary_and_repr_in_their_units(ss):
         assert d[f"path{j + 1}_name"] == name
         assert d[f"Q_i{j + 1}_cm2"] == pytest.approx(abs(ss.Q[j]) * 1e4, rel=1e-15)
         assert d[f"phi_qi{j + 1}_deg"] == pytest.approx(np.degrees(np.angle(ss.Q[j])), rel=1e-15)
-    assert "X_d_mm" not in d and "gas_mean_cc" not in d
+    assert "X_d_mm" not in d
+    assert "gas_mean_cc" not in d
     lines = ss.summary().splitlines()
     assert lines[0] == "steady state of kim-singh-1993-N at f = 12 Hz, X = 0.8 mm"
     assert lines[1] == f"  F_T0 = {ss.F_T0_N:.4g} N (mean, Eq. 28)"
@@ -243,7 +259,8 @@ def test_to_dict_summary_and_repr_in_their_units(ss):
 
 def test_small_helpers():
     """JSON-safe numbers (inf and NaN: None); the channel code shared by the path names."""
-    assert _finite_or_none(np.inf) is None and _finite_or_none(np.nan) is None
+    assert _finite_or_none(np.inf) is None
+    assert _finite_or_none(np.nan) is None
     assert _finite_or_none(2.5) == 2.5
     assert _channel_code(("N1", "N2")) == "N"
     assert _channel_code(("A1",)) == "A"
@@ -277,4 +294,5 @@ def test_arguments_messages_and_given_equilibrium(params_n, params_a):
     msgs = [str(w.message) for w in rec if issubclass(w.category, RangeWarning)]
     assert len(msgs) == len(set(msgs))
     a1 = [m for m in msgs if "path A1" in m]
-    assert len(a1) == 1 and a1[0].endswith("(track.paths.0.flow_range_lpm)")
+    assert len(a1) == 1
+    assert a1[0].endswith("(track.paths.0.flow_range_lpm)")

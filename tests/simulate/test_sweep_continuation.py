@@ -54,7 +54,7 @@ def test_argument_messages(params_n):
                       ([5.0], [np.inf], finite), ([0.0, 5.0], [1e-3], positive),
                       ([5.0], [1e-3, 0.0], positive), ([-5.0], [1e-3], positive),
                       ([5.0], [-1e-3], positive)):  # fmt: skip
-        with pytest.raises(ValueError) as info:
+        with pytest.raises(ValueError, match="frequencies and amplitudes must") as info:
             sweep(params_n, f, x)
         assert str(info.value) == msg, (f, x)
     with pytest.raises(ValueError, match=r"^on_failure must be 'flag' or 'raise', got 'skip'$"):
@@ -70,7 +70,8 @@ def test_frequencies_sorted_once_amplitudes_as_given(spied):
     assert [c[0] for c in calls["split"]] == F.tolist()
     assert r.converged.all()
     assert r.status_counts() == {"ok": 12, "not-converged": 0, "failed": 0}
-    assert (r.delta_F < r.tol).all() and r.tol == 1e-7
+    assert (r.delta_F < r.tol).all()
+    assert r.tol == 1e-7
     assert r.threads == 1  # a small map: serial
     assert r.seconds > 0
 
@@ -93,8 +94,10 @@ def test_every_point_is_the_single_point_steady_state(params_n, spied):
             # by up to 0.3 % at 5 Hz, 1 mm (seen): 1 % allowed (min and max swapped: 30 %)
             assert r.p1_min[i, j] == pytest.approx(ss.p1_min_pa, rel=1e-2)
             assert r.p1_max[i, j] == pytest.approx(ss.p1_max_pa, rel=1e-2)
-            assert r.cycles[i, j] >= 1 and r.steps[i, j] > 20
-            assert (r.evaluations[i, j] >= 0).all() and r.evaluations[i, j].sum() > r.steps[i, j]
+            assert r.cycles[i, j] >= 1
+            assert r.steps[i, j] > 20
+            assert (r.evaluations[i, j] >= 0).all()
+            assert r.evaluations[i, j].sum() > r.steps[i, j]
 
 
 def test_each_frequency_starts_from_the_cubic_extrapolation(params_n, spied):
@@ -103,7 +106,7 @@ def test_each_frequency_starts_from_the_cubic_extrapolation(params_n, spied):
     at θ = 0 (to the solvers' tol in the scaling A_p X, A_p X ω: 1e-5 of it allowed); the first
     frequency starts from rest with the default first step; each later one with the steps the
     previous frequency proposed."""
-    r, calls = spied
+    _r, calls = spied
     order = sweep_module.PREDICTOR_ORDER
     a_p = params_n.rubber.piston_area_m2
     starts = {}
@@ -123,9 +126,11 @@ def test_each_frequency_starts_from_the_cubic_extrapolation(params_n, spied):
             for j in range(len(X)):
                 y, scale = starts[i_k, j]
                 assert np.max(np.abs(yk[j] - y) / scale) < 1e-5, (i, k, j)
-        freq, guess, h, parts = calls["split"][i]
+        _freq, guess, h, _parts = calls["split"][i]
         if i == 0:
-            assert out is None and guess is None and h is None
+            assert out is None
+            assert guess is None
+            assert h is None
             continue
         np.testing.assert_array_equal(guess, out)
         prev_parts = calls["split"][i - 1][3]
@@ -181,7 +186,8 @@ def test_progress_bar_counts_the_frequencies(params_n, monkeypatch):
     (bar,) = bars
     assert bar.kw == {"total": 2, "unit": "freq", "desc": "sweep kim-singh-1993-N",
                       "leave": False}  # fmt: skip
-    assert bar.n == 2 and bar.closed
+    assert bar.n == 2
+    assert bar.closed
     sweep(params_n, [6.0], [1e-3])
     assert len(bars) == 1  # progress off: no bar
 
@@ -193,12 +199,14 @@ def test_options_reach_the_solver(params_n):
     f, x = [8.0, 10.0], [0.5e-3]
     loose = sweep(params_n, f, x, tol=1e-5)
     tight = sweep(params_n, f, x, rtol=1e-10)
-    assert loose.tol == 1e-5 and loose.converged.all()
+    assert loose.tol == 1e-5
+    assert loose.converged.all()
     assert (tight.steps > loose.steps).all()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         one = sweep(params_n, f, x, max_cycles=1)
-    assert (one.cycles == 1).all() and not one.converged.any()
+    assert (one.cycles == 1).all()
+    assert not one.converged.any()
     ex = sweep(params_n, [8.0], x, equilibrium_method="exact")
     assert ex.equilibrium.V2_m3 == equilibrium(params_n, "exact").V2_m3
 
@@ -231,9 +239,9 @@ def _watch_split(mp, pool_seen=None):
 
 
 def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
-    """The stiff rubber (5 Hz, 2 mm leaves V2's domain; 20 Hz, 2 mm does not): the next frequency starts that lane
-    from rest with the default first step 2π/256 (the others from their solutions); a first
-    frequency with no result at all leaves the continuation empty, so the next one starts
+    """The stiff rubber (5 Hz, 2 mm leaves V2's domain; 20 Hz, 2 mm does not): the next
+    frequency starts that lane from rest with the default first step 2π/256 (the others from
+    their solutions); a first frequency with no result at all leaves the continuation empty, so the next one starts
     from rest, and the map keeps its other points."""
     stiff = load_params("kim-singh-1993-N").with_values({"rubber.stiffness_N_m": 6e5})
     with pytest.MonkeyPatch.context() as mp, warnings.catch_warnings():
@@ -241,11 +249,13 @@ def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
         calls = _watch_split(mp)
         r = sweep(stiff, [5.0, 20.0], [0.5e-3, 2e-3])
         (_f0, g0, h0, _p0), (_f1, g1, h1, _p1) = calls
-        assert g0 is None and h0 is None
+        assert g0 is None
+        assert h0 is None
         assert r.failed.tolist() == [[False, True], [False, False]]
         np.testing.assert_array_equal(g1[1], np.zeros(3))  # the failed lane: rest
         assert np.abs(g1[0]).max() > 0  # the good lane: its periodic state (extrapolated)
-        assert h1[1] == 2 * np.pi / 256 and h1[0] != h1[1]
+        assert h1[1] == 2 * np.pi / 256
+        assert h1[0] != h1[1]
         calls.clear()
         r2 = sweep(stiff, [5.0, 20.0], [2e-3])
         assert r2.failed.tolist() == [[True], [False]]
@@ -269,6 +279,7 @@ def test_a_frequency_is_split_after_a_long_one(params_n):
     split = [c[3] for c in calls]
     want = [False] + [int(serial.steps[i - 1].sum()) >= THREADS_MIN_STEPS for i in (1, 2)]
     assert split == want
-    assert any(want) and not all(want[1:])  # (the map has both cases)
+    assert any(want)
+    assert not all(want[1:])
     assert r.threads == (2 if any(want) else 1)
     np.testing.assert_array_equal(r.K, serial.K)

@@ -52,13 +52,15 @@ def test_a_bad_lane_fails_alone_the_other_is_its_single_solution(stiff):
     parts = solve_points(p, eq, 5.0, X, None, None, "flag", SOLVER)
     assert [lanes.tolist() for lanes, _s, _r in parts] == [[0], [1]]
     (_l0, sol, r0), (_l1, bad, reason) = parts
-    assert r0 is None and bad is None
+    assert r0 is None
+    assert bad is None
     ref = _alone(p, eq, 5.0, 0.5e-3)
     np.testing.assert_array_equal(sol.K, ref.K)
     np.testing.assert_array_equal(sol.y0, ref.y0)
     assert reason.startswith("the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0")
     assert "f = 5 Hz, X = 2 mm" in reason
-    assert "\n" not in reason and "  " not in reason
+    assert "\n" not in reason
+    assert "  " not in reason
     with pytest.raises(DomainError, match="V2 > 0 only"):
         solve_points(p, eq, 5.0, X, None, None, "raise", SOLVER)
     with pytest.raises(DomainError, match="V2 > 0 only"):
@@ -76,7 +78,8 @@ def test_a_bad_predicted_start_falls_back_to_rest(stiff, params_n):
     guess[1, 0] = 2 * eq.V2_m3  # lane 1: V2 = V̄2 − V < 0
     h = np.array([1e-3, 2e-3])
     parts = solve_points(p, eq, f, X, guess, h, "flag", SOLVER)
-    assert len(parts) == 2 and all(s is not None for _l, s, _r in parts)
+    assert len(parts) == 2
+    assert all(s is not None for _l, s, _r in parts)
     good = _alone(p, eq, f, X[0], y_guess=guess[:1], h0=h[:1])
     rest = _alone(p, eq, f, X[1])
     np.testing.assert_array_equal(parts[0][1].y0, good.y0)
@@ -84,7 +87,7 @@ def test_a_bad_predicted_start_falls_back_to_rest(stiff, params_n):
     np.testing.assert_array_equal(parts[1][1].y0, rest.y0)
     np.testing.assert_array_equal(parts[1][1].evaluations, rest.evaluations)
     # one amplitude: no joint call, the start and steps as given
-    (lanes, one, _r), = solve_points(p, eq, f, X[:1], guess[:1], h[:1], "flag", SOLVER)
+    ((lanes, one, _r),) = solve_points(p, eq, f, X[:1], guess[:1], h[:1], "flag", SOLVER)
     assert lanes.tolist() == [0]
     np.testing.assert_array_equal(one.evaluations, good.evaluations)
     with pytest.raises(DomainError):
@@ -105,8 +108,10 @@ def test_reasons_of_other_errors_name_their_type(monkeypatch, params_n):
 
         monkeypatch.setattr(points, "solve_frequency", boom)
         parts = solve_points(params_n, eq, 5.0, X, np.zeros((2, 3)), None, "flag", SOLVER)
-        assert [(lanes.tolist(), s, r) for lanes, s, r in parts] == [([0], None, want),
-                                                                     ([1], None, want)]
+        assert [(lanes.tolist(), s, r) for lanes, s, r in parts] == [
+            ([0], None, want),
+            ([1], None, want),
+        ]
     monkeypatch.setattr(points, "solve_frequency", lambda *a, **k: 1 / 0)
     assert solve_points(params_n, eq, 5.0, X[:1], None, None, "flag", SOLVER)[0][2] == (
         "ZeroDivisionError: division by zero"
@@ -174,7 +179,8 @@ def test_thread_rules_at_their_bounds(monkeypatch):
     assert sweep_threads(None, n // 2 - 1, 2, "numba") == 1  # one point short
     assert sweep_threads(None, n, 1, "numba") == 1  # one amplitude: nothing to split
     assert sweep_threads(5, 1, 4, "numba") == 4
-    assert sweep_threads(2.0, 1, 4, "numba") == 2 and isinstance(sweep_threads(2.0, 1, 4, "numba"), int)
+    assert sweep_threads(2.0, 1, 4, "numba") == 2
+    assert isinstance(sweep_threads(2.0, 1, 4, "numba"), int)
     monkeypatch.setattr(os, "cpu_count", lambda: None)  # unknown: one core
     assert sweep_threads(None, n, 2, "numba") == 1
     monkeypatch.setattr(os, "cpu_count", lambda: 3)
@@ -185,8 +191,10 @@ def test_thread_rules_at_their_bounds(monkeypatch):
     assert threads_pay(1, [0])  # asked for (even one thread): always
     monkeypatch.setenv("HYDROMOUNT_THREADS", "2")
     assert threads_pay(None, None)
-    assert not compiled_pays(1, 1, 1) and compiled_pays(2, 1, 1)
-    assert not compiled_pays(1, 1, n - 1) and compiled_pays(1, 1, n)
+    assert not compiled_pays(1, 1, 1)
+    assert compiled_pays(2, 1, 1)
+    assert not compiled_pays(1, 1, n - 1)
+    assert compiled_pays(1, 1, n)
 
 
 def _status_result(status, delta, cycles):

@@ -90,7 +90,8 @@ def test_values_are_frequency_major_rows_of_the_grids():
                 # (numpy's and Python's modulus differ in the last bit)
                 np.testing.assert_allclose(v[f"Q_i{p}"][row], abs(q), rtol=1e-15)
                 np.testing.assert_allclose(v[f"phi_qi{p}"][row], np.angle(q), rtol=1e-15)
-    assert "X_d" not in v and "gas_mean" not in v
+    assert "X_d" not in v
+    assert "gas_mean" not in v
 
 
 def test_one_path_has_a_zero_second_path_and_optional_columns_appear():
@@ -162,7 +163,8 @@ def test_to_pandas_columns_are_the_csv_units():
     df = r.to_pandas()
     assert list(df.columns) == ["frequency [Hz]", "amplitude [mm]", "K [N/mm]", "phi_K [deg]",
                                 "F_T0 [N]", "Q_i1 [cm^2]", "phi_qi1 [deg]", "Q_i2 [cm^2]",
-                                "phi_qi2 [deg]", "p1_min [kPa]", "p1_max [kPa]", "X_d [mm]"]  # fmt: skip
+                                "phi_qi2 [deg]", "p1_min [kPa]", "p1_max [kPa]",
+                                "X_d [mm]"]  # fmt: skip
     np.testing.assert_allclose(df["K [N/mm]"], r.K.ravel() / 1e3, rtol=1e-12)
     np.testing.assert_allclose(df["phi_K [deg]"], np.degrees(r.phi_K.ravel()), rtol=1e-12)
     np.testing.assert_allclose(df["amplitude [mm]"], [0.5, 2.0] * 3, rtol=1e-12)
@@ -196,8 +198,7 @@ def test_to_dict_and_summary_against_the_arrays():
         "1 failed; peak loss angle 80.00 deg at 10 Hz, X = 2 mm"
     )
     assert repr(r) == (
-        "SweepResult(params='code-x', frequencies=3, amplitudes_mm=(0.5, 2), "
-        "converged='4 of 6')"
+        "SweepResult(params='code-x', frequencies=3, amplitudes_mm=(0.5, 2), converged='4 of 6')"
     )
 
 
@@ -221,7 +222,8 @@ def test_a_map_without_results_says_so():
     assert s.endswith("; 0 ok, 0 not-converged, 6 failed; peak loss angle none (no point has a "
                       "result)")  # fmt: skip
     f, phi = r.peak_loss_angle()
-    assert f == 5.0 and np.isnan(phi)
+    assert f == 5.0
+    assert np.isnan(phi)
 
 
 def test_peak_loss_angle_is_the_argmax_of_its_column():
@@ -274,5 +276,6 @@ def test_predictor_is_exact_lagrange_extrapolation():
     np.testing.assert_array_equal(_predict([4.0], [ys[0]], 11.0), ys[0])
     lin = _predict(fs[:2], ys[:2], 11.0)
     np.testing.assert_allclose(lin, ys[0] + (ys[1] - ys[0]) * (11.0 - 4.0) / 1.5, rtol=1e-12)
-    with pytest.raises(ValueError):  # fewer frequencies than states: a caller's slip, refused
+    # fewer frequencies than states: a caller's slip, refused
+    with pytest.raises(ValueError, match="zip"):
         _predict(fs[:2], ys[:3], 11.0)
