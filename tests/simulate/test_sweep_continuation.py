@@ -241,8 +241,8 @@ def _watch_split(mp, pool_seen=None):
 def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
     """The stiff rubber (5 Hz, 2 mm leaves V2's domain; 20 Hz, 2 mm does not): the next
     frequency starts that lane from rest with the default first step 2π/256 (the others from
-    their solutions); a first frequency with no result at all leaves the continuation empty, so the next one starts
-    from rest, and the map keeps its other points."""
+    their solutions); a first frequency with no result at all leaves the continuation empty,
+    so the next one starts from rest, and the map keeps its other points."""
     stiff = load_params("kim-singh-1993-N").with_values({"rubber.stiffness_N_m": 6e5})
     with pytest.MonkeyPatch.context() as mp, warnings.catch_warnings():
         warnings.simplefilter("ignore")
