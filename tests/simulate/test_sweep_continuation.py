@@ -211,6 +211,17 @@ def test_options_reach_the_solver(params_n):
     assert ex.equilibrium.V2_m3 == equilibrium(params_n, "exact").V2_m3
 
 
+def test_decoupler_column():
+    """With a decoupler: X_d is the single point's plate amplitude (both converged to tol 1e-7:
+    1e-5), and a column of the table."""
+    p = load_params("kim-singh-1993-N-decoupler")
+    r = sweep(p, [20.0], [1e-3])
+    assert r.gas_mean is None
+    ss = steady_state(p, 20.0, 1e-3, samples_per_cycle=16)
+    assert r.X_d[0, 0] == pytest.approx(ss.X_d_m, rel=1e-5)
+    assert r.values["X_d"][0] == r.X_d[0, 0]
+
+
 def test_gas_model_columns_and_vapour_pressure():
     """With [upper_chamber.gas]: the sweep's gas_mean is the single point's mean free air, and
     the cavitation threshold is the gas section's vapour pressure (set here to 9 kPa)."""
@@ -231,7 +242,8 @@ def _watch_split(mp, pool_seen=None):
 
     def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
         calls.append((frequency_hz, None if guess is None else np.array(guess),
-                      None if h is None else np.array(h), pool is not None))  # fmt: skip
+                      None if h is None else np.array(h), pool is not None, dict(solver),
+                      threads))  # fmt: skip
         return split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads)
 
     mp.setattr(sweep_module, "solve_split", spy)
@@ -248,7 +260,7 @@ def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
         warnings.simplefilter("ignore")
         calls = _watch_split(mp)
         r = sweep(stiff, [5.0, 20.0], [0.5e-3, 2e-3])
-        (_f0, g0, h0, _p0), (_f1, g1, h1, _p1) = calls
+        (_f0, g0, h0, *_), (_f1, g1, h1, *_) = calls
         assert g0 is None
         assert h0 is None
         assert r.failed.tolist() == [[False, True], [False, False]]
@@ -283,3 +295,16 @@ def test_a_frequency_is_split_after_a_long_one(params_n):
     assert not all(want[1:])
     assert r.threads == (2 if any(want) else 1)
     np.testing.assert_array_equal(r.K, serial.K)
+    # on two threads the Newton iteration runs compiled (only it releases the GIL); Newton's
+    # matrix is kept between cycles (Broyden) in a sweep; the caller's options as given
+    for c in calls:
+        assert c[5] == 2
+        assert c[4] == {"harmonics": 5, "tol": 1e-7, "rtol": 1e-8, "max_cycles": 60,
+                        "backend": None, "reuse": True, "compiled": True}  # fmt: skip
+    with pytest.MonkeyPatch.context() as mp:
+        calls = _watch_split(mp)
+        sweep(params_n, f[:1], x, harmonics=3, tol=1e-6, rtol=1e-9, max_cycles=40,
+              backend="numba")  # fmt: skip
+    assert calls[0][4] == {"harmonics": 3, "tol": 1e-6, "rtol": 1e-9, "max_cycles": 40,
+                           "backend": "numba", "reuse": True, "compiled": False}  # fmt: skip
+    assert calls[0][5] == 1
