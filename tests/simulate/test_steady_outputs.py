@@ -296,3 +296,24 @@ def test_arguments_messages_and_given_equilibrium(params_n, params_a):
     a1 = [m for m in msgs if "path A1" in m]
     assert len(a1) == 1
     assert a1[0].endswith("(track.paths.0.flow_range_lpm)")
+
+
+def test_fields_from_the_parameter_set(ss, params_n):
+    """The state carries its set's name, p_atm, preload and path names, and x = X sin ωt on the
+    stored times; the convergence fields are the solver's (converged below tol)."""
+    assert ss.params_name == "kim-singh-1993-N"
+    assert ss.p_atm_pa == params_n.operating.p_atm_pa
+    assert ss.preload_n == params_n.operating.preload_N
+    assert ss.path_names == ("N1", "N2")
+    assert type(ss.frequency_hz) is float
+    assert type(ss.amplitude_m) is float
+    np.testing.assert_allclose(ss.x, X * np.sin(2 * np.pi * F * ss.t), rtol=0, atol=1e-18)
+    assert ss.t[0] == 0.0
+    assert ss.t[-1] == pytest.approx(1 / F, rel=1e-12)
+    assert ss.converged is True
+    assert ss.tol == 1e-7
+    assert ss.delta_F < ss.tol
+    assert ss.residual < ss.tol
+    assert type(ss.cycles) is int
+    assert type(ss.steps_per_cycle) is int
+    assert ss.steps_per_cycle > 20
