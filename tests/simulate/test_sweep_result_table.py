@@ -279,3 +279,19 @@ def test_predictor_is_exact_lagrange_extrapolation():
     # fewer frequencies than states: a caller's slip, refused
     with pytest.raises(ValueError, match="zip"):
         _predict(fs[:2], ys[:3], 11.0)
+
+
+def test_plot_overlays_this_sweep_and_the_others(monkeypatch, tmp_path):
+    """plot(path, others, labels): one figure of this sweep first, then the others, with the
+    labels, drawn by plots.plot_sweep_results (recorded here, not drawn)."""
+    import hydromount.simulate.plots as plots
+
+    drawn = []
+    monkeypatch.setattr(plots, "plot_sweep_results", lambda *a: drawn.append(a) or "fig")
+    r, o = _result(), _result(J=1)
+    assert r.plot(tmp_path / "k.png", others=(o,), labels=["a", "b"]) == "fig"
+    assert r.plot() == "fig"
+    (res1, path1, lab1), (res2, path2, lab2) = drawn
+    assert res1[0] is r and res1[1] is o and len(res1) == 2
+    assert (path1, lab1) == (tmp_path / "k.png", ["a", "b"])
+    assert len(res2) == 1 and res2[0] is r and path2 is None and lab2 is None
