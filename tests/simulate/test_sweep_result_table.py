@@ -292,6 +292,11 @@ def test_plot_overlays_this_sweep_and_the_others(monkeypatch, tmp_path):
     assert r.plot(tmp_path / "k.png", others=(o,), labels=["a", "b"]) == "fig"
     assert r.plot() == "fig"
     (res1, path1, lab1), (res2, path2, lab2) = drawn
-    assert res1[0] is r and res1[1] is o and len(res1) == 2
+    assert res1[0] is r
+    assert res1[1] is o
+    assert len(res1) == 2
     assert (path1, lab1) == (tmp_path / "k.png", ["a", "b"])
-    assert len(res2) == 1 and res2[0] is r and path2 is None and lab2 is None
+    assert len(res2) == 1
+    assert res2[0] is r
+    assert path2 is None
+    assert lab2 is None
