@@ -3,14 +3,16 @@ rest), and the continuation it promises (each frequency starts from the cubic ex
 the previous four frequencies' periodic states, with their step sizes)."""
 
 import importlib
+import time
 import warnings
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from hydromount.datasets import load_params
 from hydromount.errors import RangeWarning
-from hydromount.simulate import equilibrium, steady_state, sweep
+from hydromount.simulate import equilibrium, kernel, steady_state, sweep
 from hydromount.simulate.model import system
 
 sweep_module = importlib.import_module("hydromount.simulate.sweep")
@@ -190,6 +192,8 @@ def test_progress_bar_counts_the_frequencies(params_n, monkeypatch):
     assert bar.closed
     sweep(params_n, [6.0], [1e-3])
     assert len(bars) == 1  # progress off: no bar
+    sweep(replace(params_n, name=None), [6.0], [1e-3], progress=True)
+    assert bars[1].kw["desc"] == "sweep"  # an unnamed set
 
 
 def test_options_reach_the_solver(params_n):
@@ -197,7 +201,16 @@ def test_options_reach_the_solver(params_n):
     a tighter rtol takes more steps per cycle (the step control's tolerance); one cycle is too
     few to converge; the 'exact' static state is the one used."""
     f, x = [8.0, 10.0], [0.5e-3]
-    loose = sweep(params_n, f, x, tol=1e-5)
+    asked = []
+    with pytest.MonkeyPatch.context() as mp:
+        threads = sweep_module.sweep_threads
+        mp.setattr(sweep_module, "sweep_threads", lambda *a: asked.append(a) or threads(*a))
+        t0 = time.perf_counter()
+        loose = sweep(params_n, f, x, tol=1e-5)
+        wall = time.perf_counter() - t0
+    # the thread rule sees the map's size and the backend that will run (numba by default)
+    assert asked == [(None, 2, 1, kernel.default_backend())]
+    assert 0 < loose.seconds <= wall  # the sweep's own wall time
     tight = sweep(params_n, f, x, rtol=1e-10)
     assert loose.tol == 1e-5
     assert loose.converged.all()
