@@ -8,7 +8,7 @@ import pytest
 from hydromount.datasets import load_params
 from hydromount.simulate import equilibrium, kernel, periodic, steady_state
 from hydromount.simulate.model import system
-from hydromount.simulate.solve import force_scale
+from hydromount.simulate.solve import force_scale, solve_frequency
 
 
 def test_series_of_known_quadratures():
@@ -68,7 +68,11 @@ def test_the_orbit_is_the_steady_states(params_n, sys10):
     assert out.converged.all()
     assert (out.residual < 1e-7).all()
     assert (out.delta_F < 1e-7).all()
+    # the fields' types (PeriodicOut): counts are integers, converged is a bool per lane
     assert out.cycles.dtype == np.int64
+    assert out.steps.dtype == np.int64
+    assert out.evaluations.dtype == np.int64
+    assert out.converged.dtype == bool
     assert (out.cycles >= 2).all()
     assert (out.evaluations.sum(axis=1) > out.steps).all()
     assert (out.steps > 0).all()
@@ -81,9 +85,25 @@ def test_the_orbit_is_the_steady_states(params_n, sys10):
         # F_T's series from the quadratures: K of the steady state (1e-6)
         c = periodic.series(out.quad[j], 5)[0]
         assert np.hypot(c[1], c[6]) / xj == pytest.approx(ss.K_N_m, rel=1e-6)
+    # the defaults (no reuse: a monodromy matrix each cycle) are the single point's solver:
+    # the same numbers as solve_frequency's, which steady_state runs
+    ref = solve_frequency(params_n, equilibrium(params_n), 10.0, x)
+    np.testing.assert_array_equal(out.y0, ref.y0)
+    np.testing.assert_array_equal(out.evaluations, ref.evaluations)
     same = periodic.periodic_states(s, x, np.zeros((2, 3)), h0=np.full(2, 2 * np.pi / 256), **kw)
     np.testing.assert_array_equal(same.y0, out.y0)
     np.testing.assert_array_equal(same.evaluations, out.evaluations)
+
+
+def test_at_most_60_cycles_by_default(sys10):
+    """A tolerance no orbit meets (0: the cycles repeat to the last bit at best): the iteration stops after the default 60 cycles,
+    not converged, with the last changes measured (finite)."""
+    s, x, kw = sys10
+    out = periodic.periodic_states(s, x[:1], np.zeros((1, 3)), tol=0.0, **kw)
+    assert out.cycles.tolist() == [60]
+    assert not out.converged[0]
+    assert np.isfinite(out.delta_F[0])
+    assert np.isfinite(out.residual[0])
 
 
 def test_failure_is_reported_per_lane():
