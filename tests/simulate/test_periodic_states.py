@@ -96,8 +96,8 @@ def test_the_orbit_is_the_steady_states(params_n, sys10):
 
 
 def test_at_most_60_cycles_by_default(sys10):
-    """A tolerance no orbit meets (0: the cycles repeat to the last bit at best): the iteration stops after the default 60 cycles,
-    not converged, with the last changes measured (finite)."""
+    """A tolerance no orbit meets (0: the cycles repeat to the last bit at best): the
+    iteration stops after the default 60 cycles, not converged, the last changes finite."""
     s, x, kw = sys10
     out = periodic.periodic_states(s, x[:1], np.zeros((1, 3)), tol=0.0, **kw)
     assert out.cycles.tolist() == [60]
