@@ -317,3 +317,14 @@ def test_fields_from_the_parameter_set(ss, params_n):
     assert type(ss.cycles) is int
     assert type(ss.steps_per_cycle) is int
     assert ss.steps_per_cycle > 20
+
+
+def test_defaults_low_frequency_and_60_cycles(params_n):
+    """Any f > 0 is a test point (0.5 Hz: below 1 Hz too); without max_cycles at most 60
+    cycles are integrated (tol 0 is never met), said by a ConvergenceWarning."""
+    low = steady_state(params_n, 0.5, 1e-3, samples_per_cycle=8)
+    assert low.converged
+    with pytest.warns(ConvergenceWarning, match="in 60 cycles"):
+        nc = steady_state(params_n, 12.0, 0.8e-3, tol=0.0, samples_per_cycle=8)
+    assert nc.cycles == 60
+    assert not nc.converged
