@@ -92,6 +92,14 @@ def test_a_bad_predicted_start_falls_back_to_rest(stiff, params_n):
     np.testing.assert_array_equal(one.evaluations, good.evaluations)
     with pytest.raises(DomainError):
         solve_points(p, eq, f, X[1:], guess[1:], h[1:], "raise", SOLVER)
+    # from rest (no start to continue from), a point starts as a first frequency does: with
+    # the default first step, whatever steps are passed
+    ((_l, fresh, _r),) = solve_points(p, eq, f, X[1:], None, h[1:], "flag", SOLVER)
+    np.testing.assert_array_equal(fresh.evaluations, rest.evaluations)
+    # two amplitudes that both succeed: one joint call (one part holding both lanes)
+    ((lanes, both, _r),) = solve_points(p, eq, f, X, None, None, "flag", SOLVER)
+    assert lanes.tolist() == [0, 1]
+    np.testing.assert_array_equal(both.K, ref.K)
 
 
 def test_reasons_of_other_errors_name_their_type(monkeypatch, params_n):
@@ -145,6 +153,8 @@ def test_split_parts_interleave_and_match_the_serial_lanes(params_n):
         parts = solve_split(params_n, eq, 10.0, x, sol.y0, np.full(5, 0.01), "flag", SOLVER,
                             pool, 3)  # fmt: skip
         one_thread = solve_split(params_n, eq, 10.0, x, None, None, "flag", SOLVER, pool, 1)
+        two = solve_split(params_n, eq, 10.0, x, None, None, "flag", SOLVER, pool, 2)
+    assert [lanes.tolist() for lanes, _s, _r in two] == [[0, 2, 4], [1, 3]]
     assert [lanes.tolist() for lanes, _s, _r in parts] == [[0, 3], [1, 4], [2]]
     ref = solve_frequency(params_n, eq, 10.0, x, y_guess=sol.y0, h0=np.full(5, 0.01),
                           **_at(SOLVER, 10.0))  # fmt: skip
