@@ -224,6 +224,18 @@ def test_options_reach_the_solver(params_n):
     assert ex.equilibrium.V2_m3 == equilibrium(params_n, "exact").V2_m3
 
 
+def test_grids_are_float64_whatever_the_input(params_n):
+    """Integer frequencies and float32 amplitudes: the result holds float64 SI values (the
+    amplitude is float32's 1e-3, widened), and the points are those of float64 input."""
+    r = sweep(params_n, np.array([8, 6]), np.array([1e-3], np.float32))
+    assert r.frequencies_hz.dtype == np.float64
+    assert r.frequencies_hz.tolist() == [6.0, 8.0]
+    assert r.amplitudes_m.dtype == np.float64
+    assert r.amplitudes_m[0] == float(np.float32(1e-3))
+    ref = sweep(params_n, [6.0, 8.0], [float(np.float32(1e-3))])
+    np.testing.assert_array_equal(r.K, ref.K)
+
+
 def test_decoupler_column():
     """With a decoupler: X_d is the single point's plate amplitude (both converged to tol 1e-7:
     1e-5), and a column of the table."""
@@ -321,3 +333,10 @@ def test_a_frequency_is_split_after_a_long_one(params_n):
     assert calls[0][4] == {"harmonics": 3, "tol": 1e-6, "rtol": 1e-9, "max_cycles": 40,
                            "backend": "numba", "reuse": True, "compiled": False}  # fmt: skip
     assert calls[0][5] == 1
+    # two threads available but no frequency long enough to split: the result says one
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(sweep_module, "sweep_threads", lambda *a: 2)
+        calls = _watch_split(mp)
+        short = sweep(params_n, [10.0, 20.0], x)  # ~370 and ~300 steps
+    assert [c[3] for c in calls] == [False, False]
+    assert short.threads == 1
