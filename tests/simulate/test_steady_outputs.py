@@ -184,6 +184,9 @@ def test_timehistory_tiles_whole_cycles(ss, params_n):
                            "model": "Kim & Singh (1993) Eqs. 14, 19-26",
                            "generator": "hydromount simulate"}  # fmt: skip
     assert len(ss.to_timehistory(cycles=0).t) == n_s + 1
+    assert len(ss.to_timehistory().t) == n_s + 1  # one cycle by default
+    # paths of no common channel code: the channel is the set's name
+    assert replace(ss, path_names=("N1", "A1")).to_timehistory().channel == "kim-singh-1993-N"
     one = ss.to_timehistory(samples_per_cycle=n_s)
     np.testing.assert_array_equal(one.F_T, ss.F_T)
     re = ss.to_timehistory(samples_per_cycle=32)
