@@ -331,3 +331,16 @@ def test_defaults_low_frequency_and_60_cycles(params_n):
         nc = steady_state(params_n, 12.0, 0.8e-3, tol=0.0, samples_per_cycle=8)
     assert nc.cycles == 60
     assert not nc.converged
+
+
+def test_plot_draws_this_state_to_the_path(ss, monkeypatch, tmp_path):
+    """plot(path): plots.plot_steady_state of this state and that path (recorded, not drawn)."""
+    import hydromount.simulate.plots as plots
+
+    drawn = []
+    monkeypatch.setattr(plots, "plot_steady_state", lambda *a: drawn.append(a) or "fig")
+    assert ss.plot(tmp_path / "f.png") == "fig"
+    assert ss.plot() == "fig"
+    assert drawn[0][0] is ss
+    assert drawn[0][1] == tmp_path / "f.png"
+    assert drawn[1] == (ss, None)
