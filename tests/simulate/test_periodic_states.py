@@ -143,3 +143,19 @@ def test_sensitivity_rows_are_the_series_and_the_first_harmonics(params_n):
         want += [ql[f"{name}_sin"], ql[f"{name}_cos"]]
     assert rows.tolist() == want
     assert len(lay.signals) >= 2  # the two track flows at least
+
+
+def test_a_given_newton_matrix_spares_the_first_monodromy(sys10):
+    """With reuse and Newton's matrix given (here the converged orbit's own), the iteration
+    started on that orbit needs no variational equations; without the matrix, its first cycle
+    integrates them (the documented default); both stay on the orbit (1e-5 of A_p X scale)."""
+    s, x, kw = sys10
+    out = periodic.periodic_states(s, x, np.zeros((2, 3)), reuse=True, **kw)
+    again = periodic.periodic_states(s, x, out.y0, reuse=True, matrix=out.matrix, **kw)
+    fresh = periodic.periodic_states(s, x, out.y0, reuse=True, **kw)
+    assert again.converged.all()
+    assert fresh.converged.all()
+    assert (again.evaluations[:, 1] == 0).all()
+    assert (fresh.evaluations[:, 1] > 0).all()
+    scale = s.scales(x)
+    assert np.max(np.abs(again.y0 - out.y0) / scale) < 1e-5
