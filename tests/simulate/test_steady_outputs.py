@@ -291,6 +291,7 @@ def test_arguments_messages_and_given_equilibrium(params_n, params_a):
         f"(cycle-to-cycle change of F_T {nc.delta_F:.1e}, periodicity residual "
         f"{nc.residual:.1e}); its K and phi_K are those of the last cycle"
     )
+    assert "\n  convergence: NOT converged after 2 cycles; " in nc.summary()
     with warnings.catch_warnings(record=True) as rec:
         warnings.simplefilter("always")
         steady_state(params_a, 30.0, 1e-3, samples_per_cycle=8)
