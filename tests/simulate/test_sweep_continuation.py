@@ -71,6 +71,7 @@ def test_frequencies_sorted_once_amplitudes_as_given(spied):
     assert r.amplitudes_m.tolist() == X
     assert [c[0] for c in calls["split"]] == F.tolist()
     assert r.converged.all()
+    assert r.converged.dtype == bool  # "met tol": a bool per point
     assert r.status_counts() == {"ok": 12, "not-converged": 0, "failed": 0}
     assert (r.delta_F < r.tol).all()
     assert r.tol == 1e-7
