@@ -72,6 +72,8 @@ def test_frequencies_sorted_once_amplitudes_as_given(spied):
     assert [c[0] for c in calls["split"]] == F.tolist()
     assert r.converged.all()
     assert r.converged.dtype == bool  # "met tol": a bool per point
+    for counts in (r.cycles, r.steps, r.evaluations):  # counts: integers
+        assert counts.dtype.kind == "i"
     assert r.status_counts() == {"ok": 12, "not-converged": 0, "failed": 0}
     assert (r.delta_F < r.tol).all()
     assert r.tol == 1e-7
@@ -260,6 +262,7 @@ def test_gas_model_columns_and_vapour_pressure():
     # both converged to tol 1e-7 on the same orbit: the mean air agrees to 1e-5
     assert r.gas_mean[0, 0] == pytest.approx(ss.gas_mean_m3, rel=1e-5)
     assert r.values["gas_mean"][0] == r.gas_mean[0, 0]
+    assert r.gas_mean.dtype == np.float64
 
 
 def _watch_split(mp, pool_seen=None):
