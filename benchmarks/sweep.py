@@ -195,7 +195,7 @@ def main() -> None:
           f"{cold['cached_sweep_s']:.1f} s; the first 50 x 10 sweep after it (compiles the "
           f"Newton iteration, sweep_points.COMPILED_MIN_POINTS) {cold['first_big_sweep_s']:.1f} s, "
           f"then {cold['cached_big_sweep_s']:.1f} s")  # fmt: skip
-    sweep(params, [50.0], [1e-4])
+    sweep(params, [50.0], [1e-4, 2e-4], threads=2)  # load (or compile) the compiled iteration too
 
     # serial and two threads, alternated so that both see the same load (the numbers agree bit
     # for bit: each amplitude's integration does not depend on the other lanes of its call)
@@ -287,7 +287,7 @@ def main() -> None:
 
     dec = load_params("kim-singh-1993-N-decoupler")
     warnings.simplefilter("ignore", ConvergenceWarning)  # 2 points, printed below
-    sweep(dec, [50.0], [1e-4])  # compile (or load) the decoupler's kernel
+    sweep(dec, [50.0], [1e-4, 2e-4], threads=2)  # compile (or load) the decoupler's kernels
     t0 = time.perf_counter()
     rd = sweep(dec, FREQS, AMPS, threads=1)
     t_dec = time.perf_counter() - t0
