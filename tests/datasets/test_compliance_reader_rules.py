@@ -9,25 +9,19 @@ import math
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from reader_files import write_and_read, write_and_refuse
 
 from hydromount.datasets.compliance import read_compliance
-from hydromount.errors import InputError
 
 TOP = "# hydromount: compliance\n# chamber: lower\n"
 
 
 def _read(tmp_path, text, name="c.csv"):
-    f = tmp_path / name
-    f.write_text(text)
-    return f, read_compliance(f)
+    return write_and_read(tmp_path, text, read_compliance, name)
 
 
 def _error(tmp_path, text):
-    f = tmp_path / "c.csv"
-    f.write_text(text)
-    with pytest.raises(InputError) as info:
-        read_compliance(f)
-    return str(f), info.value
+    return write_and_refuse(tmp_path, text, read_compliance, "c.csv")
 
 
 def test_bare_numbers_take_the_documented_units(tmp_path):

@@ -6,9 +6,9 @@ expected (docs/formats.md, the ``track`` format)."""
 
 import pytest
 from numpy.testing import assert_allclose
+from reader_files import write_and_read, write_and_refuse
 
 from hydromount.datasets.track import Flowmeter, read_track
-from hydromount.errors import InputError
 
 LPM = 1e-3 / 60.0  # [m^3/s], by hand
 GAL_L = 3.785411784  # US liquid gallon [L] (231 in^3, exactly)
@@ -17,17 +17,11 @@ METERS = "# flowmeter.turbine1: 0.19..1.9 lpm\n# flowmeter.turbine2: 1.9..19 lpm
 
 
 def _read(tmp_path, text, name="t.csv"):
-    f = tmp_path / name
-    f.write_text(text)
-    return f, read_track(f)
+    return write_and_read(tmp_path, text, read_track, name)
 
 
 def _error(tmp_path, text):
-    f = tmp_path / "t.csv"
-    f.write_text(text)
-    with pytest.raises(InputError) as info:
-        read_track(f)
-    return str(f), info.value
+    return write_and_refuse(tmp_path, text, read_track, "t.csv")
 
 
 def test_range_ends_are_inside_and_beyond_them_outside(tmp_path):
