@@ -229,7 +229,9 @@ def evaluate(
     if y.shape[0] != S:
         raise ValueError(f"state has {y.shape[0]} rows, the model {S} ({s.layout.state_names})")
     shape = np.broadcast_shapes(y.shape[1:], np.shape(x), np.shape(xdot))
-    yy = np.broadcast_to(y.reshape(S, *y.shape[1:]), (S, *shape)).reshape(S, -1)
+    # the points' axes right-aligned, as numpy broadcasts: one state (S,) against n strokes
+    lead = (1,) * (len(shape) - (y.ndim - 1))
+    yy = np.broadcast_to(y.reshape(S, *lead, *y.shape[1:]), (S, *shape)).reshape(S, -1)
     xx = np.broadcast_to(np.asarray(x, float), shape).ravel()
     vv = np.broadcast_to(np.asarray(xdot, float), shape).ravel()
     n = xx.size
