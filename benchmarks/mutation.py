@@ -7,6 +7,7 @@ Run from the repository root::
     python benchmarks/mutation.py --all              # every module of [tool.mutmut] (~2 h)
     python benchmarks/mutation.py --report           # the table of the last run, no new run
     python benchmarks/mutation.py --survivors laws   # names of the mutants that survived
+    python benchmarks/mutation.py --all --sample 60  # 60 not-yet-run mutants a module, at random
 
 Modules are named by their path under ``hydromount/`` without ``.py``.  The script copies the
 repository's files into ``.mutation/`` (git-ignored) with ``[tool.mutmut]``'s ``only_mutate``
@@ -18,6 +19,12 @@ re-tests only the survivors those tests reach, and a changed module only its cha
 functions; ``--fresh`` deletes the cache.  ``cd .mutation && python -m mutmut show NAME``
 prints one mutant's diff.  (``python -m mutmut run`` from the root also works, on every
 module of ``[tool.mutmut]``, into ``mutants/``.)
+
+``--sample N`` (with ``--seed``) runs, of each chosen module, N of the mutants that have no
+verdict yet, drawn at random, instead of all of them (plus any ``--also`` name patterns, e.g. the
+mutants of a function new tests reach); the table then gives the score over the mutants tested
+and, where some are not run, the 95 % lower bound of the score without equivalents (Clopper–
+Pearson): a measured estimate for modules whose full run does not fit the time at hand.
 
 The run is niced (19) and uses ``--max-children`` workers (default 2).  The score is
 killed / (mutants − skipped − not yet run), the one mutmut prints: a mutant that no test
@@ -112,7 +119,8 @@ def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
 def table(res: dict[str, dict]) -> str:
     equivalent = _equivalent()
     head = (f"{'module':24} {'mutants':>7} {'killed':>6} {'surv.':>5} {'no test':>7} "
-            f"{'t/o':>4} {'not run':>7} {'equiv.':>6} {'score %':>7} {'w/o eq. %':>9}")  # fmt: skip
+            f"{'t/o':>4} {'not run':>7} {'equiv.':>6} {'score %':>7} {'w/o eq. %':>9} "
+            f"{'95% low':>7}")  # fmt: skip
     lines = [head, "-" * len(head)]
     tot = Counter()
     for module, row in res.items():
@@ -124,7 +132,8 @@ def table(res: dict[str, dict]) -> str:
         lines.append(
             f"{module:24} {row['mutants']:7d} {row.get('killed', 0):6d} "
             f"{row.get('survived', 0):5d} {row.get('no tests', 0):7d} {row.get('timeout', 0):4d} "
-            f"{row.get('not run', 0):7d} {eq:6d} {_pct(s):>7} {_pct(s_eq):>9}"
+            f"{row.get('not run', 0):7d} {eq:6d} {_pct(s):>7} {_pct(s_eq):>9} "
+            f"{_pct(_low(row, eq)):>7}"
         )
     if len(res) > 1:
         tested = tot["mutants"] - tot["skipped"] - tot["not run"]
@@ -134,8 +143,24 @@ def table(res: dict[str, dict]) -> str:
         lines += ["-" * len(head), f"{'all':24} {tot['mutants']:7d} {tot['killed']:6d} "
                   f"{tot['survived']:5d} {tot['no tests']:7d} {tot['timeout']:4d} "
                   f"{tot['not run']:7d} {tot['equivalent']:6d} "
-                  f"{_pct(s):>7} {_pct(s_eq):>9}"]  # fmt: skip
+                  f"{_pct(s):>7} {_pct(s_eq):>9} {_pct(_low(tot, tot['equivalent'])):>7}"]  # fmt: skip
     return "\n".join(lines)
+
+
+def _low(row, eq: int) -> float | None:
+    """Where some mutants are not run (a sample): the 95 % Clopper–Pearson lower bound of the
+    score without equivalents, as if the tested ones were a random sample [%]; else None."""
+    if not row.get("not run", 0):
+        return None
+    tested = row["mutants"] - row.get("skipped", 0) - row["not run"] - eq
+    killed = row.get("killed", 0) + row.get("timeout", 0)
+    if tested <= 0:
+        return None
+    if killed >= tested:
+        return 100.0 * 0.025 ** (1.0 / tested)
+    from scipy.stats import beta
+
+    return 100.0 * float(beta.ppf(0.025, killed, tested - killed + 1))
 
 
 def _pct(v: float | None) -> str:
@@ -170,14 +195,31 @@ def _sync(modules: list[str]) -> None:
         (WORK / "pyproject.toml").write_text(text, encoding="utf-8")
 
 
-def run(modules: list[str], max_children: int, nice: int) -> float:
-    """Run mutmut on the modules' mutants in WORK; returns the wall time [s]."""
+def sample_names(modules: list[str], n: int, seed: int) -> list[str]:
+    """Up to ``n`` mutants of each module that have no verdict yet, drawn at random."""
+    import random
+
+    rng = random.Random(seed)
+    names = []
+    for module in modules:
+        meta = MUTANTS / "hydromount" / (module + ".py.meta")
+        if not meta.exists():
+            continue
+        codes = json.loads(meta.read_text(encoding="utf-8")).get("exit_code_by_key", {})
+        todo = sorted(k for k, c in codes.items() if c is None)
+        names += rng.sample(todo, min(n, len(todo)))
+    return names
+
+
+def run(modules: list[str], max_children: int, nice: int, names: list[str] | None = None) -> float:
+    """Run mutmut on the modules' mutants in WORK (only ``names``, patterns allowed, if given);
+    returns the wall time [s]."""
     _sync(modules)
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}  # mutmut sets the path
     # no mutant names: only_mutate already holds just these modules, and named mutants would
     # all be re-run (mutmut keeps cached results only for a run without names)
     cmd = ["nice", "-n", str(nice), sys.executable, "-m", "mutmut", "run",
-           "--max-children", str(max_children)]  # fmt: skip
+           "--max-children", str(max_children), *(names or [])]  # fmt: skip
     start = time.perf_counter()
     proc = subprocess.run(cmd, cwd=WORK, env=env, check=False)
     if proc.returncode not in (0, 1):
@@ -195,6 +237,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-children", type=int, default=2, help="parallel workers (default 2)")
     ap.add_argument("--nice", type=int, default=19, help="niceness of the run (default 19)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
+    ap.add_argument("--sample", type=int, default=0,
+                    help="run only N not-yet-run mutants of each module, drawn at random")
+    ap.add_argument("--seed", type=int, default=20261216, help="seed of --sample's draw")
+    ap.add_argument("--also", nargs="*", default=[],
+                    help="mutant name patterns to run as well (fnmatch, with --sample)")
     args = ap.parse_args(argv)
 
     known = _config_modules()
@@ -206,7 +253,13 @@ def main(argv: list[str] | None = None) -> int:
     if not args.report:
         if args.fresh and WORK.exists():
             shutil.rmtree(WORK)
-        seconds = run(modules, args.max_children, args.nice)
+        names = None
+        if args.sample > 0 or args.also:
+            names = (sample_names(modules, args.sample, args.seed) if args.sample > 0 else [])
+            names += args.also
+            if not names:
+                ap.error("nothing to run: every chosen module's mutants have a verdict")
+        seconds = run(modules, args.max_children, args.nice, names)
     res = results(modules)
     if args.json:
         eq = _equivalent()
