@@ -30,7 +30,10 @@ The run is niced (19) and uses ``--max-children`` workers (default 2).  The scor
 killed / (mutants − skipped − not yet run), the one mutmut prints: a mutant that no test
 reaches counts as survived; a run stopped early leaves some "not run" (a column of its own).
 Mutants judged equivalent (no test can tell them apart) are listed, with their reasons, in
-benchmarks/mutation_equivalent.txt and docs/testing.md; the last column leaves them out.
+benchmarks/mutation_equivalent.txt and docs/testing.md; "w/o eq." leaves them out.  A listed
+mutant without a verdict (never run, or reset by mutmut because new tests reach its function,
+and not run again) counts in "equiv." and in neither score (it cannot lower them); "not run"
+is then only what a stopped run or a sample left out.
 """
 
 from __future__ import annotations
@@ -95,20 +98,26 @@ def _equivalent() -> set[str]:
 
 def results(modules: list[str]) -> dict[str, dict]:
     """Per module: counts by status and the names of survivors, from mutants/*.meta."""
+    equivalent = _equivalent()
     out = {}
     for module in modules:
         meta = MUTANTS / "hydromount" / (module + ".py.meta")
         if not meta.exists():
             continue
         codes = json.loads(meta.read_text(encoding="utf-8")).get("exit_code_by_key", {})
-        counts = Counter(STATUS.get(c, "suspicious") for c in codes.values())
+        # a listed equivalent without a verdict (never run, or reset because new tests reach its
+        # function, and not run again): neither tested nor a sample gap; it lowers no score
+        counts = Counter(
+            "eq. reset" if c is None and k in equivalent else STATUS.get(c, "suspicious")
+            for k, c in codes.items()
+        )
         survivors = sorted(k for k, c in codes.items() if STATUS.get(c) in ("survived", "no tests"))
         out[module] = {"mutants": len(codes), **counts, "survivors": survivors}
     return out
 
 
 def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
-    tested = row["mutants"] - row.get("skipped", 0) - row.get("not run", 0)
+    tested = row["mutants"] - row.get("skipped", 0) - row.get("not run", 0) - row.get("eq. reset", 0)
     if tested <= 0:
         return None, None
     killed = row.get("killed", 0) + row.get("timeout", 0)
@@ -126,23 +135,24 @@ def table(res: dict[str, dict]) -> str:
     for module, row in res.items():
         s, s_eq = score(row, equivalent)
         eq = len(equivalent & set(row["survivors"]))
-        for k in ("mutants", "killed", "survived", "no tests", "timeout", "skipped", "not run"):
+        for k in ("mutants", "killed", "survived", "no tests", "timeout", "skipped", "not run",
+                  "eq. reset"):
             tot[k] += row.get(k, 0)
         tot["equivalent"] += eq
         lines.append(
             f"{module:24} {row['mutants']:7d} {row.get('killed', 0):6d} "
             f"{row.get('survived', 0):5d} {row.get('no tests', 0):7d} {row.get('timeout', 0):4d} "
-            f"{row.get('not run', 0):7d} {eq:6d} {_pct(s):>7} {_pct(s_eq):>9} "
+            f"{row.get('not run', 0):7d} {eq + row.get('eq. reset', 0):6d} {_pct(s):>7} {_pct(s_eq):>9} "
             f"{_pct(_low(row, eq)):>7}"
         )
     if len(res) > 1:
-        tested = tot["mutants"] - tot["skipped"] - tot["not run"]
+        tested = tot["mutants"] - tot["skipped"] - tot["not run"] - tot["eq. reset"]
         killed = tot["killed"] + tot["timeout"]
         s = 100.0 * killed / tested if tested else None
         s_eq = 100.0 * killed / (tested - tot["equivalent"]) if tested > tot["equivalent"] else None
         lines += ["-" * len(head), f"{'all':24} {tot['mutants']:7d} {tot['killed']:6d} "
                   f"{tot['survived']:5d} {tot['no tests']:7d} {tot['timeout']:4d} "
-                  f"{tot['not run']:7d} {tot['equivalent']:6d} "
+                  f"{tot['not run']:7d} {tot['equivalent'] + tot['eq. reset']:6d} "
                   f"{_pct(s):>7} {_pct(s_eq):>9} {_pct(_low(tot, tot['equivalent'])):>7}"]  # fmt: skip
     return "\n".join(lines)
 
@@ -152,7 +162,7 @@ def _low(row, eq: int) -> float | None:
     score without equivalents, as if the tested ones were a random sample [%]; else None."""
     if not row.get("not run", 0):
         return None
-    tested = row["mutants"] - row.get("skipped", 0) - row["not run"] - eq
+    tested = row["mutants"] - row.get("skipped", 0) - row["not run"] - row.get("eq. reset", 0) - eq
     killed = row.get("killed", 0) + row.get("timeout", 0)
     if tested <= 0:
         return None
