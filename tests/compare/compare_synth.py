@@ -55,3 +55,20 @@ def record(
         signals=signals,
         source=source,
     )
+
+
+def assert_errors_300_35_vs_360_40(d: dict) -> None:
+    """The errors of ``compare --json`` between the measured HARMONICS (300 N at 35°, 24 N and
+    12 N) and a prediction of 360 N at 40°, 12 N and 12 N, in closed form (exact data: 1e-9):
+    K +20 %, φ +5°, the energy loss angle +5°, the harmonic ratios 12/24 and 12/12, and the
+    loop area error from W = π F̂_1 X sin φ_1."""
+    from numpy.testing import assert_allclose
+
+    assert_allclose(d["K_error_percent"], 20.0, rtol=1e-9)
+    assert_allclose(d["phi_error_deg"], 5.0, rtol=1e-9)
+    assert_allclose(d["loss_angle_energy_error_deg"], 5.0, rtol=1e-9)
+    assert_allclose(d["harmonic_ratio_2"], 0.5, rtol=1e-9)
+    assert_allclose(d["harmonic_ratio_3"], 1.0, rtol=1e-9)
+    w_m = np.pi * 300 * X_M * np.sin(np.radians(35.0))
+    w_p = np.pi * 360 * X_M * np.sin(np.radians(40.0))
+    assert_allclose(d["loop_area_error_percent"], 100 * (w_p / w_m - 1), rtol=1e-9)

@@ -10,7 +10,7 @@ import warnings
 
 import numpy as np
 import pytest
-from compare_synth import X_M, record
+from compare_synth import assert_errors_300_35_vs_360_40, record
 from numpy.testing import assert_allclose
 
 from hydromount.compare import compare_histories
@@ -25,14 +25,7 @@ def test_errors_between_two_records():
     ph = ((1, 360.0, np.radians(40.0)), (2, 12.0, 0.7), (3, 12.0, -1.1))
     res = compare_histories(m, record(cycles=3, harmonics=ph, source="predicted"))
     d = res.to_dict()
-    assert_allclose(d["K_error_percent"], 20.0, rtol=1e-9)
-    assert_allclose(d["phi_error_deg"], 5.0, rtol=1e-9)
-    assert_allclose(d["loss_angle_energy_error_deg"], 5.0, rtol=1e-9)
-    assert_allclose(d["harmonic_ratio_2"], 0.5, rtol=1e-9)
-    assert_allclose(d["harmonic_ratio_3"], 1.0, rtol=1e-9)
-    w_m = np.pi * 300 * X_M * np.sin(np.radians(35.0))
-    w_p = np.pi * 360 * X_M * np.sin(np.radians(40.0))
-    assert_allclose(d["loop_area_error_percent"], 100 * (w_p / w_m - 1), rtol=1e-9)
+    assert_errors_300_35_vs_360_40(d)  # (a sum of the energy loss angles would give 75°)
     assert d["loss_angle_flag"] is False
 
 

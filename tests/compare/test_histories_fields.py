@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from compare_synth import P1_MEAN_PA, X_M, record
+from compare_synth import P1_MEAN_PA, X_M, assert_errors_300_35_vs_360_40, record
 from numpy.testing import assert_allclose
 
 from hydromount.compare import compare_analyses, compare_histories, compare_timehistory
@@ -108,14 +108,7 @@ def test_errors_between_the_records(pair):
     error from the two closed forms (exact data: 1e-9)."""
     _m, _p, res = pair
     d = res.to_dict()
-    assert_allclose(d["K_error_percent"], 20.0, rtol=1e-9)
-    assert_allclose(d["phi_error_deg"], 5.0, rtol=1e-9)
-    assert_allclose(d["loss_angle_energy_error_deg"], 5.0, rtol=1e-9)
-    assert_allclose(d["harmonic_ratio_2"], 0.5, rtol=1e-9)
-    assert_allclose(d["harmonic_ratio_3"], 1.0, rtol=1e-9)
-    w_m = np.pi * 300 * X_M * np.sin(np.radians(35.0))
-    w_p = np.pi * 360 * X_M * np.sin(np.radians(40.0))
-    assert_allclose(d["loop_area_error_percent"], 100 * (w_p / w_m - 1), rtol=1e-9)
+    assert_errors_300_35_vs_360_40(d)
     swing_min = (res.measured.p1 - P1_MEAN_PA).min()  # the measured window's swing minimum
     assert_allclose(d["p1_min_error_kPa"], 0.1 * swing_min * 1e-3, rtol=2e-3)  # 200/cycle
     assert d["keep_mean"] is False
