@@ -117,7 +117,9 @@ def results(modules: list[str]) -> dict[str, dict]:
 
 
 def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
-    tested = row["mutants"] - row.get("skipped", 0) - row.get("not run", 0) - row.get("eq. reset", 0)
+    tested = (
+        row["mutants"] - row.get("skipped", 0) - row.get("not run", 0) - row.get("eq. reset", 0)
+    )
     if tested <= 0:
         return None, None
     killed = row.get("killed", 0) + row.get("timeout", 0)
@@ -135,15 +137,23 @@ def table(res: dict[str, dict]) -> str:
     for module, row in res.items():
         s, s_eq = score(row, equivalent)
         eq = len(equivalent & set(row["survivors"]))
-        for k in ("mutants", "killed", "survived", "no tests", "timeout", "skipped", "not run",
-                  "eq. reset"):
+        for k in (
+            "mutants",
+            "killed",
+            "survived",
+            "no tests",
+            "timeout",
+            "skipped",
+            "not run",
+            "eq. reset",
+        ):
             tot[k] += row.get(k, 0)
         tot["equivalent"] += eq
         lines.append(
             f"{module:24} {row['mutants']:7d} {row.get('killed', 0):6d} "
             f"{row.get('survived', 0):5d} {row.get('no tests', 0):7d} {row.get('timeout', 0):4d} "
-            f"{row.get('not run', 0):7d} {eq + row.get('eq. reset', 0):6d} {_pct(s):>7} {_pct(s_eq):>9} "
-            f"{_pct(_low(row, eq)):>7}"
+            f"{row.get('not run', 0):7d} {eq + row.get('eq. reset', 0):6d} {_pct(s):>7} "
+            f"{_pct(s_eq):>9} {_pct(_low(row, eq)):>7}"
         )
     if len(res) > 1:
         tested = tot["mutants"] - tot["skipped"] - tot["not run"] - tot["eq. reset"]
@@ -153,7 +163,8 @@ def table(res: dict[str, dict]) -> str:
         lines += ["-" * len(head), f"{'all':24} {tot['mutants']:7d} {tot['killed']:6d} "
                   f"{tot['survived']:5d} {tot['no tests']:7d} {tot['timeout']:4d} "
                   f"{tot['not run']:7d} {tot['equivalent'] + tot['eq. reset']:6d} "
-                  f"{_pct(s):>7} {_pct(s_eq):>9} {_pct(_low(tot, tot['equivalent'])):>7}"]  # fmt: skip
+                  f"{_pct(s):>7} {_pct(s_eq):>9} "
+                  f"{_pct(_low(tot, tot['equivalent'])):>7}"]  # fmt: skip
     return "\n".join(lines)
 
 
@@ -247,11 +258,19 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-children", type=int, default=2, help="parallel workers (default 2)")
     ap.add_argument("--nice", type=int, default=19, help="niceness of the run (default 19)")
     ap.add_argument("--json", action="store_true", help="print the results as JSON")
-    ap.add_argument("--sample", type=int, default=0,
-                    help="run only N not-yet-run mutants of each module, drawn at random")
+    ap.add_argument(
+        "--sample",
+        type=int,
+        default=0,
+        help="run only N not-yet-run mutants of each module, drawn at random",
+    )
     ap.add_argument("--seed", type=int, default=20261216, help="seed of --sample's draw")
-    ap.add_argument("--also", nargs="*", default=[],
-                    help="mutant name patterns to run as well (fnmatch, with --sample)")
+    ap.add_argument(
+        "--also",
+        nargs="*",
+        default=[],
+        help="mutant name patterns to run as well (fnmatch, with --sample)",
+    )
     args = ap.parse_args(argv)
 
     known = _config_modules()
@@ -265,7 +284,7 @@ def main(argv: list[str] | None = None) -> int:
             shutil.rmtree(WORK)
         names = None
         if args.sample > 0 or args.also:
-            names = (sample_names(modules, args.sample, args.seed) if args.sample > 0 else [])
+            names = sample_names(modules, args.sample, args.seed) if args.sample > 0 else []
             names += args.also
             if not names:
                 ap.error("nothing to run: every chosen module's mutants have a verdict")

@@ -13,8 +13,8 @@ Q = np.array([1.0, 1.0, 2.0, 2.0, 2.0])  # lpm: 5 rows, 2 distinct |q|
 
 
 def _td(dp_kpa) -> TrackData:
-    return TrackData("N", 1, 0.161, 0.2726e-4, 1059.0, Q * laws.LPM_M3_S,
-                     np.asarray(dp_kpa) * laws.KPA_PA, np.arange(len(Q)) + 1, "two.csv")  # fmt: skip
+    q, dp = Q * laws.LPM_M3_S, np.asarray(dp_kpa) * laws.KPA_PA
+    return TrackData("N", 1, 0.161, 0.2726e-4, 1059.0, q, dp, np.arange(len(Q)) + 1, "two.csv")
 
 
 def test_power_law_from_two_flows():

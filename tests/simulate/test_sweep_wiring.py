@@ -93,7 +93,7 @@ def test_a_lane_failed_after_the_first_frequency_carries_its_start_on(params_n):
         calls = _spy_split(mp, fail_at=(1, 1))
         r = sweep(params_n, [10.0, 12.0, 14.0], [0.3e-3, 1e-3], threads=2)
     assert r.failed.tolist() == [[False, False], [False, True], [False, False]]
-    (_f1, g1, h1, _p1), (_f2, g2, h2, _p2) = calls[1], calls[2]
+    (_f1, g1, h1, _p1), (_f2, _g2, h2, _p2) = calls[1], calls[2]
     np.testing.assert_array_equal(predicted[2][-1][1], g1[1])  # the failed lane: its start
     assert h2[1] == h1[1]  # ... and its step
     assert np.abs(g1[1]).max() > 0
