@@ -369,7 +369,7 @@ def sweep(
             y_next = None if guess is None else np.array(guess, float)
             h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
             for lanes, sol, reason in parts:
-                if sol is None:  # a failed point: no result; the next frequency starts afresh
+                if sol is None:  # a failed point: no result; its lane keeps this start and step
                     status[i, lanes] = f"{STATUS_FAILED}: {reason}"
                     continue
                 if y_next is None:  # (the state's size is the model's: from the solution)
