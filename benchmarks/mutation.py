@@ -67,10 +67,12 @@ DEFAULT_SUBSET = (
     "datasets/units",
 )
 
-#: mutmut's exit codes (mutmut/stats.py) folded into the columns printed here.
+#: mutmut's exit codes (mutmut/stats.py) folded into the columns printed here; -6 and -11
+#: (a test run aborted or segfaulted: the compiled kernel written out of its arrays by the
+#: mutant, mutmut's "suspicious") are failed tests, so killed.
 STATUS = {1: "killed", 3: "killed", 0: "survived", 5: "no tests", 33: "no tests",
           34: "skipped", 36: "timeout", 24: "timeout", -24: "timeout", 152: "timeout",
-          255: "timeout", 37: "killed", None: "not run"}  # fmt: skip
+          255: "timeout", 37: "killed", None: "not run", -6: "killed", -11: "killed"}  # fmt: skip
 #: Mutants judged equivalent (docs/testing.md gives the reason for each), by exact name.
 EQUIVALENT_FILE = ROOT / "benchmarks" / "mutation_equivalent.txt"
 
