@@ -118,10 +118,14 @@ def results(modules: list[str]) -> dict[str, dict]:
     return out
 
 
+def _tested(row) -> int:
+    """Mutants with a verdict: all but the skipped, the not run and the listed equivalents
+    without a verdict."""
+    return row["mutants"] - row.get("skipped", 0) - row.get("not run", 0) - row.get("eq. reset", 0)
+
+
 def score(row: dict, equivalent: set[str]) -> tuple[float | None, float | None]:
-    tested = (
-        row["mutants"] - row.get("skipped", 0) - row.get("not run", 0) - row.get("eq. reset", 0)
-    )
+    tested = _tested(row)
     if tested <= 0:
         return None, None
     killed = row.get("killed", 0) + row.get("timeout", 0)
@@ -158,7 +162,7 @@ def table(res: dict[str, dict]) -> str:
             f"{_pct(s_eq):>9} {_pct(_low(row, eq)):>7}"
         )
     if len(res) > 1:
-        tested = tot["mutants"] - tot["skipped"] - tot["not run"] - tot["eq. reset"]
+        tested = _tested(tot)
         killed = tot["killed"] + tot["timeout"]
         s = 100.0 * killed / tested if tested else None
         s_eq = 100.0 * killed / (tested - tot["equivalent"]) if tested > tot["equivalent"] else None
@@ -175,7 +179,7 @@ def _low(row, eq: int) -> float | None:
     score without equivalents, as if the tested ones were a random sample [%]; else None."""
     if not row.get("not run", 0):
         return None
-    tested = row["mutants"] - row.get("skipped", 0) - row["not run"] - row.get("eq. reset", 0) - eq
+    tested = _tested(row) - eq
     killed = row.get("killed", 0) + row.get("timeout", 0)
     if tested <= 0:
         return None

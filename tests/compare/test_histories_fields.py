@@ -27,6 +27,14 @@ PURE = ((1, 300.0, np.radians(35.0)),)
 _TRAMPOLINED = hasattr(compare_histories, "__wrapped__")
 
 
+def _assert_points_at_this_file(w):
+    """The warning is attributed to the caller, not to the library's own line (stacklevel):
+    exactly the caller's file, except under mutmut, whose wrappers add frames in between."""
+    assert Path(w.filename).name not in ("histories.py", "records.py")
+    if not _TRAMPOLINED:
+        assert w.filename == __file__
+
+
 @pytest.fixture(scope="module")
 def pair():
     """Measured: 3.4 cycles at 10 Hz, 200 samples per cycle, metadata X 0.505 mm (1 % off the
@@ -170,11 +178,7 @@ def test_predicted_amplitude_off_by_more_than_2_percent_warns_at_the_caller():
         "the measured record (<measured record>) has X = 0.5 mm but the predicted one "
         "(<predicted record>) X = 0.52 mm (+4.0 %, more than ±2 %); the mount is nonlinear in X"
     )
-    # attributed to the caller, not to the library's own line (stacklevel); exactly the
-    # caller's file except under mutmut, whose wrappers add frames in between
-    assert Path(w.filename).name not in ("histories.py", "records.py")
-    if not _TRAMPOLINED:
-        assert w.filename == __file__
+    _assert_points_at_this_file(w)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         compare_histories(m, record(cycles=3, amplitude_m=0.509e-3, source="predicted"))
@@ -193,11 +197,7 @@ def test_metadata_amplitude_warning_names_the_record_and_points_at_the_caller():
         "<measured record>: x has amplitude 0.5 mm but the metadata says 0.53 mm (-5.7 %, "
         "more than ±2 %); the scores use the fitted amplitude"
     )
-    # attributed to the caller, not to the library's own line (stacklevel); exactly the
-    # caller's file except under mutmut, whose wrappers add frames in between
-    assert Path(w.filename).name not in ("histories.py", "records.py")
-    if not _TRAMPOLINED:
-        assert w.filename == __file__
+    _assert_points_at_this_file(w)
     quiet = record(cycles=3)
     quiet.amplitude_m = 0.51e-3  # fitted 0.5 is −1.96 % of it
     with warnings.catch_warnings():

@@ -18,6 +18,8 @@ def _cycle_args(params_n):
     s = system(params_n, 20.0, equilibrium(params_n))
     X = np.array([0.5e-3])
     scale = s.scales(X)
+    # F_T's tolerance on a 100 N scale, the order of F̂_T1 at 0.5 mm (K of a few hundred N/mm);
+    # the test asks only which backend runs and what a cycle without the matrix returns
     return s, X, np.zeros((1, s.n_states)), 1e-8 * scale, np.array([1e-8 * 100.0])
 
 

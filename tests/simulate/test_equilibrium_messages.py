@@ -14,6 +14,13 @@ from hydromount.params import EquilibriumOverride
 from hydromount.simulate.equilibrium import Equilibrium, _zero_crossing, equilibrium
 
 
+def _refused(params):
+    """The InputError that equilibrium() raises for ``params``."""
+    with pytest.raises(InputError) as info:
+        equilibrium(params)
+    return info.value
+
+
 def test_repr_and_table_are_in_cc_kpa_and_mm():
     """Made-up numbers, each in its display unit: 1.5 cc, 20 cc, 110 kPa, −3.25 mm."""
     eq = Equilibrium(1.5e-6, 20e-6, 110e3, -3.25e-3, "exact", ("V2_cc",))
@@ -61,9 +68,7 @@ def test_a_pressure_the_lower_law_cannot_reach(params_n):
     high = 2 * (101_325.0 + g_top)
     for p_kpa, gauge in ((high / 1e3, high - 101_325.0), (101.325, 0.0)):
         p = replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa))
-        with pytest.raises(InputError) as info:
-            equilibrium(p)
-        err = info.value
+        err = _refused(p)
         assert err.key == "equilibrium.p_kPa"
         assert err.file == "<built-in kim-singh-1993-N>"
         assert err.message == (
@@ -78,9 +83,7 @@ def test_an_upper_law_that_never_reaches_the_static_pressure(params_n):
     up = replace(params_n.upper_chamber, exponents=(1.0,), coefficients_kPa=(1e-9,))
     p = replace(params_n, upper_chamber=up)
     gauge = equilibrium(params_n).p_pa - 101_325.0
-    with pytest.raises(InputError) as info:
-        equilibrium(p)
-    err = info.value
+    err = _refused(p)
     assert err.key == "upper_chamber.coefficients_kPa"
     assert err.file == "<built-in kim-singh-1993-N>"
     assert err.message == (
@@ -99,9 +102,7 @@ def test_a_lower_law_below_atmosphere_where_the_rubber_alone_carries_the_load(pa
     p = replace(params_n, lower_chamber=lo)
     v = _first_positive((1.0, 2.5), (-1.0, 5.26e-3))
     assert 2e5 * v / 5.027e-3 > 1200.0
-    with pytest.raises(InputError) as info:
-        equilibrium(p)
-    err = info.value
+    err = _refused(p)
     assert err.key == "lower_chamber.coefficients_kPa"
     assert err.file == "<built-in kim-singh-1993-N>"
     assert err.message == (
@@ -158,9 +159,8 @@ def test_the_upper_bracket_widens_to_about_one_cubic_metre_and_no_further(params
     assert_allclose(eq.V1_m3, gauge / 1.5e3 * 1e-6, rtol=1e-9)
     c = gauge / 1e3 / 2.5e6  # kPa per cc: p̄ reached at 2.5 m^3
     far = replace(params_n.upper_chamber, exponents=(1.0,), coefficients_kPa=(c,))
-    with pytest.raises(InputError) as info:
-        equilibrium(replace(params_n, upper_chamber=far))
-    assert info.value.message.startswith("no static V̄1: the upper chamber law (Eq. 15) never")
+    err = _refused(replace(params_n, upper_chamber=far))
+    assert err.message.startswith("no static V̄1: the upper chamber law (Eq. 15) never")
 
 
 def _neg_law(params_n):
@@ -176,9 +176,8 @@ def _neg_law(params_n):
 def test_a_zero_coefficient_is_not_named_negative(params_n):
     """Only c < 0 is listed (the 0 · V2^3 term is not)."""
     p, _v, _ = _neg_law(params_n)
-    with pytest.raises(InputError) as info:
-        equilibrium(p)
-    assert "(negative coefficients: lower_chamber.coefficients_kPa.0 = -1)," in info.value.message
+    err = _refused(p)
+    assert "(negative coefficients: lower_chamber.coefficients_kPa.0 = -1)," in err.message
 
 
 @pytest.mark.parametrize("margin", [0.5, 1e-3])
@@ -187,9 +186,8 @@ def test_the_law_below_atmosphere_is_blamed_whenever_the_balance_is_positive(par
     crossing carries): still the lower law's fault, an InputError, not the preload's."""
     p, _v, rubber = _neg_law(params_n)
     p = replace(p, operating=replace(p.operating, preload_N=-(rubber - margin)))
-    with pytest.raises(InputError) as info:
-        equilibrium(p)
-    assert info.value.key == "lower_chamber.coefficients_kPa"
+    err = _refused(p)
+    assert err.key == "lower_chamber.coefficients_kPa"
 
 
 def test_a_tiny_compressive_preload_on_a_law_below_atmosphere(params_n):
@@ -221,9 +219,8 @@ def test_a_pressure_between_four_and_five_times_the_range_is_refused(params_n):
     g4, g5 = float(lo.gauge_pa(4 * 63.6e-6)), float(lo.gauge_pa(5 * 63.6e-6))
     assert g5 > g4
     p_kpa = (101_325.0 + (g4 + g5) / 2) / 1e3
-    with pytest.raises(InputError) as info:
-        equilibrium(replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa)))
-    assert info.value.key == "equilibrium.p_kPa"
+    err = _refused(replace(params_n, equilibrium=EquilibriumOverride(p_kPa=p_kpa)))
+    assert err.key == "equilibrium.p_kPa"
 
 
 def test_every_negative_coefficient_is_named(params_n):
@@ -231,8 +228,7 @@ def test_every_negative_coefficient_is_named(params_n):
     separated, in the order of the file."""
     lo = replace(params_n.lower_chamber, exponents=(1.0, 1.5, 2.5),
                  coefficients_kPa=(-1.0, -0.1, 5.26e-3))  # fmt: skip
-    with pytest.raises(InputError) as info:
-        equilibrium(replace(params_n, lower_chamber=lo))
+    err = _refused(replace(params_n, lower_chamber=lo))
     listed = ("(negative coefficients: lower_chamber.coefficients_kPa.0 = -1, "
               "lower_chamber.coefficients_kPa.1 = -0.1), and there")  # fmt: skip
-    assert listed in info.value.message
+    assert listed in err.message

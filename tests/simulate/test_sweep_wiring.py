@@ -14,6 +14,7 @@ import pytest
 from hydromount.datasets import load_params
 from hydromount.errors import ConvergenceWarning, RangeWarning
 from hydromount.simulate import steady_state, sweep
+from hydromount.simulate.sweep_points import THREADS_MIN_STEPS
 
 sweep_module = importlib.import_module("hydromount.simulate.sweep")
 points = importlib.import_module("hydromount.simulate.sweep_points")
@@ -72,7 +73,7 @@ def test_threads_asked_for_split_every_frequency(params_n):
         r = sweep(params_n, [20.0, 25.0, 30.0], [0.1e-3, 0.2e-3], threads=2)
     assert [c[3] for c in calls] == [True, True, True]
     assert r.threads == 2
-    assert r.steps.sum(axis=1).max() < 500  # (short frequencies indeed)
+    assert r.steps.sum(axis=1).max() < THREADS_MIN_STEPS  # (short frequencies indeed)
 
 
 def test_a_lane_failed_after_the_first_frequency_carries_its_start_on(params_n):
