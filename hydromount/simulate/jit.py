@@ -157,10 +157,11 @@ def _build(key: tuple, backend: str) -> Kernel:
     full = (*key, source_hash())
     tag = "_" + "".join(str(int(k)) for k in key)
     rhs_py = rhs.make_rhs(full)
-    cycle_py = kernel_dopri.make_cycle(full)
+    cycle_py, steps_py = kernel_dopri.make_cycle(full)
     if backend == "python":
         fn = dict(_REGISTRY)
-        cycle = _rebind(cycle_py, {"_rhs": rhs_py, "_rhs_jac": rhs_py})
+        rhs_ns = {"_rhs": rhs_py, "_rhs_jac": rhs_py}
+        cycle = _rebind(cycle_py, {**rhs_ns, "_steps": _rebind(steps_py, rhs_ns)})
         periodic = _rebind(periodic_kernel.make_periodic(full), {"_cycle": cycle})
         return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic)
     numba, err = _numba()
@@ -178,13 +179,19 @@ def _build(key: tuple, backend: str) -> Kernel:
             # the plain copy is inlined (most stages); the Jacobian copy is called (39 % of
             # the stages on a sweep), which halves what numba compiles
             how = "never" if with_jac else "always"
-            inline[name] = numba.njit(error_model="numpy", inline=how)(
+            inline[name] = numba.njit(error_model="numpy", inline=how, _nrt=False)(
                 _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
             )
-        cycle = kernel_dopri.make_cycle(full, ic)
-        # nogil: a sweep's two halves of amplitudes run these on two threads (sweep.py)
+        cycle, steps = kernel_dopri.make_cycle(full, ic)
+        # nogil: a sweep's two halves of amplitudes run these on two threads (sweep.py); the
+        # steps without reference counting (_nrt=False: they allocate nothing, and numba's
+        # atomic increments of the arrays handed to the inlined kernel functions cost half
+        # their time)
+        steps_nb = numba.njit(cache=True, error_model="numpy", nogil=True, _nrt=False)(
+            _rebind(steps, {**ns, **inline}, itag + "_steps")
+        )
         cycle_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
-            _rebind(cycle, {**ns, **inline}, itag)
+            _rebind(cycle, {**ns, **inline, "_steps": steps_nb}, itag)
         )
         periodic = periodic_kernel.make_periodic(full, ic)
         periodic_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(

@@ -65,6 +65,7 @@ _N_INFO_FIXED = 5  # p1, V1, V2, F, bad; then |h_i| of the harmonic signals
 #: Signals recorded with the states at each sample: p1, p2, V1, V2, F_T.
 N_RECORD = 5
 
+_steps = None  # bound by jit.build to the compiled (or interpreted) steps of make_cycle
 _rhs = _rhs_jac = None  # bound by jit.build to the combination's right-hand side (without,
 # and with the Jacobian)
 
@@ -84,6 +85,37 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         _ = KEY  # part of the compiled function's cache key
         if CONST:
             ic = ICT
+        S = ic[IC_S]
+        NH = ic[IC_NH]
+        NL = ic[IC_NL]
+        NQ = 2 + 2 * M + 2 * NH + NL
+        ND = S + (S * S if want_jac else 0)
+        NSENS = 1 + 2 * M + 2 * NH
+        NZ = ND + NQ + (NSENS * S if want_jac else 0)
+        # the work arrays, allocated here: the loops run in _steps, compiled without numba's
+        # reference counting (its atomic increments on every array handed to an inlined
+        # kernel function were half of a stage's time)
+        work = (
+            np.zeros((7, NZ)), np.zeros((7, _N_INFO_FIXED + NH + N_RECORD)), np.zeros(NZ),
+            np.zeros(ND), np.zeros(NZ), np.zeros(S), np.zeros(S),
+            np.zeros((S + N_ROWS_EXTRA, S + 2)), np.zeros(SIG_HEAD + NL),
+        )  # fmt: skip
+        _steps(
+            y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay,
+            grid, grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out,
+            steps_out, h_out, sens_out, work[0], work[1], work[2], work[3], work[4], work[5],
+            work[6], work[7], work[8],
+        )  # fmt: skip
+
+    def steps(
+        y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
+        grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out,
+        h_out, sens_out, k, info, z, zt, zn, f, gF, Jm, sig,
+    ):  # fmt: skip
+        """The lanes' cycles (see :func:`make_cycle`), in the work arrays ``cycle`` made."""
+        _ = KEY
+        if CONST:
+            ic = ICT
         L = y0.shape[0]
         S = ic[IC_S]
         NH = ic[IC_NH]
@@ -97,16 +129,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         BS = ND + NQ  # where the sensitivities start
         n_ctrl = 1 + 2 * M
         G = grid.shape[1]
-        k = np.zeros((7, NZ))
-        info = np.zeros((7, _N_INFO_FIXED + NH + N_RECORD))
         i_rec = _N_INFO_FIXED + NH  # where the recorded signals sit in info
-        z = np.zeros(NZ)
-        zt = np.zeros(ND)
-        zn = np.zeros(NZ)
-        f = np.zeros(S)
-        gF = np.zeros(S)
-        Jm = np.zeros((S + N_ROWS_EXTRA, S + 2))
-        sig = np.zeros(SIG_HEAD + NL)
         for lane in range(L):
             X = X_all[lane]
             for i in range(NZ):
@@ -384,4 +407,4 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
                         status_out[lane, 0] = 2.0
                         status_out[lane, 1] = theta
 
-    return cycle
+    return cycle, steps
