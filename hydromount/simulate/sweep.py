@@ -7,10 +7,12 @@ polynomial predictor in frequency), so a point usually needs three or four cycle
 
 from __future__ import annotations
 
+import threading
 import time
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,9 +28,8 @@ from .sweep_points import (
     STATUS_NOT_CONVERGED,
     STATUS_OK,
     compiled_pays,
-    solve_split,
+    solve_points,
     sweep_threads,
-    threads_pay,
     warn_status,
 )
 
@@ -90,7 +91,7 @@ class SweepResult:
     vapour_pressure_pa: float = field(default_factory=vapour_pressure)
     X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
     evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
-    threads: int = 1  # most threads a frequency's amplitudes were split over (sweep_points)
+    threads: int = 1  # threads the amplitudes were dealt out to (sweep_points.sweep_threads)
 
     def __post_init__(self) -> None:
         if self.status is None:
@@ -249,6 +250,78 @@ def _predict(f_prev, ys, f_next):
     return out
 
 
+class _Grids(NamedTuple):
+    """The map's result grids (nf, na, …) that the shares of amplitudes fill in."""
+
+    K: np.ndarray
+    phi: np.ndarray
+    f0: np.ndarray
+    Q: np.ndarray
+    pmin: np.ndarray
+    pmax: np.ndarray
+    conv: np.ndarray
+    cyc: np.ndarray
+    dlt: np.ndarray
+    steps: np.ndarray
+    status: np.ndarray
+    x_d: np.ndarray | None
+    gas: np.ndarray | None
+    evals: np.ndarray
+
+
+def _march(params, eq, f, X, lanes, g: _Grids, solver, on_failure, stop, bar) -> dict:
+    """The continuation over the frequencies ``f`` for the amplitudes ``X[lanes]``: each
+    frequency from the predicted states of the previous ones, its results into ``g``; stops
+    early when ``stop`` is set.  Returns the worst excess of each law's fitted range
+    (key → (excess, message))."""
+    worst: dict[str, tuple[float, str]] = {}
+    ys: list[np.ndarray] = []
+    h = None
+    Xs = X[lanes]
+    n = len(lanes)
+    try:
+        for i in range(len(f)):
+            if stop.is_set():
+                break
+            guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
+            parts = solve_points(params, eq, f[i], Xs, guess, h, on_failure, solver)
+            y_next = None if guess is None else np.array(guess, float)
+            h_next = np.full(n, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+            for sub, sol, reason in parts:
+                at = lanes[sub]
+                if sol is None:  # a failed point: no result; its lane keeps this start and step
+                    g.status[i, at] = f"{STATUS_FAILED}: {reason}"
+                    continue
+                if y_next is None:  # (the state's size is the model's: from the solution)
+                    y_next = np.zeros((n, sol.y0.shape[1]))
+                y_next[sub], h_next[sub] = sol.y0, sol.h_next
+                g.K[i, at], g.phi[i, at], g.f0[i, at], g.Q[i, at] = (
+                    sol.K, sol.phi_K, sol.coef[:, 0], sol.Q,
+                )  # fmt: skip
+                g.pmin[i, at] = sol.extremes[:, 0, kernel.EXT_P1MIN]
+                g.pmax[i, at] = sol.extremes[:, 0, kernel.EXT_P1MAX]
+                g.conv[i, at], g.cyc[i, at] = sol.converged, sol.cycles
+                g.dlt[i, at], g.steps[i, at] = sol.delta_F, sol.steps
+                if g.x_d is not None:
+                    g.x_d[i, at] = sol.amplitude_of("x_d")
+                g.evals[i, at] = sol.evaluations
+                if g.gas is not None:
+                    g.gas[i, at] = sol.gas_mean_m3()
+                g.status[i, at] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
+                for key, excess, message in range_problems(params, sol):
+                    if key not in worst or excess > worst[key][0]:
+                        worst[key] = (excess, message)
+            if y_next is not None:  # (else every point failed: continue from the last)
+                ys = [*ys[-PREDICTOR_ORDER:], y_next]
+            h = h_next
+            if bar is not None:
+                bar.update(1)
+    except BaseException:
+        stop.set()  # the other shares stop too
+        raise
+    return worst
+
+
 def _finite_max(a: np.ndarray) -> float | None:
     """The largest finite entry, or None (failed points are NaN)."""
     finite = np.asarray(a)[np.isfinite(a)]
@@ -303,6 +376,10 @@ def sweep(
         A point whose integration fails (V2 leaves its domain, the step control gives up):
         ``"flag"`` (default) keeps the rest of the map and marks the point ``failed: …`` in
         ``status``; ``"raise"`` raises the :class:`DomainError` (what a fit wants).
+    threads : int, optional
+        Threads to deal the amplitudes out to, each share running the whole continuation
+        (default: :func:`~.sweep_points.sweep_threads`, two for maps of 400 points or more on a
+        machine with two cores); the numbers do not depend on it.
 
     Returns
     -------
@@ -345,71 +422,46 @@ def sweep(
     x_d = np.full((nf, na), np.nan) if params.decoupler is not None else None
     gas = np.full((nf, na), np.nan) if params.upper_chamber.gas is not None else None
     evals = np.zeros((nf, na, 2), np.int64)
-    worst: dict[str, tuple[float, str]] = {}
     bar = None
     if progress:
         from tqdm import tqdm
 
         bar = tqdm(total=nf, unit="freq", desc=f"sweep {params.name or ''}".strip(), leave=False)
     n_threads = sweep_threads(threads, nf, na, backend or kernel.default_backend())
-    pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
-    used = 1
-    t0 = time.perf_counter()
-    ys: list[np.ndarray] = []
-    h = None
+    # with two threads or more, the amplitudes are dealt out (interleaved: the cost rises with
+    # X) and each share runs the whole continuation on its own thread: the lanes are
+    # independent, so the numbers are the serial ones
+    shares = [np.arange(k, na, n_threads) for k in range(n_threads)]
+    grids = _Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, x_d, gas, evals)
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
                   reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
+    stop = threading.Event()
+    pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
+    t0 = time.perf_counter()
     try:
-        for i in range(nf):
-            guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            split = threads_pay(threads, steps[i - 1] if i else None)
-            used = max(used, n_threads if split and pool is not None else 1)
-            parts = solve_split(params, eq, f[i], X, guess, h, on_failure, solver,
-                                pool if split else None, n_threads)  # fmt: skip
-            y_next = None if guess is None else np.array(guess, float)
-            h_next = np.full(na, 2.0 * np.pi / 256) if h is None else np.array(h, float)
-            for lanes, sol, reason in parts:
-                if sol is None:  # a failed point: no result; its lane keeps this start and step
-                    status[i, lanes] = f"{STATUS_FAILED}: {reason}"
-                    continue
-                if y_next is None:  # (the state's size is the model's: from the solution)
-                    y_next = np.zeros((na, sol.y0.shape[1]))
-                y_next[lanes], h_next[lanes] = sol.y0, sol.h_next
-                K[i, lanes], phi[i, lanes], f0[i, lanes], Q[i, lanes] = (
-                    sol.K,
-                    sol.phi_K,
-                    sol.coef[:, 0],
-                    sol.Q,
-                )
-                pmin[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MIN]
-                pmax[i, lanes] = sol.extremes[:, 0, kernel.EXT_P1MAX]
-                conv[i, lanes], cyc[i, lanes] = sol.converged, sol.cycles
-                dlt[i, lanes], steps[i, lanes] = sol.delta_F, sol.steps
-                if x_d is not None:
-                    x_d[i, lanes] = sol.amplitude_of("x_d")
-                evals[i, lanes] = sol.evaluations
-                if gas is not None:
-                    gas[i, lanes] = sol.gas_mean_m3()
-                status[i, lanes] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
-                for key, excess, message in range_problems(params, sol):
-                    if key not in worst or excess > worst[key][0]:
-                        worst[key] = (excess, message)
-            if y_next is not None:  # (else every point failed: continue from the last)
-                ys = [*ys[-PREDICTOR_ORDER:], y_next]
-            h = h_next
-            if bar is not None:
-                bar.update(1)
+        futures = [
+            pool.submit(_march, params, eq, f, X, share, grids, solver, on_failure, stop, None)
+            for share in shares[1:]
+        ]
+        found = [_march(params, eq, f, X, shares[0], grids, solver, on_failure, stop, bar)]
+        found += [fut.result() for fut in futures]
     finally:
+        stop.set()  # (an error or Ctrl-C here: the other shares stop at their next frequency)
         if pool is not None:
-            pool.shutdown(cancel_futures=True)
+            pool.shutdown(wait=True)
         if bar is not None:
             bar.close()
+    worst: dict[str, tuple[float, str]] = {}
+    for share_worst in found:
+        for key, (excess, message) in share_worst.items():
+            if key not in worst or excess > worst[key][0]:
+                worst[key] = (excess, message)
     seconds = time.perf_counter() - t0
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     result = SweepResult(
         params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
-        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=used,
+        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=n_threads,
         vapour_pressure_pa=vapour_pressure(params),
     )  # fmt: skip
     warn_status(result)

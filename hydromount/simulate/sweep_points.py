@@ -24,7 +24,6 @@ __all__ = [
     "compiled_pays",
     "solve_points",
     "sweep_threads",
-    "threads_pay",
     "warn_status",
 ]
 
@@ -75,24 +74,11 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
 
 
 #: The smallest map whose Newton iteration runs compiled (:func:`compiled_pays`), and that
-#: :func:`sweep_threads` then splits over two threads by default: below it the iteration runs
+#: :func:`sweep_threads` then deals out to two threads by default: below it the iteration runs
 #: interpreted around the compiled cycle (~0.4 ms more per point; no compile), above it the
 #: compiled iteration (~4 s of CPU to compile once per machine, then cached) releases the GIL
 #: (docs/performance.md, "Both cores").
 COMPILED_MIN_POINTS = 400
-#: ... and, by default, a frequency is split only if the previous one took at least this many
-#: accepted steps per cycle over all its amplitudes (the code-N map takes 970–5,900; below
-#: ~500 the two threads' hand-over costs about what they save).
-THREADS_MIN_STEPS = 500
-
-
-def threads_pay(threads: int | None, previous_steps) -> bool:
-    """Whether to split this frequency: always when ``threads`` or ``HYDROMOUNT_THREADS`` asks
-    for it; by default when the previous frequency's steps (per amplitude, ``None`` for the
-    first frequency) add up to :data:`THREADS_MIN_STEPS` or more."""
-    if threads is not None or os.environ.get("HYDROMOUNT_THREADS", "").strip():
-        return True
-    return previous_steps is not None and int(np.sum(previous_steps)) >= THREADS_MIN_STEPS
 
 
 def compiled_pays(threads: int, n_frequencies: int, n_amplitudes: int) -> bool:
@@ -103,14 +89,14 @@ def compiled_pays(threads: int, n_frequencies: int, n_amplitudes: int) -> bool:
 
 
 def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, backend: str) -> int:
-    """How many threads a sweep splits its amplitudes over.
+    """How many threads a sweep deals its amplitudes out to (each share runs the whole
+    continuation over the frequencies on its own thread).
 
     ``threads`` if given, else the ``HYDROMOUNT_THREADS`` environment variable, else 2 on a
     machine with two cores or more for maps of at least two amplitudes and
-    :data:`COMPILED_MIN_POINTS` points, whose frequencies are then split where the
-    integration is long enough to pay (:func:`threads_pay`); smaller maps stay serial.  Never
-    more than the amplitudes; 1 with the interpreted backend (only numba's compiled code
-    releases the GIL).  The numbers do not depend on it, only the wall time.
+    :data:`COMPILED_MIN_POINTS` points; smaller maps stay serial.  Never more than the
+    amplitudes; 1 with the interpreted backend (only numba's compiled code releases the GIL).
+    The numbers do not depend on it, only the wall time.
     """
     if threads is None:
         env = os.environ.get("HYDROMOUNT_THREADS", "").strip()
@@ -126,32 +112,6 @@ def sweep_threads(threads: int | None, n_frequencies: int, n_amplitudes: int, ba
     if threads < 1:
         raise ValueError(f"threads must be at least 1, got {threads}")
     return 1 if backend == "python" else min(int(threads), n_amplitudes)
-
-
-def solve_split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
-    """:func:`solve_points` with the amplitudes split into ``threads`` parts, the first part on
-    this thread, the others on ``pool`` (a thread pool; None: all here).
-
-    Each amplitude's integration is independent of the others in its call (its own steps,
-    Newton iteration and stopping rule), so the parts give the serial numbers bit for bit; a
-    part that fails falls back to its points one by one, as the whole map does serially.
-    """
-    if pool is None or threads < 2:
-        return solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
-    # interleaved (amplitudes ascend, and so does their cost): parts of about equal work
-    parts = [np.arange(k, len(X), threads) for k in range(threads)]
-
-    def run(idx):
-        got = solve_points(params, eq, frequency_hz, X[idx],
-                           None if guess is None else guess[idx], None if h is None else h[idx],
-                           on_failure, solver)  # fmt: skip
-        return [(idx[lanes], sol, reason) for lanes, sol, reason in got]
-
-    futures = [pool.submit(run, idx) for idx in parts[1:]]
-    out = run(parts[0])
-    for fut in futures:
-        out += fut.result()
-    return out
 
 
 def _at(solver: dict, frequency_hz: float) -> dict:

@@ -27,7 +27,7 @@ def spied(params_n):
     """The sweep with its predictor and its per-frequency solver watched (calls recorded, the
     real functions run)."""
     calls = {"predict": [], "split": []}
-    predict, split = sweep_module._predict, sweep_module.solve_split
+    predict, split = sweep_module._predict, sweep_module.solve_points
 
     def spy_predict(f_prev, ys, f_next):
         out = predict(f_prev, ys, f_next)
@@ -42,7 +42,7 @@ def spied(params_n):
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(sweep_module, "_predict", spy_predict)
-        mp.setattr(sweep_module, "solve_split", spy_split)
+        mp.setattr(sweep_module, "solve_points", spy_split)
         r = sweep(params_n, F_GIVEN, X)
     return r, calls
 
@@ -265,17 +265,17 @@ def test_gas_model_columns_and_vapour_pressure():
     assert r.gas_mean.dtype == np.float64
 
 
-def _watch_split(mp, pool_seen=None):
+def _watch_split(mp):
+    """Record each call of the per-frequency solver: (f, guess, h, solver options, X)."""
     calls = []
-    split = sweep_module.solve_split
+    points = sweep_module.solve_points
 
-    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
+    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver):
         calls.append((frequency_hz, None if guess is None else np.array(guess),
-                      None if h is None else np.array(h), pool is not None, dict(solver),
-                      threads))  # fmt: skip
-        return split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads)
+                      None if h is None else np.array(h), dict(solver), np.array(X)))  # fmt: skip
+        return points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
 
-    mp.setattr(sweep_module, "solve_split", spy)
+    mp.setattr(sweep_module, "solve_points", spy)
     return calls
 
 
@@ -305,42 +305,35 @@ def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
         assert r2.K[1, 0] == pytest.approx(r.K[1, 1], rel=1e-6)  # the same point, other start
 
 
-def test_a_frequency_is_split_after_a_long_one(params_n):
-    """With two threads available and none asked for, frequency i is split over them exactly
-    when frequency i − 1 took THREADS_MIN_STEPS accepted steps or more over its amplitudes
-    (never the first); the result says two threads were used; the numbers are the serial ones."""
-    from hydromount.simulate.sweep_points import THREADS_MIN_STEPS
-
-    f, x = [1.0, 3.0, 10.0], [0.3e-3, 1e-3]  # ~1180, ~480, ~370 steps
+def test_two_threads_deal_the_amplitudes_out(params_n):
+    """With two threads, the amplitudes are dealt out interleaved (0, 2, … and 1, 3, …) and
+    each share runs the whole continuation on its own thread: every frequency is solved once
+    per share, the share's first frequency from rest; the result says two threads were used;
+    the numbers are the serial ones."""
+    f, x = [1.0, 3.0, 10.0], [0.3e-3, 0.5e-3, 1e-3]
     serial = sweep(params_n, f, x)
+    assert serial.threads == 1  # a small map: serial by default
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(sweep_module, "sweep_threads", lambda *a: 2)
         calls = _watch_split(mp)
         r = sweep(params_n, f, x)
-    split = [c[3] for c in calls]
-    want = [False] + [int(serial.steps[i - 1].sum()) >= THREADS_MIN_STEPS for i in (1, 2)]
-    assert split == want
-    assert any(want)
-    assert not all(want[1:])
-    assert r.threads == (2 if any(want) else 1)
+    assert r.threads == 2
+    shares = {}
+    for freq, guess, _h, _solver, xs in calls:
+        shares.setdefault(tuple(xs), []).append((freq, guess is None))
+    assert sorted(shares) == [(0.3e-3, 1e-3), (0.5e-3,)]
+    for seen in shares.values():
+        assert seen == [(1.0, True), (3.0, False), (10.0, False)]
     np.testing.assert_array_equal(r.K, serial.K)
     # on two threads the Newton iteration runs compiled (only it releases the GIL); Newton's
     # matrix is kept between cycles (Broyden) in a sweep; the caller's options as given
     for c in calls:
-        assert c[5] == 2
-        assert c[4] == {"harmonics": 5, "tol": 1e-7, "rtol": 1e-8, "max_cycles": 60,
+        assert c[3] == {"harmonics": 5, "tol": 1e-7, "rtol": 1e-8, "max_cycles": 60,
                         "backend": None, "reuse": True, "compiled": True}  # fmt: skip
     with pytest.MonkeyPatch.context() as mp:
         calls = _watch_split(mp)
         sweep(params_n, f[:1], x, harmonics=3, tol=1e-6, rtol=1e-9, max_cycles=40,
               backend="numba")  # fmt: skip
-    assert calls[0][4] == {"harmonics": 3, "tol": 1e-6, "rtol": 1e-9, "max_cycles": 40,
+    assert calls[0][3] == {"harmonics": 3, "tol": 1e-6, "rtol": 1e-9, "max_cycles": 40,
                            "backend": "numba", "reuse": True, "compiled": False}  # fmt: skip
-    assert calls[0][5] == 1
-    # two threads available but no frequency long enough to split: the result says one
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(sweep_module, "sweep_threads", lambda *a: 2)
-        calls = _watch_split(mp)
-        short = sweep(params_n, [10.0, 20.0], x)  # ~370 and ~300 steps
-    assert [c[3] for c in calls] == [False, False]
-    assert short.threads == 1
+    assert len(calls) == 1  # one thread: all amplitudes in one call

@@ -1,10 +1,10 @@
 """One frequency's points: the fall-back to each amplitude alone (from the predicted start, then
-from rest), the failure reasons, the thread rules, the split's parts, and the warnings' text."""
+from rest), the failure reasons, the thread rules, shares of the amplitudes, and the warnings'
+text."""
 
 import importlib
 import os
 import warnings
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -16,13 +16,10 @@ from hydromount.simulate.solve import solve_frequency
 from hydromount.simulate.sweep import STATUS_FAILED, STATUS_NOT_CONVERGED, STATUS_OK, SweepResult
 from hydromount.simulate.sweep_points import (
     COMPILED_MIN_POINTS,
-    THREADS_MIN_STEPS,
     _at,
     compiled_pays,
     solve_points,
-    solve_split,
     sweep_threads,
-    threads_pay,
     warn_status,
 )
 
@@ -141,35 +138,31 @@ def test_rtol_is_tied_to_the_frequency():
     assert solver == {"rtol": 1e-8, "tol": 1e-7}
 
 
-def test_split_parts_interleave_and_match_the_serial_lanes(params_n):
-    """threads parts take every threads-th amplitude (0, 2, 4 / 1, 3); each lane is independent
-    of the others in its call, so the parts give the serial numbers exactly."""
+def test_shares_of_the_amplitudes_match_the_serial_lanes(params_n):
+    """The shares a sweep deals out to its threads (every threads-th amplitude: 0, 2, 4 / 1, 3
+    / 0, 3 …) solved on their own give the lanes of the whole call exactly: each lane is
+    independent of the others in its call."""
     eq = equilibrium(params_n)
     x = np.array([0.2e-3, 0.4e-3, 0.6e-3, 0.8e-3, 1e-3])
-    serial = solve_split(params_n, eq, 10.0, x, None, None, "flag", SOLVER, None, 2)
-    ((lanes, sol, _r),) = serial
+    ((lanes, sol, _r),) = solve_points(params_n, eq, 10.0, x, None, None, "flag", SOLVER)
     assert lanes.tolist() == [0, 1, 2, 3, 4]
-    with ThreadPoolExecutor(2) as pool:
-        parts = solve_split(params_n, eq, 10.0, x, sol.y0, np.full(5, 0.01), "flag", SOLVER,
-                            pool, 3)  # fmt: skip
-        one_thread = solve_split(params_n, eq, 10.0, x, None, None, "flag", SOLVER, pool, 1)
-        two = solve_split(params_n, eq, 10.0, x, None, None, "flag", SOLVER, pool, 2)
-    assert [lanes.tolist() for lanes, _s, _r in two] == [[0, 2, 4], [1, 3]]
-    assert [lanes.tolist() for lanes, _s, _r in parts] == [[0, 3], [1, 4], [2]]
     ref = solve_frequency(params_n, eq, 10.0, x, y_guess=sol.y0, h0=np.full(5, 0.01),
                           **_at(SOLVER, 10.0))  # fmt: skip
-    for lanes, s, _r in parts:
-        np.testing.assert_array_equal(s.X, x[lanes])
-        np.testing.assert_array_equal(s.K, ref.K[lanes])
-        np.testing.assert_array_equal(s.evaluations, ref.evaluations[lanes])
-    assert len(one_thread) == 1
-    np.testing.assert_array_equal(one_thread[0][1].K, sol.K)
+    for threads in (2, 3):
+        for k in range(threads):
+            share = np.arange(k, 5, threads)
+            ((sub, s, _r),) = solve_points(params_n, eq, 10.0, x[share], sol.y0[share],
+                                           np.full(len(share), 0.01), "flag", SOLVER)  # fmt: skip
+            assert sub.tolist() == list(range(len(share)))
+            np.testing.assert_array_equal(s.X, x[share])
+            np.testing.assert_array_equal(s.K, ref.K[share])
+            np.testing.assert_array_equal(s.evaluations, ref.evaluations[share])
 
 
 def test_thread_rules_at_their_bounds(monkeypatch):
     """threads: at least 1 (the message says what was given); an empty or blank
     HYDROMOUNT_THREADS is not set; the default splits a map of two or more amplitudes and
-    COMPILED_MIN_POINTS points on two cores; threads_pay at THREADS_MIN_STEPS exactly."""
+    COMPILED_MIN_POINTS points on two cores."""
     monkeypatch.delenv("HYDROMOUNT_THREADS", raising=False)
     with pytest.raises(ValueError, match=r"^threads must be at least 1, got 0$"):
         sweep_threads(0, 10, 10, "numba")
@@ -195,12 +188,6 @@ def test_thread_rules_at_their_bounds(monkeypatch):
     assert sweep_threads(None, n, 2, "numba") == 1
     monkeypatch.setattr(os, "cpu_count", lambda: 3)
     assert sweep_threads(None, n, 2, "numba") == 2
-    assert not threads_pay(None, [THREADS_MIN_STEPS - 1])
-    assert threads_pay(None, [THREADS_MIN_STEPS])
-    assert threads_pay(None, np.array([THREADS_MIN_STEPS / 2, THREADS_MIN_STEPS / 2]))
-    assert threads_pay(1, [0])  # asked for (even one thread): always
-    monkeypatch.setenv("HYDROMOUNT_THREADS", "2")
-    assert threads_pay(None, None)
     assert not compiled_pays(1, 1, 1)
     assert compiled_pays(2, 1, 1)
     assert not compiled_pays(1, 1, n - 1)

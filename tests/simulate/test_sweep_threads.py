@@ -11,10 +11,8 @@ from hydromount.errors import ConvergenceWarning, DomainError
 from hydromount.simulate import sweep
 from hydromount.simulate.sweep_points import (
     COMPILED_MIN_POINTS,
-    THREADS_MIN_STEPS,
     compiled_pays,
     sweep_threads,
-    threads_pay,
 )
 
 FIELDS = ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "cycles", "delta_F", "steps",
@@ -74,8 +72,3 @@ def test_thread_count_rules(monkeypatch):
     assert sweep_threads(None, 50, 10, "numba") == 2
     monkeypatch.setattr("os.cpu_count", lambda: 1)
     assert sweep_threads(None, 50, 10, "numba") == 1
-    # by default a frequency is split only after one whose integration was long enough
-    assert not threads_pay(None, None)
-    assert not threads_pay(None, [THREADS_MIN_STEPS // 2 - 1] * 2)
-    assert threads_pay(None, [THREADS_MIN_STEPS // 2] * 2)
-    assert threads_pay(2, None)  # asked for: every frequency

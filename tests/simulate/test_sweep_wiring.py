@@ -1,7 +1,7 @@
 """sweep()'s wiring, each call made in the test's own body (a sweep run in a module fixture is
 not traced to the tests that read it, so a mutation of the wiring would go unseen): the static
 state it was asked for reaches every point, on one thread and on two; p1's extremes are values;
-explicit threads split every frequency; a failed lane carries its start on; and the warnings
+explicit threads deal the amplitudes out; a failed lane carries its start on; and the warnings
 point at the caller's line."""
 
 import importlib
@@ -14,7 +14,6 @@ import pytest
 from hydromount.datasets import load_params
 from hydromount.errors import ConvergenceWarning, RangeWarning
 from hydromount.simulate import steady_state, sweep
-from hydromount.simulate.sweep_points import THREADS_MIN_STEPS
 
 sweep_module = importlib.import_module("hydromount.simulate.sweep")
 points = importlib.import_module("hydromount.simulate.sweep_points")
@@ -47,33 +46,34 @@ def test_p1_extremes_are_pressures(params_n):
 
 
 def _spy_split(mp, fail_at=None):
-    """Record (frequency, guess, h, pool given) of every solve_split call; with ``fail_at =
-    (i, lane)`` replace that lane's result at the i-th call by a failure."""
+    """Record (frequency, guess, h, amplitudes) of every solve_points call; with ``fail_at =
+    (f, X)`` replace the result of the call at frequency f whose amplitudes are [X] (a share of
+    one amplitude) by a failure."""
     calls = []
-    split = sweep_module.solve_split
+    points_of = sweep_module.solve_points
 
-    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads):
+    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver):
         calls.append((frequency_hz, None if guess is None else np.array(guess),
-                      None if h is None else np.array(h), pool is not None))  # fmt: skip
-        parts = split(params, eq, frequency_hz, X, guess, h, on_failure, solver, pool, threads)
-        if fail_at is not None and len(calls) - 1 == fail_at[0]:
-            parts = [(lanes, None, "injected") if fail_at[1] in lanes.tolist() else
-                     (lanes, sol, reason) for lanes, sol, reason in parts]  # fmt: skip
+                      None if h is None else np.array(h), np.array(X)))  # fmt: skip
+        parts = points_of(params, eq, frequency_hz, X, guess, h, on_failure, solver)
+        if fail_at is not None and (frequency_hz, list(X)) == (fail_at[0], [fail_at[1]]):
+            parts = [(lanes, None, "injected") for lanes, _sol, _reason in parts]
         return parts
 
-    mp.setattr(sweep_module, "solve_split", spy)
+    mp.setattr(sweep_module, "solve_points", spy)
     return calls
 
 
-def test_threads_asked_for_split_every_frequency(params_n):
-    """threads=2 splits every frequency, the first and the short ones too (~150 steps per
-    cycle per amplitude at 20–30 Hz, below the default's THREADS_MIN_STEPS), and says so."""
+def test_threads_asked_for_deal_the_amplitudes_out(params_n):
+    """threads=2 deals the amplitudes out also for a small map: each amplitude is solved at
+    every frequency, on its own share, and the result says two threads were used."""
     with pytest.MonkeyPatch.context() as mp:
         calls = _spy_split(mp)
         r = sweep(params_n, [20.0, 25.0, 30.0], [0.1e-3, 0.2e-3], threads=2)
-    assert [c[3] for c in calls] == [True, True, True]
+    seen = sorted((c[3].tolist(), c[0]) for c in calls)
+    assert seen == [([0.1e-3], 20.0), ([0.1e-3], 25.0), ([0.1e-3], 30.0),
+                    ([0.2e-3], 20.0), ([0.2e-3], 25.0), ([0.2e-3], 30.0)]  # fmt: skip
     assert r.threads == 2
-    assert r.steps.sum(axis=1).max() < THREADS_MIN_STEPS  # (short frequencies indeed)
 
 
 def test_a_lane_failed_after_the_first_frequency_carries_its_start_on(params_n):
@@ -91,14 +91,17 @@ def test_a_lane_failed_after_the_first_frequency_carries_its_start_on(params_n):
     with pytest.MonkeyPatch.context() as mp, warnings.catch_warnings():
         warnings.simplefilter("ignore", ConvergenceWarning)
         mp.setattr(sweep_module, "_predict", spy_predict)
-        calls = _spy_split(mp, fail_at=(1, 1))
+        calls = _spy_split(mp, fail_at=(12.0, 1e-3))
         r = sweep(params_n, [10.0, 12.0, 14.0], [0.3e-3, 1e-3], threads=2)
     assert r.failed.tolist() == [[False, False], [False, True], [False, False]]
-    (_f1, g1, h1, _p1), (_f2, _g2, h2, _p2) = calls[1], calls[2]
-    np.testing.assert_array_equal(predicted[2][-1][1], g1[1])  # the failed lane: its start
-    assert h2[1] == h1[1]  # ... and its step
-    assert np.abs(g1[1]).max() > 0
-    assert h1[1] != 2 * np.pi / 256
+    # lane 1's share (one amplitude, its own thread and continuation)
+    mine = [c for c in calls if c[3].tolist() == [1e-3]]
+    (_f1, g1, h1, _x1), (_f2, _g2, h2, _x2) = mine[1], mine[2]
+    ys_at_14 = [ys for ys in predicted if len(ys) == 2 and ys[-1].shape == (1, 3)]
+    assert any(np.array_equal(ys[-1][0], g1[0]) for ys in ys_at_14)  # the failed lane: its start
+    assert h2[0] == h1[0]  # ... and its step
+    assert np.abs(g1[0]).max() > 0
+    assert h1[0] != 2 * np.pi / 256
     assert r.K[2, 1] == pytest.approx(sweep(params_n, [14.0], [1e-3]).K[0, 0], rel=1e-6)
 
 
