@@ -18,6 +18,8 @@ import threading
 import types
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "build", "kernel_function", "source_hash"]
 
 _REGISTRY: dict[str, types.FunctionType] = {}
@@ -114,25 +116,29 @@ class Kernel:
         self._cycles: dict = {}
         self._lock = threading.Lock()
 
-    def _for(self, ic) -> tuple:
-        k = tuple(int(i) for i in ic)
-        with self._lock:  # two sweep threads may ask for it first at once: compile it once
-            if k not in self._cycles:
-                self._cycles[k] = self._special(k)
-        return self._cycles[k]
+    def _for(self, ic, harmonics: int) -> tuple:
+        k = (np.asarray(ic, np.int64).tobytes(), int(harmonics))
+        got = self._cycles.get(k)
+        if got is None:
+            with self._lock:  # two sweep threads may ask for it first at once: compile once
+                if k not in self._cycles:
+                    self._cycles[k] = self._special(tuple(int(i) for i in ic), int(harmonics))
+                got = self._cycles[k]
+        return got
 
-    def cycle_for(self, ic) -> object:
-        """The cycle integrator specialized for one integer table (numba: its slots and sizes
-        are then constants, ~10 % faster; compiled and cached once per model structure)."""
-        return self.cycle if self._special is None else self._for(ic)[0]
+    def cycle_for(self, ic, harmonics: int) -> object:
+        """The cycle integrator specialized for one integer table and number of harmonics
+        (numba: the slots, sizes and loop lengths are then constants, ~15 % faster; compiled
+        and cached once per model structure and harmonics)."""
+        return self.cycle if self._special is None else self._for(ic, harmonics)[0]
 
-    def periodic_for(self, ic, compiled: bool = True) -> object:
+    def periodic_for(self, ic, harmonics: int, compiled: bool = True) -> object:
         """The Newton iteration on the periodic orbit (:mod:`.periodic_kernel`) over
         :meth:`cycle_for`'s integrator: compiled, or (``compiled=False``) the same source
         interpreted around the compiled cycle."""
         if self._special is None:
             return self.periodic
-        return self._for(ic)[1 if compiled else 2]
+        return self._for(ic, harmonics)[1 if compiled else 2]
 
 
 _BUILD_LOCK = threading.Lock()
@@ -172,8 +178,8 @@ def _build(key: tuple, backend: str) -> Kernel:
     # inside the cycle the right-hand side (and each kernel function) is inlined: straight-line
     # code with no calls in the hot loop
 
-    def special(ic):
-        itag = tag + "_" + hashlib.sha256(repr(ic).encode()).hexdigest()[:12]
+    def special(ic, harmonics):
+        itag = tag + "_" + hashlib.sha256(repr((ic, harmonics)).encode()).hexdigest()[:12]
         inline = {}
         for name, with_jac in (("_rhs", False), ("_rhs_jac", True)):
             # the plain copy is inlined (most stages); the Jacobian copy is called (39 % of
@@ -182,7 +188,7 @@ def _build(key: tuple, backend: str) -> Kernel:
             inline[name] = numba.njit(error_model="numpy", inline=how, _nrt=False)(
                 _rebind(rhs.make_rhs(full, with_jac, ic), ns, itag + name)
             )
-        cycle, steps = kernel_dopri.make_cycle(full, ic)
+        cycle, steps = kernel_dopri.make_cycle(full, ic, harmonics)
         # nogil: a sweep's two halves of amplitudes run these on two threads (sweep.py); the
         # steps without reference counting (_nrt=False: they allocate nothing, and numba's
         # atomic increments of the arrays handed to the inlined kernel functions cost half

@@ -162,7 +162,7 @@ def cycle(
     if backend == "numba" and not HAVE_NUMBA:
         raise ImportError(f"numba is not available: {NUMBA_ERROR}")
     lay = system.layout
-    fn = build(lay.key, backend).cycle_for(system.ic)
+    fn = build(lay.key, backend).cycle_for(system.ic, harmonics)
     y0 = np.ascontiguousarray(y0, dtype=float)
     X = np.ascontiguousarray(X, dtype=float)
     L, S = y0.shape

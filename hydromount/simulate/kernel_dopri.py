@@ -70,12 +70,15 @@ _rhs = _rhs_jac = None  # bound by jit.build to the combination's right-hand sid
 # and with the Jacobian)
 
 
-def make_cycle(key: tuple, ic_const: tuple | None = None):
+def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None = None):
     """The cycle integrator for a layout key (see :func:`~.jit.build`); ``ic_const`` fixes the
-    integer table (see :func:`~.rhs.make_rhs`)."""
-    KEY = (key, ic_const)
+    integer table (see :func:`~.rhs.make_rhs`), ``harmonics`` the number of harmonics M (the
+    ``M`` argument is then ignored: the loops' lengths are constants for the compiler)."""
+    KEY = (key, ic_const, harmonics)
     CONST = ic_const is not None
     ICT = tuple(int(i) for i in ic_const) if CONST else (0,)
+    M_FIXED = harmonics is not None
+    MC = int(harmonics) if M_FIXED else 0
 
     def cycle(
         y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
@@ -85,6 +88,8 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         _ = KEY  # part of the compiled function's cache key
         if CONST:
             ic = ICT
+        if M_FIXED:
+            M = MC
         S = ic[IC_S]
         NH = ic[IC_NH]
         NL = ic[IC_NL]
@@ -116,6 +121,8 @@ def make_cycle(key: tuple, ic_const: tuple | None = None):
         _ = KEY
         if CONST:
             ic = ICT
+        if M_FIXED:
+            M = MC
         L = y0.shape[0]
         S = ic[IC_S]
         NH = ic[IC_NH]

@@ -157,7 +157,7 @@ def periodic_states(
         raise ValueError(f"backend {backend!r} is not one of {kernel.BACKENDS}")
     if backend == "numba" and not kernel.HAVE_NUMBA:
         raise ImportError(f"numba is not available: {kernel.NUMBA_ERROR}")
-    fn = kernel.build(lay.key, backend).periodic_for(system.ic, compiled)
+    fn = kernel.build(lay.key, backend).periodic_for(system.ic, harmonics, compiled)
     scale = np.ascontiguousarray(system.scales(X), float)  # A_p X for V, A_p X ω for a flow, …
     atol_y = rtol * scale
     atol_f = rtol * 2.0 * np.pi * np.asarray(force_scale, float)

@@ -282,8 +282,8 @@ def test_default_step_limit_is_the_larger_of_ten_grids_and_twice_the_budget(damp
         def __init__(self, k):
             self.k = k
 
-        def cycle_for(self, ic):
-            fn = self.k.cycle_for(ic)
+        def cycle_for(self, ic, harmonics):
+            fn = self.k.cycle_for(ic, harmonics)
 
             def rec(*args):
                 seen.append(args[9])  # max_steps (after y0, X, h0, rtol, atol_y, atol_f, M, jac, n)
