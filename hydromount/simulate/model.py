@@ -22,7 +22,7 @@ inner loops (the cycle integrator calls the compiled right-hand side directly).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -117,6 +117,15 @@ class System:
         c[[C_KR, C_BR, C_W]] = 0.0
         return _fastest_rate(self.layout.key, c.tobytes(), np.asarray(self.ic).tobytes())
 
+    @cached_property
+    def static_upper_slope_pa_m3(self) -> float:
+        """dp1/dV1 of the upper chamber law at the static V̄1 (at 0 if V̄1 < 0) [Pa/m^3]: with
+        k_r it sets the scale of F_T's amplitude (:func:`~.solve.force_scale`).  It does not
+        depend on the frequency (``system(..., like=)`` carries it)."""
+        # one value: the interpreted kernel function (the same source; nothing to compile)
+        _p1, s1 = upper_pressure(max(self.V1_bar_m3, 0.0), self, slope=True, backend="python")
+        return float(s1)
+
     @property
     def n_paths(self) -> int:
         return len(self.inertance)
@@ -130,7 +139,13 @@ class System:
         return self.layout.scales(np.atleast_1d(np.asarray(X, float)), self.omega, self)
 
 
-def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = None) -> System:
+def system(
+    params: MountParams,
+    frequency_hz: float,
+    eq: Equilibrium | None = None,
+    *,
+    like: System | None = None,
+) -> System:
     """Pack a parameter set at one frequency (k_r(f), b_r(f) interpolated) for the integrators.
 
     Parameters
@@ -140,7 +155,20 @@ def system(params: MountParams, frequency_hz: float, eq: Equilibrium | None = No
         Excitation frequency [Hz].
     eq : Equilibrium, optional
         The static state; default :func:`~hydromount.simulate.equilibrium` (``paper``).
+    like : System, optional
+        The same parameter set and static state packed at another frequency (a sweep's first):
+        only what depends on the frequency (k_r, b_r, ω) is packed anew (~5 µs instead of
+        ~50 µs); the result is the same.
     """
+    if like is not None:
+        k_r = float(params.rubber.stiffness(frequency_hz))
+        b_r = float(params.rubber.damping(frequency_hz))
+        c = like.c.copy()
+        c[C_KR], c[C_BR], c[C_W] = k_r, b_r, 2.0 * np.pi * float(frequency_hz)
+        out = replace(like, frequency_hz=float(frequency_hz), k_r_N_m=k_r, b_r_N_s_m=b_r, c=c)
+        for name in ("fastest_rate_1_s", "static_upper_slope_pa_m3"):  # (not of the frequency)
+            out.__dict__[name] = getattr(like, name)  # (computed once, on ``like``)
+        return out
     eq = equilibrium(params) if eq is None else eq
     rho = params.fluid.density_kg_m3
     laws_si = [p.law_si() for p in params.track]

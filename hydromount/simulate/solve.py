@@ -18,7 +18,7 @@ from ..params import MountParams
 from . import kernel, periodic
 from .equilibrium import Equilibrium
 from .fourier import Harmonics
-from .model import System, system, upper_pressure
+from .model import System, system
 
 __all__ = [
     "CycleSamples",
@@ -91,9 +91,7 @@ class FrequencySolution:
 
 def force_scale(s: System, X: np.ndarray) -> np.ndarray:
     """A scale of F_T's amplitude, (k_r + A_p^2 dp1/dV1) X, for the quadratures' tolerance [N]."""
-    # one value: the interpreted kernel function (the same source; nothing to compile)
-    _p1, s1 = upper_pressure(max(s.V1_bar_m3, 0.0), s, slope=True, backend="python")
-    return (s.k_r_N_m + s.piston_area_m2**2 * float(s1)) * X
+    return (s.k_r_N_m + s.piston_area_m2**2 * s.static_upper_slope_pa_m3) * X
 
 
 def solve_frequency(
@@ -112,11 +110,14 @@ def solve_frequency(
     matrix: np.ndarray | None = None,
     reuse: bool = False,
     compiled: bool = False,
+    like: System | None = None,
 ) -> FrequencySolution:
     """Periodic steady states at ``frequency_hz`` for the amplitudes ``X`` [m].
 
     ``y_guess``, ``h0`` and ``matrix`` (Newton's matrix per lane, ``FrequencySolution.matrix``)
-    carry a neighbouring frequency's solution into this one (the sweep's continuation).
+    carry a neighbouring frequency's solution into this one (the sweep's continuation);
+    ``like``, the system packed at another frequency, saves packing it again
+    (:func:`~.model.system`).
 
     Raises
     ------
@@ -124,7 +125,7 @@ def solve_frequency(
         When the state leaves the lower chamber law's domain (V2 ≤ 0), naming the law, the
         volume and the time.
     """
-    s = system(params, frequency_hz, eq)
+    s = system(params, frequency_hz, eq, like=like)
     X = np.atleast_1d(np.asarray(X, float))
     y_guess = np.zeros((len(X), s.n_states)) if y_guess is None else y_guess
 

@@ -127,6 +127,7 @@ class Layout:
     index: dict[str, int]
     ic: np.ndarray
     sections: dict[str, tuple[int, int]] = field(default_factory=dict)
+    _quads: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def n_states(self) -> int:
@@ -171,6 +172,9 @@ class Layout:
         the track flows' as slices), ``work`` (∮ F_T dx), then ``<loss>_loss`` per loss rate
         [J], and ``size``.
         """
+        got = self._quads.get(harmonics)
+        if got is not None:
+            return got
         m = harmonics
         out: dict[str, slice | int] = {
             "F0": 0,
@@ -189,6 +193,7 @@ class Layout:
         for i, name in enumerate(self.losses):
             out[f"{name}_loss"] = base + 1 + i
         out["size"] = base + 1 + len(self.losses)
+        self._quads[harmonics] = out  # (read only: the callers index it)
         return out
 
 

@@ -22,6 +22,7 @@ from ..params import MountParams
 from . import kernel, periodic
 from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
+from .model import system
 from .solve import range_problems
 from .sweep_points import (
     STATUS_FAILED,
@@ -279,12 +280,13 @@ def _march(params, eq, f, X, lanes, g: _Grids, solver, on_failure, stop, bar) ->
     h = None
     Xs = X[lanes]
     n = len(lanes)
+    like = system(params, f[0], eq)  # packed once; each frequency re-packs k_r, b_r, ω only
     try:
         for i in range(len(f)):
             if stop.is_set():
                 break
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
-            parts = solve_points(params, eq, f[i], Xs, guess, h, on_failure, solver)
+            parts = solve_points(params, eq, f[i], Xs, guess, h, on_failure, solver, like=like)
             y_next = None if guess is None else np.array(guess, float)
             h_next = np.full(n, 2.0 * np.pi / 256) if h is None else np.array(h, float)
             for sub, sol, reason in parts:

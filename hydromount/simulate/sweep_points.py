@@ -33,17 +33,18 @@ __all__ = [
 STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED = "ok", "not-converged", "failed"
 
 
-def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
+def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver, *, like=None):
     """One frequency's points: ``[(lanes, solution or None, reason), ...]``.
 
     All amplitudes are integrated together; if that fails, each alone (from the predicted
     start, then from rest), so that one point that leaves a law's domain does not take the
     others with it, and a bad extrapolated start does not fail a point that has a solution.
+    ``like``: the system packed at another frequency (:func:`~.model.system`).
     """
     lanes = np.arange(len(X))
     if len(X) > 1:
         try:
-            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h,
+            sol = solve_frequency(params, eq, frequency_hz, X, y_guess=guess, h0=h, like=like,
                                   **_at(solver, frequency_hz))  # fmt: skip
             return [(lanes, sol, None)]
         except _POINT_ERRORS:
@@ -59,7 +60,8 @@ def solve_points(params, eq, frequency_hz, X, guess, h, on_failure, solver):
             try:
                 sol = solve_frequency(
                     params, eq, frequency_hz, X[one], y_guess=y0,
-                    h0=None if h is None or y0 is None else h[one], **_at(solver, frequency_hz),
+                    h0=None if h is None or y0 is None else h[one], like=like,
+                    **_at(solver, frequency_hz),
                 )  # fmt: skip
                 out.append((lanes[one], sol, None))
                 break

@@ -34,8 +34,8 @@ def spied(params_n):
         calls["predict"].append((np.array(f_prev), [np.array(y) for y in ys], f_next, out))
         return out
 
-    def spy_split(params, eq, frequency_hz, X, guess, h, *args):
-        parts = split(params, eq, frequency_hz, X, guess, h, *args)
+    def spy_split(params, eq, frequency_hz, X, guess, h, *args, **kw):
+        parts = split(params, eq, frequency_hz, X, guess, h, *args, **kw)
         calls["split"].append((frequency_hz, None if guess is None else np.array(guess),
                                None if h is None else np.array(h), parts))  # fmt: skip
         return parts
@@ -270,10 +270,10 @@ def _watch_split(mp):
     calls = []
     points = sweep_module.solve_points
 
-    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver):
+    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, **kw):
         calls.append((frequency_hz, None if guess is None else np.array(guess),
                       None if h is None else np.array(h), dict(solver), np.array(X)))  # fmt: skip
-        return points(params, eq, frequency_hz, X, guess, h, on_failure, solver)
+        return points(params, eq, frequency_hz, X, guess, h, on_failure, solver, **kw)
 
     mp.setattr(sweep_module, "solve_points", spy)
     return calls

@@ -52,10 +52,10 @@ def _spy_split(mp, fail_at=None):
     calls = []
     points_of = sweep_module.solve_points
 
-    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver):
+    def spy(params, eq, frequency_hz, X, guess, h, on_failure, solver, **kw):
         calls.append((frequency_hz, None if guess is None else np.array(guess),
                       None if h is None else np.array(h), np.array(X)))  # fmt: skip
-        parts = points_of(params, eq, frequency_hz, X, guess, h, on_failure, solver)
+        parts = points_of(params, eq, frequency_hz, X, guess, h, on_failure, solver, **kw)
         if fail_at is not None and (frequency_hz, list(X)) == (fail_at[0], [fail_at[1]]):
             parts = [(lanes, None, "injected") for lanes, _sol, _reason in parts]
         return parts
