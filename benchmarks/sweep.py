@@ -220,7 +220,7 @@ def main() -> None:
           f"{res.cycles.mean():.2f}, mean steps/cycle {res.steps.mean():.0f}")  # fmt: skip
     t0 = time.perf_counter()
     auto = sweep(params, FREQS, AMPS)
-    print(f"default (threads=None): {time.perf_counter() - t0:.3f} s, split over at most "
+    print(f"default (threads=None): {time.perf_counter() - t0:.3f} s, amplitudes dealt out to "
           f"{auto.threads} thread(s)")  # fmt: skip
     for nf, na in SMALL_MAPS:  # where two threads start to pay
         ts: dict[int, list[float]] = {1: [], 2: []}
