@@ -22,7 +22,7 @@ inner loops (the cycle integrator calls the compiled right-hand side directly).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
 import numpy as np
@@ -165,9 +165,12 @@ def system(
         b_r = float(params.rubber.damping(frequency_hz))
         c = like.c.copy()
         c[C_KR], c[C_BR], c[C_W] = k_r, b_r, 2.0 * np.pi * float(frequency_hz)
-        out = replace(like, frequency_hz=float(frequency_hz), k_r_N_m=k_r, b_r_N_s_m=b_r, c=c)
         for name in ("fastest_rate_1_s", "static_upper_slope_pa_m3"):  # (not of the frequency)
-            out.__dict__[name] = getattr(like, name)  # (computed once, on ``like``)
+            getattr(like, name)  # computed once, on ``like``, and carried in its __dict__
+        # a copy of ``like``'s fields (a frozen dataclass: dataclasses.replace costs 4× more)
+        out = object.__new__(System)
+        out.__dict__.update(like.__dict__)
+        out.__dict__.update(frequency_hz=float(frequency_hz), k_r_N_m=k_r, b_r_N_s_m=b_r, c=c)
         return out
     eq = equilibrium(params) if eq is None else eq
     rho = params.fluid.density_kg_m3
