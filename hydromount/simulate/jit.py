@@ -109,9 +109,9 @@ class Kernel:
     kernel functions by name (``fn``), for the wrappers in :mod:`.model`."""
 
     def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict, special=None,
-                 periodic=None) -> None:  # fmt: skip
+                 periodic=None, march=None) -> None:  # fmt: skip
         self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
-        self.periodic = periodic
+        self.periodic, self.march = periodic, march
         self._special = special
         self._cycles: dict = {}
         self._lock = threading.Lock()
@@ -139,6 +139,12 @@ class Kernel:
         if self._special is None:
             return self.periodic
         return self._for(ic, harmonics)[1 if compiled else 2]
+
+    def march_for(self, ic, harmonics: int) -> object:
+        """A sweep's continuation over frequencies (:func:`.periodic_kernel.make_march`)
+        around :meth:`periodic_for`'s compiled iteration (interpreted with the interpreted
+        backend)."""
+        return self.march if self._special is None else self._for(ic, harmonics)[3]
 
 
 _BUILD_LOCK = threading.Lock()
@@ -169,7 +175,8 @@ def _build(key: tuple, backend: str) -> Kernel:
         rhs_ns = {"_rhs": rhs_py, "_rhs_jac": rhs_py}
         cycle = _rebind(cycle_py, {**rhs_ns, "_steps": _rebind(steps_py, rhs_ns)})
         periodic = _rebind(periodic_kernel.make_periodic(full), {"_cycle": cycle})
-        return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic)
+        march = _rebind(periodic_kernel.make_march(full), {"_periodic": periodic})
+        return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic, march=march)
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
@@ -205,7 +212,12 @@ def _build(key: tuple, backend: str) -> Kernel:
         )
         # the same Newton iteration interpreted around the compiled cycle (no compile)
         periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_cycle": cycle_nb})
-        return cycle_nb, periodic_nb, periodic_py
+        # a sweep's continuation over the frequencies around the compiled iteration
+        march_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
+            _rebind(periodic_kernel.make_march(full, ic), {"_periodic": periodic_nb},
+                    itag + "_march")
+        )  # fmt: skip
+        return cycle_nb, periodic_nb, periodic_py, march_nb
 
     return Kernel(key, backend, rhs_nb, None, ns, special)
 

@@ -24,6 +24,7 @@ __all__ = [
     "CycleSamples",
     "FrequencySolution",
     "force_scale",
+    "frequency_solution",
     "range_problems",
     "sample_cycle",
     "solve_frequency",
@@ -158,6 +159,13 @@ def solve_frequency(
         rtol=rtol, max_cycles=max_cycles, backend=backend, on_failure=fail, matrix=matrix,
         reuse=reuse, compiled=compiled,
     )  # fmt: skip
+    return frequency_solution(s, X, po, harmonics)
+
+
+def frequency_solution(
+    s: System, X: np.ndarray, po: periodic.PeriodicOut, harmonics: int
+) -> FrequencySolution:
+    """The Fourier filter's results (Eqs. 27–36) from the periodic states' kernel output."""
     ql = s.layout.quad_layout(harmonics)
     quad = po.quad
     coef = periodic.series(quad, harmonics)

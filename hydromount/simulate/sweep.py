@@ -12,7 +12,6 @@ import time
 import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
 import numpy as np
 
@@ -22,8 +21,8 @@ from ..params import MountParams
 from . import kernel, periodic
 from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
+from .march import PREDICTOR_ORDER, Grids, march, record  # noqa: F401 (the order: re-exported)
 from .model import system
-from .solve import range_problems
 from .sweep_points import (
     STATUS_FAILED,
     STATUS_NOT_CONVERGED,
@@ -232,11 +231,6 @@ class SweepResult:
         return plot_sweeps([self, *others], path, labels=labels)
 
 
-#: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
-PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46), before
-# the corrected-cycle rule of periodic.py (2.72 now)
-
-
 def _predict(f_prev, ys, f_next):
     """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones."""
     if not ys:
@@ -251,77 +245,51 @@ def _predict(f_prev, ys, f_next):
     return out
 
 
-class _Grids(NamedTuple):
-    """The map's result grids (nf, na, …) that the shares of amplitudes fill in."""
-
-    K: np.ndarray
-    phi: np.ndarray
-    f0: np.ndarray
-    Q: np.ndarray
-    pmin: np.ndarray
-    pmax: np.ndarray
-    conv: np.ndarray
-    cyc: np.ndarray
-    dlt: np.ndarray
-    steps: np.ndarray
-    status: np.ndarray
-    x_d: np.ndarray | None
-    gas: np.ndarray | None
-    evals: np.ndarray
-
-
-def _march(params, eq, f, X, lanes, g: _Grids, solver, on_failure, stop, bar) -> dict:
+def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, bar) -> dict:
     """The continuation over the frequencies ``f`` for the amplitudes ``X[lanes]``: each
     frequency from the predicted states of the previous ones, its results into ``g``; stops
     early when ``stop`` is set.  Returns the worst excess of each law's fitted range
-    (key → (excess, message))."""
+    (key → (excess, message)).
+
+    With the compiled Newton iteration, runs of up to :data:`MARCH_RUN` frequencies go to one
+    compiled call (:mod:`.march`; the same numbers, less Python under the GIL); a frequency
+    where a lane fails is solved here, point by point (:func:`.solve_points`)."""
     worst: dict[str, tuple[float, str]] = {}
     ys: list[np.ndarray] = []
     h = None
     Xs = X[lanes]
     n = len(lanes)
     like = system(params, f[0], eq)  # packed once; each frequency re-packs k_r, b_r, ω only
+    compiled = solver["compiled"] and (solver["backend"] or kernel.default_backend()) == "numba"
+    i = 0
     try:
-        for i in range(len(f)):
-            if stop.is_set():
-                break
+        while i < len(f) and not stop.is_set():
+            if compiled:
+                end = min(i + MARCH_RUN, len(f))
+                j, sols = march(params, eq, f, Xs, i, end, ys, h, like, solver)
+                for sol in sols:
+                    ys, h = record(params, g, i, lanes, [(np.arange(n), sol, None)], None, h,
+                                    ys, worst)  # fmt: skip
+                    i += 1
+                    if bar is not None:
+                        bar.update(1)
+                if j == end:
+                    continue
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
             parts = solve_points(params, eq, f[i], Xs, guess, h, on_failure, solver, like=like)
-            y_next = None if guess is None else np.array(guess, float)
-            h_next = np.full(n, 2.0 * np.pi / 256) if h is None else np.array(h, float)
-            for sub, sol, reason in parts:
-                at = lanes[sub]
-                if sol is None:  # a failed point: no result; its lane keeps this start and step
-                    g.status[i, at] = f"{STATUS_FAILED}: {reason}"
-                    continue
-                if y_next is None:  # (the state's size is the model's: from the solution)
-                    y_next = np.zeros((n, sol.y0.shape[1]))
-                y_next[sub], h_next[sub] = sol.y0, sol.h_next
-                g.K[i, at], g.phi[i, at], g.f0[i, at], g.Q[i, at] = (
-                    sol.K, sol.phi_K, sol.coef[:, 0], sol.Q,
-                )  # fmt: skip
-                g.pmin[i, at] = sol.extremes[:, 0, kernel.EXT_P1MIN]
-                g.pmax[i, at] = sol.extremes[:, 0, kernel.EXT_P1MAX]
-                g.conv[i, at], g.cyc[i, at] = sol.converged, sol.cycles
-                g.dlt[i, at], g.steps[i, at] = sol.delta_F, sol.steps
-                if g.x_d is not None:
-                    g.x_d[i, at] = sol.amplitude_of("x_d")
-                g.evals[i, at] = sol.evaluations
-                if g.gas is not None:
-                    g.gas[i, at] = sol.gas_mean_m3()
-                g.status[i, at] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
-                for key, excess, message in range_problems(params, sol):
-                    if key not in worst or excess > worst[key][0]:
-                        worst[key] = (excess, message)
-            if y_next is not None:  # (else every point failed: continue from the last)
-                ys = [*ys[-PREDICTOR_ORDER:], y_next]
-            h = h_next
+            ys, h = record(params, g, i, lanes, parts, guess, h, ys, worst)
+            i += 1
             if bar is not None:
                 bar.update(1)
     except BaseException:
         stop.set()  # the other shares stop too
         raise
     return worst
+
+
+#: Most frequencies of one compiled call of :func:`.march.march` (Ctrl-C and the other
+#: share's errors are seen between the calls).
+MARCH_RUN = 10
 
 
 def _finite_max(a: np.ndarray) -> float | None:
@@ -434,7 +402,7 @@ def sweep(
     # X) and each share runs the whole continuation on its own thread: the lanes are
     # independent, so the numbers are the serial ones
     shares = [np.arange(k, na, n_threads) for k in range(n_threads)]
-    grids = _Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, x_d, gas, evals)
+    grids = Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, x_d, gas, evals)
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
                   reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
     stop = threading.Event()

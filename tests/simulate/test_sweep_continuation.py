@@ -307,29 +307,34 @@ def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
 
 def test_two_threads_deal_the_amplitudes_out(params_n):
     """With two threads, the amplitudes are dealt out interleaved (0, 2, … and 1, 3, …) and
-    each share runs the whole continuation on its own thread: every frequency is solved once
-    per share, the share's first frequency from rest; the result says two threads were used;
-    the numbers are the serial ones."""
+    each share runs the whole continuation on its own thread (here in one compiled run of the
+    three frequencies from rest: nothing failed, so no frequency is solved point by point);
+    the result says two threads were used; the numbers are the serial ones."""
     f, x = [1.0, 3.0, 10.0], [0.3e-3, 0.5e-3, 1e-3]
     serial = sweep(params_n, f, x)
     assert serial.threads == 1  # a small map: serial by default
+    runs = []
+    march = sweep_module.march
+
+    def spy(params, eq, freqs, X, i0, i1, ys, h, like, solver):
+        runs.append((tuple(X), i0, i1, len(ys), h is None, dict(solver)))
+        return march(params, eq, freqs, X, i0, i1, ys, h, like, solver)
+
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(sweep_module, "sweep_threads", lambda *a: 2)
+        mp.setattr(sweep_module, "march", spy)
         calls = _watch_split(mp)
         r = sweep(params_n, f, x)
     assert r.threads == 2
-    shares = {}
-    for freq, guess, _h, _solver, xs in calls:
-        shares.setdefault(tuple(xs), []).append((freq, guess is None))
-    assert sorted(shares) == [(0.3e-3, 1e-3), (0.5e-3,)]
-    for seen in shares.values():
-        assert seen == [(1.0, True), (3.0, False), (10.0, False)]
+    assert sorted(run[:5] for run in runs) == [((0.3e-3, 1e-3), 0, 3, 0, True),
+                                               ((0.5e-3,), 0, 3, 0, True)]  # fmt: skip
+    assert calls == []
     np.testing.assert_array_equal(r.K, serial.K)
     # on two threads the Newton iteration runs compiled (only it releases the GIL); Newton's
     # matrix is kept between cycles (Broyden) in a sweep; the caller's options as given
-    for c in calls:
-        assert c[3] == {"harmonics": 5, "tol": 1e-7, "rtol": 1e-8, "max_cycles": 60,
-                        "backend": None, "reuse": True, "compiled": True}  # fmt: skip
+    for run in runs:
+        assert run[5] == {"harmonics": 5, "tol": 1e-7, "rtol": 1e-8, "max_cycles": 60,
+                          "backend": None, "reuse": True, "compiled": True}  # fmt: skip
     with pytest.MonkeyPatch.context() as mp:
         calls = _watch_split(mp)
         sweep(params_n, f[:1], x, harmonics=3, tol=1e-6, rtol=1e-9, max_cycles=40,

@@ -64,45 +64,57 @@ def _spy_split(mp, fail_at=None):
     return calls
 
 
+def _spy_march(mp):
+    """Record (amplitudes, i0, i1, ys, h) of every compiled run of frequencies."""
+    runs = []
+    march = sweep_module.march
+
+    def spy(params, eq, freqs, X, i0, i1, ys, h, like, solver):
+        runs.append((np.array(X), i0, i1, [np.array(y) for y in ys],
+                     None if h is None else np.array(h)))  # fmt: skip
+        return march(params, eq, freqs, X, i0, i1, ys, h, like, solver)
+
+    mp.setattr(sweep_module, "march", spy)
+    return runs
+
+
 def test_threads_asked_for_deal_the_amplitudes_out(params_n):
-    """threads=2 deals the amplitudes out also for a small map: each amplitude is solved at
-    every frequency, on its own share, and the result says two threads were used."""
+    """threads=2 deals the amplitudes out also for a small map: each amplitude is marched
+    over every frequency on its own share, and the result says two threads were used."""
     with pytest.MonkeyPatch.context() as mp:
-        calls = _spy_split(mp)
+        runs = _spy_march(mp)
         r = sweep(params_n, [20.0, 25.0, 30.0], [0.1e-3, 0.2e-3], threads=2)
-    seen = sorted((c[3].tolist(), c[0]) for c in calls)
-    assert seen == [([0.1e-3], 20.0), ([0.1e-3], 25.0), ([0.1e-3], 30.0),
-                    ([0.2e-3], 20.0), ([0.2e-3], 25.0), ([0.2e-3], 30.0)]  # fmt: skip
+    seen = sorted((run[0].tolist(), run[1], run[2]) for run in runs)
+    assert seen == [([0.1e-3], 0, 3), ([0.2e-3], 0, 3)]
     assert r.threads == 2
 
 
-def test_a_lane_failed_after_the_first_frequency_carries_its_start_on(params_n):
-    """Lane 1 fails at the second frequency (injected): at the third it starts from the
-    continuation whose entry for the failed frequency is the start it was given there (the
-    predicted state, not zeros) and with the step it was given there."""
-    predicted = []
-    predict = sweep_module._predict
-
-    def spy_predict(f_prev, ys, f_next):
-        out = predict(f_prev, ys, f_next)
-        predicted.append([np.array(y) for y in ys])
-        return out
-
+def test_a_lane_failed_after_the_first_frequency_carries_its_start_on():
+    """The stiff rubber at 1.8 mm: the point at 8 Hz leaves V2's domain (6 and 20 Hz do not).
+    That lane's compiled run stops there, the frequency is solved point by point (and
+    flagged), and the next run continues from a history whose entry for the failed frequency
+    is the start the lane was given there (the predicted state, not zeros), with the step it
+    was given there."""
+    stiff = load_params("kim-singh-1993-N").with_values({"rubber.stiffness_N_m": 6e5})
     with pytest.MonkeyPatch.context() as mp, warnings.catch_warnings():
-        warnings.simplefilter("ignore", ConvergenceWarning)
-        mp.setattr(sweep_module, "_predict", spy_predict)
-        calls = _spy_split(mp, fail_at=(12.0, 1e-3))
-        r = sweep(params_n, [10.0, 12.0, 14.0], [0.3e-3, 1e-3], threads=2)
+        warnings.simplefilter("ignore")  # (the failed point; the stiff set leaves fitted ranges)
+        runs = _spy_march(mp)
+        calls = _spy_split(mp)
+        r = sweep(stiff, [6.0, 8.0, 20.0], [0.5e-3, 1.8e-3], threads=2)
     assert r.failed.tolist() == [[False, False], [False, True], [False, False]]
-    # lane 1's share (one amplitude, its own thread and continuation)
-    mine = [c for c in calls if c[3].tolist() == [1e-3]]
-    (_f1, g1, h1, _x1), (_f2, _g2, h2, _x2) = mine[1], mine[2]
-    ys_at_14 = [ys for ys in predicted if len(ys) == 2 and ys[-1].shape == (1, 3)]
-    assert any(np.array_equal(ys[-1][0], g1[0]) for ys in ys_at_14)  # the failed lane: its start
-    assert h2[0] == h1[0]  # ... and its step
-    assert np.abs(g1[0]).max() > 0
+    assert str(r.status[1, 1]).startswith("failed: the lower chamber law (Eq. 16")
+    mine = [run for run in runs if run[0].tolist() == [1.8e-3]]
+    assert [(run[1], run[2]) for run in mine] == [(0, 3), (2, 3)]
+    ((f1, g1, h1, x1),) = calls  # the failed frequency, point by point
+    assert (f1, x1.tolist()) == (8.0, [1.8e-3])
+    np.testing.assert_array_equal(mine[1][3][-1], g1)  # the failed lane's history: its start
+    np.testing.assert_array_equal(mine[1][4], h1)  # ... and its step
+    assert np.abs(g1).max() > 0
     assert h1[0] != 2 * np.pi / 256
-    assert r.K[2, 1] == pytest.approx(sweep(params_n, [14.0], [1e-3]).K[0, 0], rel=1e-6)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RangeWarning)
+        alone = sweep(stiff, [20.0], [1.8e-3])
+    assert r.K[2, 1] == pytest.approx(alone.K[0, 0], rel=1e-6)
 
 
 def _named_file(chain, stacklevel):

@@ -1,0 +1,168 @@
+"""A sweep's continuation over several frequencies in one compiled call.
+
+Frequency by frequency, :func:`~hydromount.simulate.sweep` spends ~0.2 ms of Python around
+each compiled call of the Newton iteration (packing the system, the tolerances, the outputs);
+on two threads that Python runs under the GIL, one thread at a time.  :func:`march` packs the
+inputs of a run of frequencies at once and hands them to one compiled loop
+(:func:`.periodic_kernel.make_march`): the predictor, the Newton iteration of every frequency,
+the continuation.  The numbers are those of the frequency-by-frequency path (the same
+operations; ``tests/simulate/test_march.py``).  A frequency where a lane fails ends the run:
+the sweep solves it the ordinary way (each point alone, from the predicted start, then from
+rest, with the failure's reason), then marches on.  :func:`record` files one frequency's
+solutions into the map's grids (:class:`Grids`), whichever path solved them.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from . import kernel, periodic
+from .model import system
+from .solve import FrequencySolution, force_scale, frequency_solution, range_problems
+from .steady import frequency_rtol
+from .sweep_points import STATUS_FAILED, STATUS_NOT_CONVERGED, STATUS_OK
+
+__all__ = ["HISTORY", "PREDICTOR_ORDER", "Grids", "march", "record"]
+
+#: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
+PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46), before
+# the corrected-cycle rule of periodic.py (2.72 now)
+#: The periodic states the predictor extrapolates from.
+HISTORY = PREDICTOR_ORDER + 1
+
+
+def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[FrequencySolution]]:
+    """Frequencies ``f[i0:i1]`` for the amplitudes ``X`` [m] in one compiled call.
+
+    Parameters
+    ----------
+    params, eq
+        The parameter set and its static state.
+    f : numpy.ndarray
+        The sweep's frequencies [Hz].
+    X : numpy.ndarray, shape (L,)
+        Amplitudes [m].
+    i0, i1 : int
+        The run of frequencies.
+    ys : list of numpy.ndarray, shape (L, S)
+        The periodic states of the frequencies before ``i0`` (the last ``len(ys)`` of them,
+        oldest first; empty: start from rest).
+    h : numpy.ndarray or None
+        First steps per lane [rad] (None: 2π/256).
+    like : System
+        The system packed at another frequency (:func:`~.model.system`).
+    solver : dict
+        ``harmonics``, ``tol``, ``rtol``, ``max_cycles``, ``backend``, ``reuse`` as for
+        :func:`~.solve.solve_frequency`.
+
+    Returns
+    -------
+    (int, list of FrequencySolution)
+        The frequency where a lane failed (``i1`` if none did), and the solutions of the
+        frequencies before it.
+    """
+    M = int(solver["harmonics"])
+    n = i1 - i0
+    L = len(X)
+    systems = [system(params, f[i], eq, like=like) for i in range(i0, i1)]
+    s0 = systems[0]
+    lay = s0.layout
+    S = lay.n_states
+    rtols = np.array([frequency_rtol(solver["rtol"], f[i]) for i in range(i0, i1)])
+    scale = np.stack([s.scales(X) for s in systems])
+    atol_y = rtols[:, None, None] * scale
+    atol_f = np.stack([rtols[k] * 2.0 * np.pi * force_scale(s, X) for k, s in enumerate(systems)])
+    budget = np.array([kernel.step_budget(s) for s in systems], np.int64)
+    max_steps = np.maximum(10 * kernel.MAX_GRID, 2 * budget)
+    nq = lay.quad_layout(M)["size"]
+    out = dict(
+        y=np.empty((n, L, S)), quad=np.empty((n, L, nq)),
+        ext=np.full((n, L, 2, 6 + len(lay.signals)), np.nan), cycles=np.zeros((n, L), np.int64),
+        delta=np.full((n, L), np.inf), resid=np.full((n, L), np.inf),
+        conv=np.zeros((n, L), bool), steps=np.zeros((n, L), np.int64), h=np.empty((n, L)),
+        B=np.empty((n, L, S, S)), evals=np.zeros((n, L, 2), np.int64), fail=np.zeros((n, L, 4)),
+    )  # fmt: skip
+    hist_f = np.zeros(HISTORY)
+    hist_y = np.zeros((HISTORY, L, S))
+    n_hist = len(ys)
+    hist_f[:n_hist] = f[i0 - n_hist : i0]
+    for k, y in enumerate(ys):
+        hist_y[k] = y
+    steps_h = np.full(L, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+    fn = kernel.build(lay.key, solver["backend"] or kernel.default_backend()).march_for(s0.ic, M)
+    j, _n = fn(
+        np.ascontiguousarray(f[i0:i1], float), 0, n, n_hist, hist_f, hist_y, steps_h,
+        np.ascontiguousarray(X, float), scale, atol_y, atol_f, rtols, float(solver["tol"]), M,
+        int(solver["max_cycles"]), bool(solver["reuse"]), np.full((L, S, S), np.nan),
+        periodic._sens_rows(lay, M), budget, max_steps, np.stack([s.c for s in systems]),
+        s0.ic, np.array([s.omega for s in systems]), periodic.JACOBIAN_RESIDUAL,
+        periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR, periodic.STEP_TOL, out["y"],
+        out["quad"], out["ext"], out["cycles"], out["delta"], out["resid"], out["conv"],
+        out["steps"], out["h"], out["B"], out["evals"], out["fail"],
+    )  # fmt: skip
+    sols = []
+    for k in range(int(j)):
+        po = periodic.PeriodicOut(
+            y0=out["y"][k], quad=out["quad"][k], extremes=out["ext"][k], cycles=out["cycles"][k],
+            delta_F=out["delta"][k], residual=out["resid"][k], converged=out["conv"][k],
+            steps=out["steps"][k], h_next=out["h"][k], matrix=out["B"][k],
+            evaluations=out["evals"][k],
+        )  # fmt: skip
+        sols.append(frequency_solution(systems[k], np.asarray(X, float), po, M))
+    return i0 + int(j), sols
+
+
+class Grids(NamedTuple):
+    """The map's result grids (nf, na, …) that the shares of amplitudes fill in."""
+
+    K: np.ndarray
+    phi: np.ndarray
+    f0: np.ndarray
+    Q: np.ndarray
+    pmin: np.ndarray
+    pmax: np.ndarray
+    conv: np.ndarray
+    cyc: np.ndarray
+    dlt: np.ndarray
+    steps: np.ndarray
+    status: np.ndarray
+    x_d: np.ndarray | None
+    gas: np.ndarray | None
+    evals: np.ndarray
+
+
+def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
+    """Frequency ``i``'s solutions (``parts``: [(lanes of the share, solution or None,
+    reason)]) into the grids and ``worst``; returns the continuation's states and steps."""
+    n = len(lanes)
+    y_next = None if guess is None else np.array(guess, float)
+    h_next = np.full(n, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+    for sub, sol, reason in parts:
+        at = lanes[sub]
+        if sol is None:  # a failed point: no result; its lane keeps this start and step
+            g.status[i, at] = f"{STATUS_FAILED}: {reason}"
+            continue
+        if y_next is None:  # (the state's size is the model's: from the solution)
+            y_next = np.zeros((n, sol.y0.shape[1]))
+        y_next[sub], h_next[sub] = sol.y0, sol.h_next
+        g.K[i, at], g.phi[i, at], g.f0[i, at], g.Q[i, at] = (
+            sol.K, sol.phi_K, sol.coef[:, 0], sol.Q,
+        )  # fmt: skip
+        g.pmin[i, at] = sol.extremes[:, 0, kernel.EXT_P1MIN]
+        g.pmax[i, at] = sol.extremes[:, 0, kernel.EXT_P1MAX]
+        g.conv[i, at], g.cyc[i, at] = sol.converged, sol.cycles
+        g.dlt[i, at], g.steps[i, at] = sol.delta_F, sol.steps
+        if g.x_d is not None:
+            g.x_d[i, at] = sol.amplitude_of("x_d")
+        g.evals[i, at] = sol.evaluations
+        if g.gas is not None:
+            g.gas[i, at] = sol.gas_mean_m3()
+        g.status[i, at] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
+        for key, excess, message in range_problems(params, sol):
+            if key not in worst or excess > worst[key][0]:
+                worst[key] = (excess, message)
+    if y_next is not None:  # (else every point failed: continue from the last)
+        ys = [*ys[-(HISTORY - 1) :], y_next]
+    return ys, h_next
