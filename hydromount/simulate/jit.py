@@ -24,6 +24,10 @@ __all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "build", "kernel_function", "source_hash
 
 _REGISTRY: dict[str, types.FunctionType] = {}
 
+#: The number of harmonics the compiled cycle is specialized for (the default of
+#: ``sweep`` and ``steady_state``); the others run one generic compile (M an argument).
+FIXED_HARMONICS = 5
+
 
 def kernel_function(fn):
     """Mark a scalar function as part of the compiled model (its name must be unique)."""
@@ -117,19 +121,21 @@ class Kernel:
         self._lock = threading.Lock()
 
     def _for(self, ic, harmonics: int) -> tuple:
-        k = (np.asarray(ic, np.int64).tobytes(), int(harmonics))
+        fixed = int(harmonics) if int(harmonics) == FIXED_HARMONICS else None
+        k = (np.asarray(ic, np.int64).tobytes(), fixed)
         got = self._cycles.get(k)
         if got is None:
             with self._lock:  # two sweep threads may ask for it first at once: compile once
                 if k not in self._cycles:
-                    self._cycles[k] = self._special(tuple(int(i) for i in ic), int(harmonics))
+                    self._cycles[k] = self._special(tuple(int(i) for i in ic), fixed)
                 got = self._cycles[k]
         return got
 
     def cycle_for(self, ic, harmonics: int) -> object:
-        """The cycle integrator specialized for one integer table and number of harmonics
-        (numba: the slots, sizes and loop lengths are then constants, ~15 % faster; compiled
-        and cached once per model structure and harmonics)."""
+        """The cycle integrator specialized for one integer table and, if it is
+        :data:`FIXED_HARMONICS`, the number of harmonics (numba: the slots, sizes and loop
+        lengths are then constants, ~15 % faster; compiled and cached once per model structure;
+        any other number of harmonics shares one more compile)."""
         return self.cycle if self._special is None else self._for(ic, harmonics)[0]
 
     def periodic_for(self, ic, harmonics: int, compiled: bool = True) -> object:
