@@ -7,7 +7,6 @@ import importlib
 import warnings
 
 import numpy as np
-import pytest
 
 from hydromount.datasets import load_params
 from hydromount.simulate import sweep
@@ -47,11 +46,12 @@ def _same(a, b):
             assert np.array_equal(x, y, equal_nan=True), name
 
 
-@pytest.mark.parametrize("name", ["kim-singh-1993-N", "kim-singh-1993-N-gas"])
-def test_runs_of_frequencies_are_the_frequency_by_frequency_map(name, monkeypatch):
-    """23 frequencies: runs of MARCH_RUN = 10 (0–9, 10–19, 20–22), none failed."""
+def test_runs_of_frequencies_are_the_frequency_by_frequency_map(params_n, monkeypatch):
+    """23 frequencies: runs of MARCH_RUN = 10 (0–9, 10–19, 20–22), none failed.  (One model:
+    the runs do not depend on its components, and each other model's compiled iteration
+    would cost the suite ~6 s of compile.)"""
     f, x = np.arange(1.0, 46.0, 2.0), [0.2e-3, 0.6e-3, 1e-3]
-    marched, stepped, runs = _both(monkeypatch, load_params(name), f, x)
+    marched, stepped, runs = _both(monkeypatch, params_n, f, x)
     assert sweep_module.MARCH_RUN == 10
     assert runs == [(0, 10, 10), (10, 20, 20), (20, 23, 23)]
     _same(marched, stepped)
