@@ -220,7 +220,7 @@ def _build(key: tuple, backend: str) -> Kernel:
         periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_cycle": cycle_nb})
         # a sweep's continuation over the frequencies around the compiled iteration
         march_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
-            _rebind(periodic_kernel.make_march(full, ic), {"_periodic": periodic_nb},
+            _rebind(periodic_kernel.make_march(full, ic), {**ns, "_periodic": periodic_nb},
                     itag + "_march")
         )  # fmt: skip
         return cycle_nb, periodic_nb, periodic_py, march_nb

@@ -77,13 +77,8 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
     budget = np.array([kernel.step_budget(s) for s in systems], np.int64)
     max_steps = np.maximum(10 * kernel.MAX_GRID, 2 * budget)
     nq = lay.quad_layout(M)["size"]
-    out = dict(
-        y=np.empty((n, L, S)), quad=np.empty((n, L, nq)),
-        ext=np.full((n, L, 2, 6 + len(lay.signals)), np.nan), cycles=np.zeros((n, L), np.int64),
-        delta=np.full((n, L), np.inf), resid=np.full((n, L), np.inf),
-        conv=np.zeros((n, L), bool), steps=np.zeros((n, L), np.int64), h=np.empty((n, L)),
-        B=np.empty((n, L, S, S)), evals=np.zeros((n, L, 2), np.int64), fail=np.zeros((n, L, 4)),
-    )  # fmt: skip
+    out = periodic.PeriodicOut.empty((n,), L, S, nq, len(lay.signals))
+    fail = np.zeros((n, L, 4))
     hist_f = np.zeros(HISTORY)
     hist_y = np.zeros((HISTORY, L, S))
     n_hist = len(ys)
@@ -98,19 +93,12 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
         int(solver["max_cycles"]), bool(solver["reuse"]), np.full((L, S, S), np.nan),
         periodic._sens_rows(lay, M), budget, max_steps, np.stack([s.c for s in systems]),
         s0.ic, np.array([s.omega for s in systems]), periodic.JACOBIAN_RESIDUAL,
-        periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR, periodic.STEP_TOL, out["y"],
-        out["quad"], out["ext"], out["cycles"], out["delta"], out["resid"], out["conv"],
-        out["steps"], out["h"], out["B"], out["evals"], out["fail"],
+        periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR, periodic.STEP_TOL, out.y0, out.quad,
+        out.extremes, out.cycles, out.delta_F, out.residual, out.converged, out.steps,
+        out.h_next, out.matrix, out.evaluations, fail,
     )  # fmt: skip
-    sols = []
-    for k in range(int(j)):
-        po = periodic.PeriodicOut(
-            y0=out["y"][k], quad=out["quad"][k], extremes=out["ext"][k], cycles=out["cycles"][k],
-            delta_F=out["delta"][k], residual=out["resid"][k], converged=out["conv"][k],
-            steps=out["steps"][k], h_next=out["h"][k], matrix=out["B"][k],
-            evaluations=out["evals"][k],
-        )  # fmt: skip
-        sols.append(frequency_solution(systems[k], np.asarray(X, float), po, M))
+    X = np.asarray(X, float)
+    sols = [frequency_solution(systems[k], X, out.at(k), M) for k in range(int(j))]
     return i0 + int(j), sols
 
 

@@ -33,7 +33,7 @@ independent, so a sweep may split them over threads.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
@@ -83,6 +83,23 @@ class PeriodicOut:
     #: (L, 2) right-hand-side evaluations over all cycles: without, and with the variational
     #: equations
     evaluations: np.ndarray | None = None
+
+    @classmethod
+    def empty(cls, lead: tuple, L: int, S: int, nq: int, n_signals: int) -> PeriodicOut:
+        """The kernel's output arrays, each with the leading axes ``lead`` (``()``: one
+        frequency; ``(n,)``: a run of n frequencies), before the kernel fills them."""
+        return cls(
+            y0=np.empty((*lead, L, S)), quad=np.empty((*lead, L, nq)),
+            extremes=np.full((*lead, L, 2, 6 + n_signals), np.nan),
+            cycles=np.zeros((*lead, L), np.int64), delta_F=np.full((*lead, L), np.inf),
+            residual=np.full((*lead, L), np.inf), converged=np.zeros((*lead, L), bool),
+            steps=np.zeros((*lead, L), np.int64), h_next=np.empty((*lead, L)),
+            matrix=np.empty((*lead, L, S, S)), evaluations=np.zeros((*lead, L, 2), np.int64),
+        )  # fmt: skip
+
+    def at(self, k: int) -> PeriodicOut:
+        """Frequency ``k`` of a run's outputs (views)."""
+        return PeriodicOut(**{f.name: getattr(self, f.name)[k] for f in fields(self)})
 
 
 def periodic_states(
@@ -166,13 +183,7 @@ def periodic_states(
     budget = kernel.step_budget(system)
     max_steps = max(10 * kernel.MAX_GRID, 2 * budget)
     nq = lay.quad_layout(harmonics)["size"]
-    out = PeriodicOut(
-        y0=np.empty((L, S)), quad=np.empty((L, nq)),
-        extremes=np.full((L, 2, 6 + len(lay.signals)), np.nan), cycles=np.zeros(L, np.int64),
-        delta_F=np.full(L, np.inf), residual=np.full(L, np.inf), converged=np.zeros(L, bool),
-        steps=np.zeros(L, np.int64), h_next=np.empty(L), matrix=np.empty((L, S, S)),
-        evaluations=np.zeros((L, 2), np.int64),
-    )  # fmt: skip
+    out = PeriodicOut.empty((), L, S, nq, len(lay.signals))
     fail = np.zeros((L, 4))
     fn(
         np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, np.ascontiguousarray(atol_f),

@@ -21,7 +21,7 @@ import numpy as np
 
 from .jit import kernel_function
 
-__all__ = ["make_march", "make_periodic"]
+__all__ = ["make_march", "make_periodic", "predict_states"]
 
 _cycle = None  # bound by jit.build to the combination's cycle integrator
 
@@ -346,6 +346,25 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
 _periodic = None  # bound by jit.build to the combination's compiled Newton iteration
 
 
+@kernel_function
+def predict_states(hist_f, hist_y, n_hist, f_next, out):
+    """The continuation's predictor: ``out`` (L, S) = Σ_k w_k ``hist_y[k]``, the Lagrange
+    extrapolation to ``f_next`` [Hz] of the periodic states at the frequencies ``hist_f[:n_hist]``
+    (w_k = Π_{m≠k} (f_next − f_m) / (f_k − f_m)); zeros when ``n_hist`` is 0."""
+    L, S = out.shape
+    for a in range(L):
+        for b in range(S):
+            out[a, b] = 0.0
+    for k in range(n_hist):
+        wk = 1.0
+        for m in range(n_hist):
+            if m != k:
+                wk *= (f_next - hist_f[m]) / (hist_f[k] - hist_f[m])
+        for a in range(L):
+            for b in range(S):
+                out[a, b] += wk * hist_y[k, a, b]
+
+
 def make_march(key: tuple, ic_const: tuple | None = None):
     """The continuation over frequencies for a layout key, in one compiled call (see
     :func:`march`)."""
@@ -365,24 +384,14 @@ def make_march(key: tuple, ic_const: tuple | None = None):
         are brought up to date.  Stops at the first frequency where a lane failed (its outputs
         written, the history not) and returns its index (``i1`` when none failed) and the
         history's length: the caller then handles that frequency as one call of
-        :func:`.periodic.periodic_states` would be.  The predictor is ``sweep._predict``'s,
-        operation for operation, so the numbers are the same as frequency by frequency."""
+        :func:`.periodic.periodic_states` would be.  The predictor is :func:`predict_states`,
+        which ``sweep._predict`` runs too, so the numbers are those of frequency by frequency."""
         _ = KEY  # part of the compiled function's cache key
         L, S = hist_y.shape[1], hist_y.shape[2]
         H = hist_f.shape[0]
         guess = np.zeros((L, S))
         for i in range(i0, i1):
-            for a in range(L):
-                for b in range(S):
-                    guess[a, b] = 0.0
-            for k in range(n_hist):
-                wk = 1.0
-                for m in range(n_hist):
-                    if m != k:
-                        wk *= (freqs[i] - hist_f[m]) / (hist_f[k] - hist_f[m])
-                for a in range(L):
-                    for b in range(S):
-                        guess[a, b] += wk * hist_y[k, a, b]
+            predict_states(hist_f, hist_y, n_hist, freqs[i], guess)
             _periodic(
                 guess, X_all, h, scale_all[i], atol_y_all[i], atol_f_all[i], rtol_all[i], tol,
                 M, max_cycles, reuse, B_in, sens_rows, budget_all[i], max_steps_all[i],

@@ -23,6 +23,7 @@ from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
 from .march import PREDICTOR_ORDER, Grids, march, record  # noqa: F401 (the order: re-exported)
 from .model import system
+from .periodic_kernel import predict_states
 from .sweep_points import (
     STATUS_FAILED,
     STATUS_NOT_CONVERGED,
@@ -232,16 +233,14 @@ class SweepResult:
 
 
 def _predict(f_prev, ys, f_next):
-    """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones."""
+    """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones (the
+    compiled runs' predictor, :func:`.periodic_kernel.predict_states`, run interpreted)."""
     if not ys:
         return None
-    out = np.zeros_like(ys[-1])
-    for k, (fk, yk) in enumerate(zip(f_prev, ys, strict=True)):
-        w = 1.0
-        for m, fm in enumerate(f_prev):
-            if m != k:
-                w *= (f_next - fm) / (fk - fm)
-        out += w * yk
+    if len(f_prev) != len(ys):
+        raise ValueError(f"{len(f_prev)} frequencies for {len(ys)} states: they zip one to one")
+    out = np.empty_like(ys[-1])
+    predict_states(np.asarray(f_prev, float), np.stack(ys), len(ys), float(f_next), out)
     return out
 
 
