@@ -36,6 +36,7 @@ __all__ = [
     "EXT_V1MIN",
     "EXT_V2MAX",
     "EXT_V2MIN",
+    "FIRST_STEP",
     "REC_F",
     "REC_P1",
     "REC_P2",
@@ -57,6 +58,8 @@ EXT_P1MIN, EXT_P1MAX, EXT_V1MIN, EXT_V1MAX, EXT_V2MIN, EXT_V2MAX, EXT_Q = range(
 REC_P1, REC_P2, REC_V1, REC_V2, REC_F = range(5)
 
 STATUS_OK, STATUS_DOMAIN, STATUS_NONFINITE, STATUS_STEPS, STATUS_READAPT = 0, 1, 2, 3, 4
+#: The first step of a cycle with no step proposal from an earlier one [rad].
+FIRST_STEP = 2.0 * np.pi / 256
 #: Steps one cycle may take at least (the step grid's length wherever the period is short).
 MAX_GRID = 20_000
 #: Steps per cycle allowed per unit of ρ T (ρ the model's fastest rate, T the period); see
@@ -169,7 +172,7 @@ def cycle(
     if S != lay.n_states:
         raise ValueError(f"y0 has {S} states, the layout {lay.n_states} ({lay.state_names})")
     NQ = lay.quad_layout(harmonics)["size"]
-    h0 = np.full(L, 2.0 * np.pi / 256) if h0 is None else np.ascontiguousarray(h0, float)
+    h0 = np.full(L, FIRST_STEP) if h0 is None else np.ascontiguousarray(h0, float)
     replay = grid is not None
     if replay and n_samples > 0:
         raise ValueError("a replayed grid cannot also land on sample points")

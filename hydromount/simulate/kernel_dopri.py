@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .jit import HAVE_NUMBA, NUMBA_ERROR
+from .jit import HAVE_NUMBA, NUMBA_ERROR, kernel_function
 from .spec import (
     IC_HTAB,
     IC_NH,
@@ -36,7 +36,7 @@ from .spec import (
     SIG_V2,
 )
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "make_cycle"]
+__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "cycle_sizes", "make_cycle"]
 
 # Dormand–Prince 5(4) tableau
 _C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -70,6 +70,23 @@ _rhs = _rhs_jac = None  # bound by jit.build to the combination's right-hand sid
 # and with the Jacobian)
 
 
+@kernel_function
+def cycle_sizes(ic, M, want_jac):
+    """The cycle's sizes: states S, harmonic signals NH, loss rates NL, quadratures NQ, the
+    components the right-hand side depends on ND (the state, and Φ with the variational
+    equations), the quadratures' sensitivity rows NSENS, and the integrated vector's NZ."""
+    S = ic[IC_S]
+    NH = ic[IC_NH]
+    NL = ic[IC_NL]
+    NQ = 2 + 2 * M + 2 * NH + NL
+    ND = S + (S * S if want_jac else 0)
+    # with the variational equations, also the quadratures' sensitivities to the start
+    # state: d/dy0 of ∫F_T, ∫F_T sin mθ, ∫F_T cos mθ, ∫s sin θ, ∫s cos θ (NSENS rows of S)
+    NSENS = 1 + 2 * M + 2 * NH
+    NZ = ND + NQ + (NSENS * S if want_jac else 0)
+    return S, NH, NL, NQ, ND, NSENS, NZ
+
+
 def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None = None):
     """The cycle integrator for a layout key (see :func:`~.jit.build`); ``ic_const`` fixes the
     integer table (see :func:`~.rhs.make_rhs`), ``harmonics`` the number of harmonics M (the
@@ -90,13 +107,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
             ic = ICT
         if M_FIXED:
             M = MC
-        S = ic[IC_S]
-        NH = ic[IC_NH]
-        NL = ic[IC_NL]
-        NQ = 2 + 2 * M + 2 * NH + NL
-        ND = S + (S * S if want_jac else 0)
-        NSENS = 1 + 2 * M + 2 * NH
-        NZ = ND + NQ + (NSENS * S if want_jac else 0)
+        S, NH, NL, _NQ, ND, _NSENS, NZ = cycle_sizes(ic, M, want_jac)
         # the work arrays, allocated here: the loops run in _steps, compiled without numba's
         # reference counting (its atomic increments on every array handed to an inlined
         # kernel function were half of a stage's time)
@@ -124,15 +135,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
         if M_FIXED:
             M = MC
         L = y0.shape[0]
-        S = ic[IC_S]
-        NH = ic[IC_NH]
-        NL = ic[IC_NL]
-        NQ = 2 + 2 * M + 2 * NH + NL
-        ND = S + (S * S if want_jac else 0)  # the components the right-hand side depends on
-        # with the variational equations, also the quadratures' sensitivities to the start
-        # state: d/dy0 of ∫F_T, ∫F_T sin mθ, ∫F_T cos mθ, ∫s sin θ, ∫s cos θ (NSENS rows of S)
-        NSENS = 1 + 2 * M + 2 * NH
-        NZ = ND + NQ + (NSENS * S if want_jac else 0)
+        S, NH, NL, NQ, ND, NSENS, NZ = cycle_sizes(ic, M, want_jac)
         BS = ND + NQ  # where the sensitivities start
         n_ctrl = 1 + 2 * M
         G = grid.shape[1]

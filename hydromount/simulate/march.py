@@ -71,11 +71,10 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
     lay = s0.layout
     S = lay.n_states
     rtols = np.array([frequency_rtol(solver["rtol"], f[i]) for i in range(i0, i1)])
-    scale = np.stack([s.scales(X) for s in systems])
-    atol_y = rtols[:, None, None] * scale
-    atol_f = np.stack([rtols[k] * 2.0 * np.pi * force_scale(s, X) for k, s in enumerate(systems)])
-    budget = np.array([kernel.step_budget(s) for s in systems], np.int64)
-    max_steps = np.maximum(10 * kernel.MAX_GRID, 2 * budget)
+    inputs = [periodic.kernel_inputs(s, X, r, force_scale(s, X))
+              for s, r in zip(systems, rtols, strict=True)]  # fmt: skip
+    scale, atol_y, atol_f = (np.stack([got[k] for got in inputs]) for k in range(3))
+    budget, max_steps = (np.array([got[k] for got in inputs], np.int64) for k in (3, 4))
     nq = lay.quad_layout(M)["size"]
     out = periodic.PeriodicOut.empty((n,), L, S, nq, len(lay.signals))
     fail = np.zeros((n, L, 4))
@@ -85,7 +84,7 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
     hist_f[:n_hist] = f[i0 - n_hist : i0]
     for k, y in enumerate(ys):
         hist_y[k] = y
-    steps_h = np.full(L, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+    steps_h = np.full(L, kernel.FIRST_STEP) if h is None else np.array(h, float)
     fn = kernel.build(lay.key, solver["backend"] or kernel.default_backend()).march_for(s0.ic, M)
     j, _n = fn(
         np.ascontiguousarray(f[i0:i1], float), 0, n, n_hist, hist_f, hist_y, steps_h,
@@ -126,7 +125,7 @@ def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
     reason)]) into the grids and ``worst``; returns the continuation's states and steps."""
     n = len(lanes)
     y_next = None if guess is None else np.array(guess, float)
-    h_next = np.full(n, 2.0 * np.pi / 256) if h is None else np.array(h, float)
+    h_next = np.full(n, kernel.FIRST_STEP) if h is None else np.array(h, float)
     for sub, sol, reason in parts:
         at = lanes[sub]
         if sol is None:  # a failed point: no result; its lane keeps this start and step

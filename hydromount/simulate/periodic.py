@@ -39,7 +39,14 @@ import numpy as np
 
 from . import kernel
 
-__all__ = ["DEFAULT_RTOL", "DEFAULT_TOL", "PeriodicOut", "periodic_states", "series"]
+__all__ = [
+    "DEFAULT_RTOL",
+    "DEFAULT_TOL",
+    "PeriodicOut",
+    "kernel_inputs",
+    "periodic_states",
+    "series",
+]
 
 #: Default relative tolerance of the Dormand–Prince step control (see docs/performance.md).
 DEFAULT_RTOL = 1e-8
@@ -175,18 +182,14 @@ def periodic_states(
     if backend == "numba" and not kernel.HAVE_NUMBA:
         raise ImportError(f"numba is not available: {kernel.NUMBA_ERROR}")
     fn = kernel.build(lay.key, backend).periodic_for(system.ic, harmonics, compiled)
-    scale = np.ascontiguousarray(system.scales(X), float)  # A_p X for V, A_p X ω for a flow, …
-    atol_y = rtol * scale
-    atol_f = rtol * 2.0 * np.pi * np.asarray(force_scale, float)
-    h = np.full(L, 2.0 * np.pi / 256) if h0 is None else np.array(h0, float)
+    scale, atol_y, atol_f, budget, max_steps = kernel_inputs(system, X, rtol, force_scale)
+    h = np.full(L, kernel.FIRST_STEP) if h0 is None else np.array(h0, float)
     B = np.full((L, S, S), np.nan) if matrix is None else np.array(matrix, float)
-    budget = kernel.step_budget(system)
-    max_steps = max(10 * kernel.MAX_GRID, 2 * budget)
     nq = lay.quad_layout(harmonics)["size"]
     out = PeriodicOut.empty((), L, S, nq, len(lay.signals))
     fail = np.zeros((L, 4))
     fn(
-        np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, np.ascontiguousarray(atol_f),
+        np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, atol_f,
         float(rtol), float(tol), int(harmonics), int(max_cycles), bool(reuse), B,
         _sens_rows(lay, harmonics), int(budget), int(max_steps), system.c, system.ic,
         float(system.omega), JACOBIAN_RESIDUAL, READAPT_RESIDUAL, REPLAY_ERROR, STEP_TOL,
@@ -197,6 +200,17 @@ def periodic_states(
         for lane in np.flatnonzero(fail[:, 0] != 0):
             on_failure(int(lane), fail[lane], X[lane], int(fail[lane, 3]))
     return out
+
+
+def kernel_inputs(system, X: np.ndarray, rtol: float, force_scale: np.ndarray) -> tuple:
+    """What the Newton iteration is given for the lanes ``X`` of one system: the states'
+    scales (L, S) (A_p X for V, A_p X ω for a flow, …), their absolute tolerances ``rtol`` ×
+    scale, the F_T quadratures' (L,) ``rtol`` 2π × ``force_scale``, the cycle's step budget
+    and its most steps."""
+    scale = np.ascontiguousarray(system.scales(X), float)
+    atol_f = np.ascontiguousarray(rtol * 2.0 * np.pi * np.asarray(force_scale, float))
+    budget = kernel.step_budget(system)
+    return scale, rtol * scale, atol_f, budget, max(10 * kernel.MAX_GRID, 2 * budget)
 
 
 def _sens_rows(lay, harmonics: int) -> np.ndarray:
