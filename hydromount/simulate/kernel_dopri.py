@@ -169,6 +169,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
             h = grid[lane, 0] if replay else min(h_free, next_sample)
             first = True
             failed = False
+            last_rejected = False
             while True:
                 # ---- stages: st = 0 only for the first step (FSAL after), then 1..6
                 for st in range(7):
@@ -383,10 +384,14 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                             _TWO_PI * (sample + 1) / n_samples if n_samples > 0 else _TWO_PI
                         )
                     fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2))
+                    if last_rejected and fac > 1.0:  # no growth right after a rejection (as
+                        fac = 1.0  # Hairer's DOPRI5): 10 % of the steps were rejected, 14 % before
+                    last_rejected = False
                     if not clipped or h * fac > h_free:
                         h_free = h * fac
                 else:
                     rejected += 1
+                    last_rejected = True
                     h_free = h * max(0.2, 0.9 * err**-0.2)
                 h = min(h_free, next_sample - theta)
                 if accepted + rejected > max_steps:

@@ -208,7 +208,17 @@ def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[st
     ext = sol.extremes
     s = sol.system
     up, lo = params.upper_chamber.volume_range_m3, params.lower_chamber.volume_range_m3
-    for i, x in enumerate(sol.X):
+    # the lanes with something to report (the messages are built for those only)
+    out_of_range = (
+        (ext[:, 0, kernel.EXT_V1MAX] > up[1])
+        | (ext[:, 0, kernel.EXT_V2MIN] < lo[0])
+        | (ext[:, 0, kernel.EXT_V2MAX] > lo[1])
+    )
+    for j, path in enumerate(params.track):
+        if path.flow_range_lpm is not None:
+            out_of_range |= ext[:, 0, kernel.EXT_Q + j] > path.flow_range_lpm[1] * laws.LPM_M3_S
+    for i in np.flatnonzero(out_of_range):
+        x = sol.X[i]
         where = f"at f = {s.frequency_hz:g} Hz, X = {x * 1e3:g} mm"
 
         def t_of(col, i=i):

@@ -41,7 +41,12 @@ def dec():
 
 @pytest.fixture(scope="module")
 def gas():
-    return steady_state(load_params("kim-singh-1993-N-gas"), 20.0, 1e-3, samples_per_cycle=256)
+    # rtol 1e-10: the energy identity below is checked where the integration error is far
+    # below its bound (at the default 1e-8 this point closes to 1.5e-6, over 15 points of
+    # 5-45 Hz, 0.3-2 mm to a median 3e-7 and at most 7e-6)
+    return steady_state(
+        load_params("kim-singh-1993-N-gas"), 20.0, 1e-3, samples_per_cycle=256, rtol=1e-10
+    )
 
 
 def test_frequency_rtol_rule():
@@ -108,7 +113,8 @@ def test_p1_extremes_cover_the_samples(dense, ss):
 def test_energy_identity_with_a_decoupler_and_with_gas(ss, dec, gas):
     """∮F_T dx equals the dissipation, now including the plate's damping and the gas model's
     loss (each a few % of it here, so leaving one out breaks the balance by far more than the
-    1e-6 allowed; the integrator closes it to ~3e-8)."""
+    1e-6 allowed; the integrator closes it to ~1e-8 here, the gas model's at rtol 1e-10 to
+    ~4e-10)."""
     for s in (ss, dec, gas):
         parts = s.track_loss_J + s.rubber_loss_J + s.decoupler_loss_J + s.gas_loss_J
         assert s.dissipated_J == pytest.approx(parts, rel=1e-15)
