@@ -179,8 +179,9 @@ def _build(key: tuple, backend: str) -> Kernel:
     if backend == "python":
         fn = dict(_REGISTRY)
         rhs_ns = {"_rhs": rhs_py, "_rhs_jac": rhs_py}
-        cycle = _rebind(cycle_py, {**rhs_ns, "_steps": _rebind(steps_py, rhs_ns)})
-        periodic = _rebind(periodic_kernel.make_periodic(full), {"_cycle": cycle})
+        steps = _rebind(steps_py, rhs_ns)
+        cycle = _rebind(cycle_py, {**rhs_ns, "_steps": steps})
+        periodic = _rebind(periodic_kernel.make_periodic(full), {"_steps": steps})
         march = _rebind(periodic_kernel.make_march(full), {"_periodic": periodic})
         return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic, march=march)
     numba, err = _numba()
@@ -209,21 +210,21 @@ def _build(key: tuple, backend: str) -> Kernel:
         steps_nb = numba.njit(cache=True, error_model="numpy", nogil=True, _nrt=False)(
             _rebind(steps, {**ns, **inline}, itag + "_steps")
         )
-        cycle_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
-            _rebind(cycle, {**ns, **inline, "_steps": steps_nb}, itag)
-        )
+        # the cycle's wrapper (it allocates the work arrays) runs interpreted: compiled, it
+        # re-optimized the linked step loop, ~1 s of the first sweep's compile
+        cycle_fn = _rebind(cycle, {"_steps": steps_nb})
         periodic = periodic_kernel.make_periodic(full, ic)
         periodic_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
-            _rebind(periodic, {**ns, "_cycle": cycle_nb}, itag + "_periodic")
+            _rebind(periodic, {**ns, "_steps": steps_nb}, itag + "_periodic")
         )
-        # the same Newton iteration interpreted around the compiled cycle (no compile)
-        periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_cycle": cycle_nb})
+        # the same Newton iteration interpreted around the compiled step loop (no compile)
+        periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_steps": steps_nb})
         # a sweep's continuation over the frequencies around the compiled iteration
         march_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
             _rebind(periodic_kernel.make_march(full, ic), {**ns, "_periodic": periodic_nb},
                     itag + "_march")
         )  # fmt: skip
-        return cycle_nb, periodic_nb, periodic_py, march_nb
+        return cycle_fn, periodic_nb, periodic_py, march_nb
 
     return Kernel(key, backend, rhs_nb, None, ns, special)
 

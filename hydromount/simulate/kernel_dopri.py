@@ -36,7 +36,7 @@ from .spec import (
     SIG_V2,
 )
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "cycle_sizes", "make_cycle"]
+__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "cycle_sizes", "cycle_work", "make_cycle"]
 
 # Dormand–Prince 5(4) tableau
 _C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -87,6 +87,21 @@ def cycle_sizes(ic, M, want_jac):
     return S, NH, NL, NQ, ND, NSENS, NZ
 
 
+@kernel_function
+def cycle_work(ic, M):
+    """The step loop's work arrays (see ``steps`` in :func:`make_cycle`), sized for the
+    variational equations (so that one set serves cycles with and without them): the stages
+    ``k``, their signals ``info``, the integrated vector ``z``, a stage's state ``zt``, the
+    step's end ``zn``, the right-hand side ``f``, dF_T/dy0 ``gF``, the Jacobian ``Jm`` (its
+    entries no component writes stay 0) and the signals ``sig``."""
+    S, NH, NL, _NQ, ND, _NSENS, NZ = cycle_sizes(ic, M, True)
+    return (
+        np.zeros((7, NZ)), np.zeros((7, _N_INFO_FIXED + NH + N_RECORD)), np.zeros(NZ),
+        np.zeros(ND), np.zeros(NZ), np.zeros(S), np.zeros(S),
+        np.zeros((S + N_ROWS_EXTRA, S + 2)), np.zeros(SIG_HEAD + NL),
+    )  # fmt: skip
+
+
 def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None = None):
     """The cycle integrator for a layout key (see :func:`~.jit.build`); ``ic_const`` fixes the
     integer table (see :func:`~.rhs.make_rhs`), ``harmonics`` the number of harmonics M (the
@@ -107,15 +122,11 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
             ic = ICT
         if M_FIXED:
             M = MC
-        S, NH, NL, _NQ, ND, _NSENS, NZ = cycle_sizes(ic, M, want_jac)
-        # the work arrays, allocated here: the loops run in _steps, compiled without numba's
-        # reference counting (its atomic increments on every array handed to an inlined
-        # kernel function were half of a stage's time)
-        work = (
-            np.zeros((7, NZ)), np.zeros((7, _N_INFO_FIXED + NH + N_RECORD)), np.zeros(NZ),
-            np.zeros(ND), np.zeros(NZ), np.zeros(S), np.zeros(S),
-            np.zeros((S + N_ROWS_EXTRA, S + 2)), np.zeros(SIG_HEAD + NL),
-        )  # fmt: skip
+        # the work arrays, allocated here (this function runs interpreted on both backends:
+        # compiling it cost ~1 s of the first sweep's compile); the loops run in _steps,
+        # compiled without numba's reference counting (its atomic increments on every array
+        # handed to an inlined kernel function were half of a stage's time)
+        work = cycle_work(ic, M)
         _steps(
             y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay,
             grid, grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out,

@@ -2,7 +2,8 @@
 
 The function made by :func:`make_periodic` runs, for each lane (an amplitude) of one system,
 the iteration that :mod:`.periodic` describes: one cycle of the integrator
-(:mod:`.kernel_dopri`, the global ``_cycle`` bound by :func:`~.jit.build`) from the lane's
+(:mod:`.kernel_dopri`: its step loop, the global ``_steps`` bound by :func:`~.jit.build`,
+in work arrays allocated once per call) from the lane's
 state, the periodicity residual, Newton's step on P(y) − y = 0 with the monodromy matrix (or,
 with ``reuse``, that matrix kept and improved by Broyden's rank-one update), a line search, the
 plain map as the fallback, and the stopping rule, until the lane has converged or used its
@@ -20,10 +21,11 @@ import math
 import numpy as np
 
 from .jit import kernel_function
+from .kernel_dopri import cycle_work
 
 __all__ = ["make_march", "make_periodic", "predict_states"]
 
-_cycle = None  # bound by jit.build to the combination's cycle integrator
+_steps = None  # bound by jit.build to the combination's step loop (kernel_dopri.make_cycle)
 
 STATUS_OK, STATUS_READAPT = 0, 4
 _TWO_PI = 2.0 * math.pi
@@ -102,6 +104,7 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
         sto = np.zeros((1, 2))
         ho = np.zeros(1)
         seo = np.zeros((1, NR, S))
+        wk, wi, wz, wzt, wzn, wf, wg, wj, ws = cycle_work(ic, M)  # the step loop's work arrays
         # the iteration's state (one lane)
         y = np.zeros(S)
         r = np.zeros(S)
@@ -159,10 +162,10 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                 for i in range(S):
                     y1[0, i] = y[i]
                 h1[0] = h
-                _cycle(
+                _steps(
                     y1, x1, h1, rtol, ay1, af1, M, jac, no_samples, max_steps, replay, grid,
-                    grid_n, c,
-                    ic, w, yo, qo, eo, so, jo, ro, sto, ho, seo,
+                    grid_n, c, ic, w, yo, qo, eo, so, jo, ro, sto, ho, seo, wk, wi, wz, wzt, wzn,
+                    wf, wg, wj, ws,
                 )  # fmt: skip
                 cycles += 1
                 n_ev = 6 * int(sto[0, 0] + sto[0, 1]) + 1  # FSAL: 6 per step, 1 more first
