@@ -61,6 +61,11 @@ _E1, _E3, _E4, _E5, _E6, _E7 = (
     -1.0 / 40.0,
 )
 _TWO_PI = 2.0 * math.pi
+#: Steps up to this [rad] take sin, cos at their inner stages by rotation: the Taylor series
+#: below (to a^11, a^12) are then exact to ~1e-18 (a ≤ 8/9 of it)
+_ROTATE_MAX = 0.25
+_S3, _S5, _S7, _S9, _S11 = -1 / 6, 1 / 120, -1 / 5040, 1 / 362880, -1 / 39916800
+_K4, _K6, _K8, _K10, _K12 = 1 / 24, -1 / 720, 1 / 40320, -1 / 3628800, 1 / 479001600
 _N_INFO_FIXED = 5  # p1, V1, V2, F, bad; then |h_i| of the harmonic signals
 #: Signals recorded with the states at each sample: p1, p2, V1, V2, F_T.
 N_RECORD = 5
@@ -180,6 +185,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
             h = grid[lane, 0] if replay else min(h_free, next_sample)
             first = True
             failed = False
+            sn0 = cs0 = sn_end = cs_end = 0.0
             last_rejected = False
             while True:
                 # ---- stages: st = 0 only for the first step (FSAL after), then 1..6
@@ -230,9 +236,31 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                             )
                         for i in range(ND):
                             zt[i] = zn[i]
-                    # ---- the right-hand side at (th, zt)
-                    sn = math.sin(th)
-                    cs = math.cos(th)
+                    # ---- the right-hand side at (th, zt); sin and cos of th: from the
+                    # library at θ (first step) and θ + h (stage 5, kept for 6 and the next
+                    # step), by rotation of those at θ in between (Taylor series of c h)
+                    if st == 6:
+                        sn = sn_end
+                        cs = cs_end
+                    elif st == 0 or st == 5 or not h <= _ROTATE_MAX:
+                        sn = math.sin(th)
+                        cs = math.cos(th)
+                        if st == 0:
+                            sn0 = sn
+                            cs0 = cs
+                        sn_end = sn
+                        cs_end = cs
+                    else:
+                        a = th - theta
+                        a2 = a * a
+                        sa = a * (
+                            1.0 + a2 * (_S3 + a2 * (_S5 + a2 * (_S7 + a2 * (_S9 + a2 * _S11))))
+                        )
+                        ca = 1.0 + a2 * (
+                            -0.5 + a2 * (_K4 + a2 * (_K6 + a2 * (_K8 + a2 * (_K10 + a2 * _K12))))
+                        )
+                        sn = sn0 * ca + cs0 * sa
+                        cs = cs0 * ca - sn0 * sa
                     x = X * sn
                     xd = X * w * cs
                     if want_jac:
@@ -377,6 +405,8 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                     for i in range(NZ):
                         z[i] = zn[i]
                         k[0, i] = k[6, i]
+                    sn0 = sn_end
+                    cs0 = cs_end
                     for i in range(info.shape[1]):
                         info[0, i] = info[6, i]
                     if landed and n_samples > 0:
