@@ -14,7 +14,9 @@ Runs, in one process:
    filtered by least squares (hydromount.simulate.fourier_filter), with the model's equations
    written in numpy here (as the simulator had them before issue 8, so that the baseline's
    cost does not move with the library's wrappers).  It is timed on a subset of the map
-   points and scaled to the 500 points (printed as such).
+   points and scaled to the 500 points (printed as such); before each of its points the map
+   of 1. runs once more, serial and on two threads, so that a second ratio compares times
+   taken in the same minutes (this machine's speed drifts between minutes).
 3. A tight reference on 11 map points: LSODA at rtol = 1e-10 from rest, with the Fourier
    integrals of F_T integrated as extra states (no sampling error), cycle after cycle until its
    own K changes by less than 1e-10 from one cycle to the next.
@@ -244,7 +246,15 @@ def main() -> None:
         base_pts = REF_POINTS[:4]
     base = {}
     base_t = []
+    # the map again, serial and on two threads, right before each baseline point: this machine
+    # runs at different speeds from one minute to the next (and its second core comes and
+    # goes), so the ratio is also taken between times measured in the same minutes
+    inter: dict[int, list[float]] = {1: [], 2: []}
     for f, x in base_pts:
+        for n in (1, 2):
+            t0 = time.perf_counter()
+            sweep(params, FREQS, AMPS, threads=n)
+            inter[n].append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         base[(f, x)] = baseline_point(params, f, x)
         base_t.append(time.perf_counter() - t0)
@@ -253,8 +263,12 @@ def main() -> None:
     print(f"baseline solve_ivp LSODA rtol=1e-6 (12 cycles from rest, last 4 kept): timed on "
           f"{len(base_pts)} map points, median {per_point * 1e3:.0f} ms/point (mean "
           f"{np.mean(base_t) * 1e3:.0f}), scaled to 500 points: {t_base:.1f} s")  # fmt: skip
-    print(f"ratio baseline / hydromount: serial {t_base / t_1:.0f}x, 2 threads "
-          f"{t_base / t_2:.0f}x")  # fmt: skip
+    print(f"ratio baseline / hydromount (the map timed above): serial {t_base / t_1:.0f}x, "
+          f"2 threads {t_base / t_2:.0f}x")  # fmt: skip
+    i_1, i_2 = float(np.median(inter[1])), float(np.median(inter[2]))
+    print(f"the map timed between the baseline's points ({len(base_pts)} times each): serial "
+          f"median {i_1:.3f} s, 2 threads {i_2:.3f} s; ratio serial {t_base / i_1:.0f}x, "
+          f"2 threads {t_base / i_2:.0f}x")  # fmt: skip
 
     ref_pts = REF_POINTS[:4] if args.quick else REF_POINTS
     dk_hm, dp_hm, dk_b, dp_b = [], [], [], []
@@ -277,10 +291,11 @@ def main() -> None:
     print(f"max deviation from the reference on {len(ref_pts)} points: hydromount |dK|/K = "
           f"{max(dk_hm):.1e}, |dphi_K| = {max(dp_hm):.1e} deg; baseline |dK|/K = {max(dk_b):.1e}, "
           f"|dphi_K| = {max(dp_b):.1e} deg")  # fmt: skip
-    ok = t_base / t_hm >= 700 and max(dk_hm) <= 1e-5 and max(dp_hm) <= 0.005
-    print(f"targets (>= 700x at the faster of serial and 2 threads, |dK|/K <= 1e-5, "
-          f"|dphi| <= 0.005 deg): "
-          f"{'met' if ok else 'NOT met'}")  # fmt: skip
+    acc_ok = max(dk_hm) <= 1e-5 and max(dp_hm) <= 0.005
+    for word, t_map in (("timed above", t_hm), ("timed between", min(i_1, i_2))):
+        ok = t_base / t_map >= 700 and acc_ok
+        print(f"targets (>= 700x at the faster of serial and 2 threads, the map {word}, "
+              f"|dK|/K <= 1e-5, |dphi| <= 0.005 deg): {'met' if ok else 'NOT met'}")  # fmt: skip
     cold_ok = cold["first_sweep_s"] <= 10.0 and cold["import_s"] <= 0.5
     print(f"cold-start targets (first sweep <= 10 s, import <= 0.5 s): "
           f"{'met' if cold_ok else 'NOT met'}")  # fmt: skip
