@@ -191,13 +191,16 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                 coef[0] = qo[0, 0] / _TWO_PI
                 for i in range(1, 1 + 2 * M):
                     coef[i] = qo[0, i] / math.pi
-                f1 = math.hypot(coef[1], coef[1 + M])
+                # (|a + jb| as sqrt(a² + b²): correctly rounded on both backends, where
+                # Python's math.hypot and the C library's differ in the last bit)
+                f1 = math.sqrt(coef[1] * coef[1] + coef[1 + M] * coef[1 + M])
                 if not f1 > 0.0:
                     f1 = 1.0
                 change = abs(coef[0] - prev[0])
                 for m in range(M):
                     da = coef[1 + m] - prev[1 + m]
-                    change += math.hypot(da, coef[1 + M + m] - prev[1 + M + m])
+                    db = coef[1 + M + m] - prev[1 + M + m]
+                    change += math.sqrt(da * da + db * db)
                 delta = change / f1 if math.isfinite(change) else math.inf
                 for i in range(1 + 2 * M):
                     prev[i] = coef[i]
@@ -265,7 +268,7 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                         for m in range(M):
                             da = (qrow[1 + m] - pred[1 + m]) / math.pi
                             db = (qrow[1 + M + m] - pred[1 + M + m]) / math.pi
-                            dch += math.hypot(da, db)
+                            dch += math.sqrt(da * da + db * db)
                         est = dch / f1 * n_size / n_prev
                         if not math.isfinite(est):
                             est = math.inf
