@@ -61,6 +61,17 @@ _E1, _E3, _E4, _E5, _E6, _E7 = (
     -1.0 / 40.0,
 )
 _TWO_PI = 2.0 * math.pi
+#: The nodes and rows of the tableau for stages 0-5 (one loop for the combinations of stages
+#: 2-5: ~1 s less to compile than four unrolled ones, the same time per stage and bits)
+_CS = (0.0, _C2, _C3, _C4, _C5, 1.0)
+_AS = (
+    (0.0, 0.0, 0.0, 0.0, 0.0),
+    (_A21, 0.0, 0.0, 0.0, 0.0),
+    (_A31, _A32, 0.0, 0.0, 0.0),
+    (_A41, _A42, _A43, 0.0, 0.0),
+    (_A51, _A52, _A53, _A54, 0.0),
+    (_A61, _A62, _A63, _A64, _A65),
+)
 #: Steps up to this [rad] take sin, cos at their inner stages by rotation: the Taylor series
 #: below (to a^11, a^12) are then exact to ~1e-18 (a ≤ 8/9 of it)
 _ROTATE_MAX = 0.25
@@ -196,34 +207,24 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                         th = theta
                         for i in range(ND):
                             zt[i] = z[i]
-                    elif st == 1:
+                    elif st == 1:  # (h a21 k0, as in the other stages' rounding before)
                         th = theta + _C2 * h
                         for i in range(ND):
                             zt[i] = z[i] + h * _A21 * k[0, i]
-                    elif st == 2:
-                        th = theta + _C3 * h
-                        for i in range(ND):
-                            zt[i] = z[i] + h * (_A31 * k[0, i] + _A32 * k[1, i])
-                    elif st == 3:
-                        th = theta + _C4 * h
-                        for i in range(ND):
-                            zt[i] = z[i] + h * (_A41 * k[0, i] + _A42 * k[1, i] + _A43 * k[2, i])
-                    elif st == 4:
-                        th = theta + _C5 * h
-                        for i in range(ND):
-                            zt[i] = z[i] + h * (
-                                _A51 * k[0, i] + _A52 * k[1, i] + _A53 * k[2, i] + _A54 * k[3, i]
-                            )
-                    elif st == 5:
-                        th = theta + h
-                        for i in range(ND):
-                            zt[i] = z[i] + h * (
-                                _A61 * k[0, i]
-                                + _A62 * k[1, i]
-                                + _A63 * k[2, i]
-                                + _A64 * k[3, i]
-                                + _A65 * k[4, i]
-                            )
+                    elif st < 6:
+                        th = theta + _CS[st] * h
+                        r0, r1, r2, r3, r4 = _AS[st]
+                        for i in range(ND):  # Σ_{j<st} a_st,j k_j (the stages after: not read)
+                            acc = r0 * k[0, i]
+                            if st > 1:
+                                acc += r1 * k[1, i]
+                            if st > 2:
+                                acc += r2 * k[2, i]
+                            if st > 3:
+                                acc += r3 * k[3, i]
+                            if st > 4:
+                                acc += r4 * k[4, i]
+                            zt[i] = z[i] + h * acc
                     else:
                         th = theta + h
                         for i in range(NZ):
