@@ -134,10 +134,11 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
         h_out, sens_out,
     ):  # fmt: skip
         _ = KEY  # part of the compiled function's cache key
-        if CONST:
-            ic = ICT
         if M_FIXED:
             M = MC
+        # (``ic`` handed on as it came, an array: the compiled Newton iteration hands the step
+        # loop an array too, so that it is compiled once; with a fixed table the loop uses its
+        # constants)
         # the work arrays, allocated here (this function runs interpreted on both backends:
         # compiling it cost ~1 s of the first sweep's compile); the loops run in _steps,
         # compiled without numba's reference counting (its atomic increments on every array
