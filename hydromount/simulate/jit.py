@@ -135,13 +135,14 @@ class Kernel:
         """The cycle integrator specialized for one integer table and, if it is
         :data:`FIXED_HARMONICS`, the number of harmonics (numba: the slots, sizes and loop
         lengths are then constants, ~15 % faster; compiled and cached once per model structure;
-        any other number of harmonics shares one more compile)."""
+        any other number of harmonics shares one more compile).  With numba, an interpreted
+        wrapper that allocates the work arrays around the compiled step loop."""
         return self.cycle if self._special is None else self._for(ic, harmonics)[0]
 
     def periodic_for(self, ic, harmonics: int, compiled: bool = True) -> object:
-        """The Newton iteration on the periodic orbit (:mod:`.periodic_kernel`) over
-        :meth:`cycle_for`'s integrator: compiled, or (``compiled=False``) the same source
-        interpreted around the compiled cycle."""
+        """The Newton iteration on the periodic orbit (:mod:`.periodic_kernel`) over the step
+        loop of :meth:`cycle_for`'s integrator: compiled, or (``compiled=False``) the same
+        source interpreted around the compiled step loop."""
         if self._special is None:
             return self.periodic
         return self._for(ic, harmonics)[1 if compiled else 2]

@@ -136,13 +136,12 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
         _ = KEY  # part of the compiled function's cache key
         if M_FIXED:
             M = MC
-        # (``ic`` handed on as it came, an array: the compiled Newton iteration hands the step
-        # loop an array too, so that it is compiled once; with a fixed table the loop uses its
-        # constants)
-        # the work arrays, allocated here (this function runs interpreted on both backends:
-        # compiling it cost ~1 s of the first sweep's compile); the loops run in _steps,
-        # compiled without numba's reference counting (its atomic increments on every array
-        # handed to an inlined kernel function were half of a stage's time)
+        # This wrapper runs interpreted on both backends (compiled, it cost ~1 s of the first
+        # sweep's compile): it allocates the work arrays, and the loops run in _steps, compiled
+        # without numba's reference counting (its atomic increments on every array handed to an
+        # inlined kernel function were half of a stage's time).  ``ic`` goes on as it came, an
+        # array, as from the compiled Newton iteration, so that _steps is compiled once (with a
+        # fixed table it uses its constants).
         work = cycle_work(ic, M)
         _steps(
             y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay,
@@ -250,8 +249,9 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                         if st == 0:
                             sn0 = sn
                             cs0 = cs
-                        sn_end = sn
-                        cs_end = cs
+                        elif st == 5:
+                            sn_end = sn
+                            cs_end = cs
                     else:
                         a = th - theta
                         a2 = a * a

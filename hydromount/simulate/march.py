@@ -27,8 +27,8 @@ from .sweep_points import STATUS_FAILED, STATUS_NOT_CONVERGED, STATUS_OK
 __all__ = ["HISTORY", "PREDICTOR_ORDER", "Grids", "march", "record"]
 
 #: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
-PREDICTOR_ORDER = 3  # cubic: 4.13 cycles per point on the benchmark map (linear: 4.46), before
-# the corrected-cycle rule of periodic.py (2.72 now)
+PREDICTOR_ORDER = 3  # orders 1-5 nearly alike on the benchmark map: 3,648 / 3,607 / 3,674 /
+# 3,757 / 3,920 weighted evaluations a point (docs/performance.md, fourth pass)
 #: The periodic states the predictor extrapolates from.
 HISTORY = PREDICTOR_ORDER + 1
 
