@@ -167,6 +167,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
         n_ctrl = 1 + 2 * M
         G = grid.shape[1]
         i_rec = _N_INFO_FIXED + NH  # where the recorded signals sit in info
+        inv_w = 1.0 / w  # (products by 1/ω in the stages: a division costs ~4× a product)
         for lane in range(L):
             X = X_all[lane]
             for i in range(NZ):
@@ -276,14 +277,14 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                         break
                     info[st, 4] = 0.0
                     for i in range(S):
-                        k[st, i] = f[i] / w
+                        k[st, i] = f[i] * inv_w
                     if want_jac:  # dΦ/dθ = J Φ / ω, Φ row-major after the state
                         for r in range(S):
                             for col in range(S):
                                 acc = 0.0
                                 for m_ in range(S):
                                     acc += Jm[r, m_] * zt[S + m_ * S + col]
-                                k[st, S + r * S + col] = acc / w
+                                k[st, S + r * S + col] = acc * inv_w
                         for col in range(S):  # dF_T/dy0 = ∂F_T/∂y · Φ
                             acc = 0.0
                             for m_ in range(S):
@@ -325,9 +326,9 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                                 k[st, BS + (1 + 2 * M + 2 * i) * S + col] = phi_ * sn
                                 k[st, BS + (2 + 2 * M + 2 * i) * S + col] = phi_ * cs
                     base += 2 * NH
-                    k[st, base] = F * xd / w
+                    k[st, base] = F * xd * inv_w
                     for i in range(NL):
-                        k[st, base + 1 + i] = sig[SIG_HEAD + i] / w
+                        k[st, base + 1 + i] = sig[SIG_HEAD + i] * inv_w
                 # ---- a stage outside the lower law's domain: shrink the step, or fail
                 bad_v2 = 1.0
                 for st in range(7):

@@ -114,6 +114,7 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
         newton = np.zeros(S)
         last_y = np.zeros(S)
         last_r = np.zeros(S)
+        last_q = np.zeros(NR)
         B = np.zeros((S, S))
         Aw = np.zeros((S, S + 1))  # the linear solve's work matrix
         G = np.zeros((NR, S))
@@ -238,10 +239,23 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                             u = (r[i] - last_r[i]) - bs
                             for j in range(S):
                                 B[i, j] += u * (ys[j] - last_y[j]) / ss
+                        # the quadratures' sensitivities by the same rank-one update (from
+                        # the change of the quadratures): the corrected cycle's G then
+                        # holds along the steps Newton takes, not only at the first cycle
+                        if have_G:
+                            for k in range(NR):
+                                gs = 0.0
+                                for j in range(S):
+                                    gs += G[k, j] * (ys[j] - last_y[j])
+                                u = (qo[0, sens_rows[k]] - last_q[k]) - gs
+                                for j in range(S):
+                                    G[k, j] += u * (ys[j] - last_y[j]) / ss
                         fresh = False
                 for i in range(S):
                     last_y[i] = ys[i]
                     last_r[i] = r[i]
+                for k in range(NR):
+                    last_q[k] = qo[0, sens_rows[k]]
                 have_last = True
                 want_jac = not reuse
                 if not jac and not reuse:  # without the matrix: the plain map (no Broyden)

@@ -71,32 +71,35 @@ def test_integer_table_names_every_slot(name):
 
 
 def test_float_table_holds_each_section_where_ic_says():
-    """pack_constants: the head, then track [I_j, a_j, k_j, n_j] per path, the upper and the
-    lower law [n, e.., c.. (Pa), kind..] (kind = 2e for whole and half powers, −1 else), then
-    the decoupler's [A_d, m_d, b_d, k_d, k_s, δ] (SI), at the offsets written into ic."""
+    """pack_constants: the head, then track [I_j, a_j, k_j, n_j, 1/I_j] per path, the upper
+    and the lower law [n, e.., c.. (Pa), kind..] (kind = 2e for whole and half powers, −1
+    else), then the decoupler's [A_d, m_d, b_d, k_d, k_s, δ, 1/m_d] (SI), at the offsets
+    written into ic (the reciprocals: the right-hand side multiplies, a division costing ~4×
+    a product)."""
     p = load_params("kim-singh-1993-N-decoupler")
     s = system(p, 5.0)
     lay = layout(p)
     c, ic = pack_constants(p, s, lay)
     assert_array_equal(lay.ic[IC_TRACK], -1)  # the layout's own table is left as it was
-    track = np.array([[s.inertance[j], s.track_a[j], s.track_k[j], s.track_n[j]] for j in range(2)])
+    track = np.array([[s.inertance[j], s.track_a[j], s.track_k[j], s.track_n[j],
+                       1.0 / s.inertance[j]] for j in range(2)])  # fmt: skip
     upper = [2, 1.0, 7 / 6, -6.4e3, 29.2e3, 2, -1]  # 7/6: not a half power
     lower = [3, 2.5, 6.0, 6.5, 5.26, -8.9e-5, 1.41e-5, 5, 12, 13]
-    dec = [12e-4, 10e-3, 5.0, 2000.0, 5e5, 0.5e-3]
+    dec = [12e-4, 10e-3, 5.0, 2000.0, 5e5, 0.5e-3, 1.0 / 10e-3]
     assert ic[IC_TRACK] == C_HEAD
-    assert ic[IC_UPPER] == C_HEAD + 8
-    assert ic[IC_LOWER] == C_HEAD + 8 + 7
-    assert ic[IC_DEC] == C_HEAD + 8 + 7 + 10
-    assert c.shape == (C_HEAD + 8 + 7 + 10 + 6,)
+    assert ic[IC_UPPER] == C_HEAD + 10
+    assert ic[IC_LOWER] == C_HEAD + 10 + 7
+    assert ic[IC_DEC] == C_HEAD + 10 + 7 + 10
+    assert c.shape == (C_HEAD + 10 + 7 + 10 + 7,)
     assert c.dtype == float
-    assert_allclose(c[ic[IC_TRACK] : ic[IC_TRACK] + 8], track.ravel(), rtol=1e-15)
+    assert_allclose(c[ic[IC_TRACK] : ic[IC_TRACK] + 10], track.ravel(), rtol=1e-15)
     assert_allclose(c[ic[IC_UPPER] : ic[IC_LOWER]], upper, rtol=1e-12)
     assert_allclose(c[ic[IC_LOWER] : ic[IC_DEC]], lower, rtol=1e-12)
     assert_allclose(c[ic[IC_DEC] :], dec, rtol=1e-12)
     assert_array_equal(s.c, c)
     assert_array_equal(s.ic, ic)
     gas = system(load_params("kim-singh-1993-N-gas"), 5.0)
-    assert gas.ic[IC_GAS] == C_HEAD + 8 + 7 + 10  # the gas section follows the chambers'
+    assert gas.ic[IC_GAS] == C_HEAD + 10 + 7 + 10  # the gas section follows the chambers'
     assert gas.c.size == gas.ic[IC_GAS] + 6
 
 

@@ -25,6 +25,7 @@ from hydromount import laws
 from hydromount.datasets.sweepfile import read_sweep
 from hydromount.errors import ConvergenceWarning
 from hydromount.simulate import equilibrium, linear_stiffness, steady_state, sweep
+from hydromount.simulate.periodic import JACOBIAN_RESIDUAL
 
 N_SAMPLES = 4096  # samples of the stored cycle: trapezoid errors ~ (2π/N)² ≈ 2e-6
 
@@ -176,7 +177,11 @@ def test_newton_converges_quadratically_to_the_true_orbit(params_n):
     assert ss.residual < tol
     assert ss.delta_F < tol
     r = np.array(resid)
-    pairs = [(a, b) for a, b in itertools.pairwise(r) if a < 0.1 and b > 1e-13]
+    # Newton's steps: from a residual below 0.1 (its basin) and at or above JACOBIAN_RESIDUAL,
+    # below which the iteration takes the plain map by design, and where the residual is at
+    # the integration's floor (~1e-10 of the scale at rtol 1e-11: the adaptive grid moves the
+    # discrete map's fixed point by that much; measured 3.8e-10 -> 2.8e-10 there)
+    pairs = [(a, b) for a, b in itertools.pairwise(r) if JACOBIAN_RESIDUAL <= a < 0.1]
     assert len(pairs) >= 2  # the Newton phase is observed, not skipped
     for a, b in pairs:
         assert b <= 2.0 * a**1.5, f"residual {a:.3e} -> {b:.3e}: not superlinear"

@@ -23,6 +23,7 @@ from ..spec import C_AIR, C_AP, C_PATM, C_V1B, C_V2B, IC_IV, IC_LOWER, IC_UPPER,
 __all__ = ["COMPONENT", "chamber_series", "chamber_volumes", "lower_pressure", "upper_pressure"]
 
 CC = 1e-6  # one cubic centimetre [m^3]: the laws' coefficients are per cc^e
+PER_CC = 1e6  # 1 / CC, exact (multiplied: a division costs ~4× a product)
 
 
 @kernel_function
@@ -56,16 +57,16 @@ def upper_pressure(V1, c, ic, jac=True):
     if not V1 > 0.0:  # the trapped-air branch, Eq. (26b)
         d_air = c[C_AIR] - V1
         return c[C_PATM] * c[C_AIR] / d_air, c[C_PATM] * c[C_AIR] / (d_air * d_air)
-    tot, slope = chamber_series(V1 / CC, c, ic[IC_UPPER], jac)
-    return c[C_PATM] + tot, slope / CC
+    tot, slope = chamber_series(V1 * PER_CC, c, ic[IC_UPPER], jac)
+    return c[C_PATM] + tot, slope * PER_CC
 
 
 @kernel_function
 def lower_pressure(V2, c, ic, jac=True):
     """Absolute p2 [Pa] and dp2/dV2 [Pa/m^3] for V2 > 0 (Eqs. 16, 24); the slope only with
     ``jac``."""
-    tot, slope = chamber_series(V2 / CC, c, ic[IC_LOWER], jac)
-    return c[C_PATM] + tot, slope / CC
+    tot, slope = chamber_series(V2 * PER_CC, c, ic[IC_LOWER], jac)
+    return c[C_PATM] + tot, slope * PER_CC
 
 
 @kernel_function

@@ -7,7 +7,7 @@ x + δ for x < −δ, else 0:
     m_d dv_d/dt = A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz(x_d)
 
 Loss rate b_d v_d² (the centring spring and the stops are elastic).  Section of ``c``:
-``[A_d, m_d, b_d, k_d, k_s, δ]`` (SI).
+``[A_d, m_d, b_d, k_d, k_s, δ, 1/m_d]`` (SI).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from ..spec import IC_DEC, IC_IXD, IC_L_DEC, SIG_HEAD, Component, State
 
 __all__ = ["COMPONENT", "decoupler_terms", "decoupler_volumes", "stop_travel"]
 
-D_AREA, D_MASS, D_DAMP, D_STIFF, D_STOP, D_GAP = range(6)
+D_AREA, D_MASS, D_DAMP, D_STIFF, D_STOP, D_GAP, D_PER_MASS = range(7)
 
 
 @kernel_function
@@ -52,21 +52,21 @@ def decoupler_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
     J; the loss rate b_d v_d² into ``sig``."""
     i = ic[IC_IXD]
     o = ic[IC_DEC]
-    a_d, m_d, b_d = c[o + D_AREA], c[o + D_MASS], c[o + D_DAMP]
-    k_d, k_s = c[o + D_STIFF], c[o + D_STOP]
+    a_d, per_m, b_d = c[o + D_AREA], c[o + D_PER_MASS], c[o + D_DAMP]  # (1/m_d: a product
+    k_d, k_s = c[o + D_STIFF], c[o + D_STOP]  # costs ~1/4 of a division)
     xp = y[i]
     vd = y[i + 1]
     dz, ddz = stop_travel(xp, c[o + D_GAP])
     f[i] = vd
-    f[i + 1] = (a_d * dp - b_d * vd - k_d * xp - k_s * dz) / m_d
+    f[i + 1] = (a_d * dp - b_d * vd - k_d * xp - k_s * dz) * per_m
     sig[SIG_HEAD + ic[IC_L_DEC]] = b_d * vd * vd
     if jac:
         for col in range(ncol):
             J[i, col] = 0.0
-            J[i + 1, col] = a_d * (J[r_p2, col] - J[r_p1, col]) / m_d
+            J[i + 1, col] = a_d * (J[r_p2, col] - J[r_p1, col]) * per_m
         J[i, i + 1] = 1.0
-        J[i + 1, i] -= (k_d + k_s * ddz) / m_d
-        J[i + 1, i + 1] -= b_d / m_d
+        J[i + 1, i] -= (k_d + k_s * ddz) * per_m
+        J[i + 1, i + 1] -= b_d * per_m
 
 
 def _states(params):
@@ -83,13 +83,14 @@ def _states(params):
 
 def _pack(params, system):
     d = params.decoupler
-    sec = np.empty(6)
+    sec = np.empty(7)
     sec[D_AREA] = d.area_m2
     sec[D_MASS] = d.mass_kg
     sec[D_DAMP] = d.damping_N_s_m
     sec[D_STIFF] = d.stiffness_N_m
     sec[D_STOP] = d.stop_stiffness_N_m
     sec[D_GAP] = d.gap_m
+    sec[D_PER_MASS] = 1.0 / d.mass_kg
     return [(IC_DEC, sec)]
 
 

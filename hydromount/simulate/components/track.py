@@ -4,7 +4,7 @@
     I_j dq_j/dt = p2 − p1 − Δp_j(q_j)                 (Eqs. 19–20), I_j = ρ l_j / A_j (Eq. 21)
     Δp_j(q) = a_j q + k_j sign(q) |q|^n_j             (Table 1 for a = 0, n = 2)
 
-Loss rate Σ_j q_j Δp_j(q_j).  Section of ``c``: ``[I_j, a_j, k_j, n_j]`` per path.
+Loss rate Σ_j q_j Δp_j(q_j).  Section of ``c``: ``[I_j, a_j, k_j, n_j, 1 / I_j]`` per path.
 """
 
 from __future__ import annotations
@@ -40,15 +40,15 @@ def track_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
     loss = 0.0
     for j in range(ic[IC_J]):
         q = y[iq + j]
-        inert = c[o + 4 * j]
-        drop, slope = path_drop(q, c[o + 4 * j + 1], c[o + 4 * j + 2], c[o + 4 * j + 3])
+        per_inert = c[o + 5 * j + 4]  # 1 / I_j (a product costs ~1/4 of a division)
+        drop, slope = path_drop(q, c[o + 5 * j + 1], c[o + 5 * j + 2], c[o + 5 * j + 3])
         qsum += q
         loss += q * drop
-        f[iq + j] = (dp - drop) / inert
+        f[iq + j] = (dp - drop) * per_inert
         if jac:
             for col in range(ncol):
-                J[iq + j, col] = (J[r_p2, col] - J[r_p1, col]) / inert
-            J[iq + j, iq + j] -= slope / inert
+                J[iq + j, col] = (J[r_p2, col] - J[r_p1, col]) * per_inert
+            J[iq + j, iq + j] -= slope * per_inert
             J[iv, iq + j] = 1.0
     f[iv] = qsum
     sig[SIG_HEAD + ic[IC_L_TRACK]] = loss
@@ -67,7 +67,9 @@ def _states(params):
 
 
 def _pack(params, system):
-    sec = np.column_stack([system.inertance, system.track_a, system.track_k, system.track_n])
+    inertance = np.asarray(system.inertance, float)
+    sec = np.column_stack([inertance, system.track_a, system.track_k, system.track_n,
+                           1.0 / inertance])  # fmt: skip
     return [(IC_TRACK, sec.ravel())]
 
 
