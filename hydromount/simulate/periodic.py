@@ -17,15 +17,17 @@ are below ``tol``.  The integrator's own tolerance ``rtol`` sits well below ``to
 With ``reuse`` (the sweep) a lane may stop one cycle earlier, on the cycle *corrected* by
 Newton's next step n: the cycles with the variational equations also integrate the
 quadratures' sensitivities G = ∂(∫F_T, ∫F_T sin mθ, ∫F_T cos mθ, ∫q sin θ, …)/∂y0, so the
-quadratures of the orbit that starts at y + n are, to first order, those of the cycle plus G n.
+quadratures of the orbit that starts at y + n are, to first order, those of the cycle plus G n
+(G, like Newton's matrix, is then improved by Broyden's rank-one update from each cycle's change
+of state and of the quadratures: 2.71 → 2.64 cycles a point on the benchmark map).
 Their error is estimated from the last step: the previous cycle's corrected quadratures
 predicted this cycle's; what they missed by (the linearisation's remainder, in the norm of
 the cycle-to-cycle change) times |n| / |n_prev| bounds the error of the new correction
 (linear convergence; Newton's is faster).  The lane stops when that estimate is below ``tol``
 and |n| ≤ STEP_TOL · tol (the outputs not corrected, the extremes and the energies, move by
 that much); it then reports the corrected quadratures, the start y + n, and the estimate as
-``delta_F``.  On the benchmark map this takes 2.72 cycles a point instead of 4.13, at the same
-accuracy against the tight reference.
+``delta_F``.  On the benchmark map this took 2.72 cycles a point instead of 4.13, at the same
+accuracy against the tight reference (second pass, docs/performance.md).
 
 The iteration runs per lane in one compiled call (:mod:`.periodic_kernel`); the lanes are
 independent, so a sweep may split them over threads.
@@ -165,11 +167,12 @@ def periodic_states(
     With ``reuse``, Newton's matrix is the monodromy matrix of the variational equations only
     where it is needed: on the first cycle (unless ``matrix`` is given), and after a step that
     failed to reduce the residual.  Between those, the matrix is kept and improved by Broyden's
-    rank-one update from each cycle's change of state and residual, so most cycles integrate the
-    state and the quadratures alone, and a lane may stop on a cycle corrected by Newton's next
-    step (the module notes).  Carrying the matrix from one
-    frequency to the next instead was measured slower: Broyden's updates from an old matrix
-    converge linearly and cost more cycles than the one variational cycle saves.
+    rank-one update from each cycle's change of state and residual (and the quadratures'
+    sensitivities from their change), so most cycles integrate the state and the quadratures
+    alone, and a lane may stop on a cycle corrected by Newton's next step (the module notes).
+    Carrying the matrix from one frequency to the next instead was measured slower: Broyden's
+    updates from an old matrix converge linearly and cost more cycles than the one variational
+    cycle saves.
     """
     X = np.ascontiguousarray(X, float)
     L, S = y_guess.shape
