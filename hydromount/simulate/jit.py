@@ -80,7 +80,7 @@ def _compiled_namespace() -> dict:
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
-    from . import components, periodic_kernel  # noqa: F401  (register the kernel functions)
+    from . import components, march_kernel, periodic_kernel  # noqa: F401  (the kernel functions)
 
     ns: dict = {}
     copies = []
@@ -101,7 +101,8 @@ def source_hash() -> int:
     """A hash of the kernel's source files (part of the compiled functions' cache key)."""
     here = Path(__file__).resolve().parent
     files = sorted([*here.glob("components/*.py"), here / "rhs.py", here / "kernel_dopri.py",
-                    here / "spec.py", here / "jit.py", here / "periodic_kernel.py"])  # fmt: skip
+                    here / "spec.py", here / "jit.py", here / "periodic_kernel.py",
+                    here / "march_kernel.py"])  # fmt: skip
     h = hashlib.sha256()
     for f in files:
         h.update(f.read_bytes())
@@ -148,7 +149,7 @@ class Kernel:
         return self._for(ic, harmonics)[1 if compiled else 2]
 
     def march_for(self, ic, harmonics: int) -> object:
-        """A sweep's continuation over frequencies (:func:`.periodic_kernel.make_march`)
+        """A sweep's continuation over frequencies (:func:`.march_kernel.make_march`)
         around :meth:`periodic_for`'s compiled iteration (interpreted with the interpreted
         backend)."""
         return self.march if self._special is None else self._for(ic, harmonics)[3]
@@ -169,6 +170,7 @@ def _build(key: tuple, backend: str) -> Kernel:
     from . import (
         components,  # noqa: F401
         kernel_dopri,
+        march_kernel,
         periodic_kernel,
         rhs,
     )
@@ -183,7 +185,7 @@ def _build(key: tuple, backend: str) -> Kernel:
         steps = _rebind(steps_py, rhs_ns)
         cycle = _rebind(cycle_py, {**rhs_ns, "_steps": steps})
         periodic = _rebind(periodic_kernel.make_periodic(full), {"_steps": steps})
-        march = _rebind(periodic_kernel.make_march(full), {"_periodic": periodic})
+        march = _rebind(march_kernel.make_march(full), {"_periodic": periodic})
         return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic, march=march)
     numba, err = _numba()
     if numba is None:  # pragma: no cover
@@ -222,7 +224,7 @@ def _build(key: tuple, backend: str) -> Kernel:
         periodic_py = _rebind(periodic_kernel.make_periodic(full, ic), {"_steps": steps_nb})
         # a sweep's continuation over the frequencies around the compiled iteration
         march_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
-            _rebind(periodic_kernel.make_march(full, ic), {**ns, "_periodic": periodic_nb},
+            _rebind(march_kernel.make_march(full, ic), {**ns, "_periodic": periodic_nb},
                     itag + "_march")
         )  # fmt: skip
         return cycle_fn, periodic_nb, periodic_py, march_nb

@@ -4,7 +4,7 @@ Frequency by frequency, :func:`~hydromount.simulate.sweep` spends ~0.2 ms of Pyt
 each compiled call of the Newton iteration (packing the system, the tolerances, the outputs);
 on two threads that Python runs under the GIL, one thread at a time.  :func:`march` packs the
 inputs of a run of frequencies at once and hands them to one compiled loop
-(:func:`.periodic_kernel.make_march`): the predictor, the Newton iteration of every frequency,
+(:func:`.march_kernel.make_march`): the predictor, the Newton iteration of every frequency,
 the continuation.  The numbers are those of the frequency-by-frequency path (the same
 operations; ``tests/simulate/test_march.py``).  A frequency where a lane fails ends the run:
 the sweep solves it the ordinary way (each point alone, from the predicted start, then from

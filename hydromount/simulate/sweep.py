@@ -22,8 +22,8 @@ from . import kernel, periodic
 from .cavitation import cavitates, vapour_pressure
 from .equilibrium import Equilibrium, equilibrium
 from .march import PREDICTOR_ORDER, Grids, march, record  # noqa: F401 (the order: re-exported)
+from .march_kernel import predict_states
 from .model import system
-from .periodic_kernel import predict_states
 from .sweep_points import (
     STATUS_FAILED,
     STATUS_NOT_CONVERGED,
@@ -234,7 +234,7 @@ class SweepResult:
 
 def _predict(f_prev, ys, f_next):
     """Lagrange extrapolation of the periodic states to ``f_next`` from the previous ones (the
-    compiled runs' predictor, :func:`.periodic_kernel.predict_states`, run interpreted)."""
+    compiled runs' predictor, :func:`.march_kernel.predict_states`, run interpreted)."""
     if not ys:
         return None
     if len(f_prev) != len(ys):
