@@ -65,6 +65,7 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
     """
     M = int(solver["harmonics"])
     n = i1 - i0
+    X = np.ascontiguousarray(X, float)
     L = len(X)
     systems = [system(params, f[i], eq, like=like) for i in range(i0, i1)]
     s0 = systems[0]
@@ -88,7 +89,7 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
     fn = kernel.build(lay.key, solver["backend"] or kernel.default_backend()).march_for(s0.ic, M)
     j, _n = fn(
         np.ascontiguousarray(f[i0:i1], float), 0, n, n_hist, hist_f, hist_y, steps_h,
-        np.ascontiguousarray(X, float), scale, atol_y, atol_f, rtols, float(solver["tol"]), M,
+        X, scale, atol_y, atol_f, rtols, float(solver["tol"]), M,
         int(solver["max_cycles"]), bool(solver["reuse"]), np.full((L, S, S), np.nan),
         periodic._sens_rows(lay, M), budget, max_steps, np.stack([s.c for s in systems]),
         s0.ic, np.array([s.omega for s in systems]), periodic.JACOBIAN_RESIDUAL,
@@ -96,7 +97,6 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
         out.extremes, out.cycles, out.delta_F, out.residual, out.converged, out.steps,
         out.h_next, out.matrix, out.evaluations, fail,
     )  # fmt: skip
-    X = np.asarray(X, float)
     sols = [frequency_solution(systems[k], X, out.at(k), M) for k in range(int(j))]
     return i0 + int(j), sols
 

@@ -66,6 +66,20 @@ def _solve(A, r, out, W):
     return True
 
 
+@kernel_function
+def _broyden(A, d_new, d_old, x_new, x_old, ss):
+    """Broyden's rank-one update of ``A`` (rows of the change of d with the change of x):
+    A += (Δd − A Δx) Δxᵀ / ``ss``, Δd = ``d_new − d_old``, Δx = ``x_new − x_old``,
+    ``ss`` = |Δx|²."""
+    for i in range(A.shape[0]):
+        acc = 0.0
+        for j in range(A.shape[1]):
+            acc += A[i, j] * (x_new[j] - x_old[j])
+        u = (d_new[i] - d_old[i]) - acc
+        for j in range(A.shape[1]):
+            A[i, j] += u * (x_new[j] - x_old[j]) / ss
+
+
 def make_periodic(key: tuple, ic_const: tuple | None = None):
     """The lane-by-lane Newton iteration for a layout key (see :func:`~.jit.build`)."""
     KEY = (key, ic_const)
@@ -212,6 +226,8 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                     resid = max(resid, abs(r[i]))
                     ys[i] = y[i] / scale[lane, i]
                 steps = int(sto[0, 0])
+                for k in range(NR):  # the quadratures whose sensitivities G holds
+                    qrow[k] = qo[0, sens_rows[k]]
                 for i in range(NQ):
                     quad_out[lane, i] = qo[0, i]
                 for a in range(2):
@@ -233,30 +249,18 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                     for i in range(S):
                         ss += (ys[i] - last_y[i]) ** 2
                     if math.isfinite(ss) and ss > 0.0:
-                        for i in range(S):
-                            bs = 0.0
-                            for j in range(S):
-                                bs += B[i, j] * (ys[j] - last_y[j])
-                            u = (r[i] - last_r[i]) - bs
-                            for j in range(S):
-                                B[i, j] += u * (ys[j] - last_y[j]) / ss
+                        _broyden(B, r, last_r, ys, last_y, ss)
                         # the quadratures' sensitivities by the same rank-one update (from
                         # the change of the quadratures): the corrected cycle's G then
                         # holds along the steps Newton takes, not only at the first cycle
                         if have_G:
-                            for k in range(NR):
-                                gs = 0.0
-                                for j in range(S):
-                                    gs += G[k, j] * (ys[j] - last_y[j])
-                                u = (qo[0, sens_rows[k]] - last_q[k]) - gs
-                                for j in range(S):
-                                    G[k, j] += u * (ys[j] - last_y[j]) / ss
+                            _broyden(G, qrow, last_q, ys, last_y, ss)
                         fresh = False
                 for i in range(S):
                     last_y[i] = ys[i]
                     last_r[i] = r[i]
                 for k in range(NR):
-                    last_q[k] = qo[0, sens_rows[k]]
+                    last_q[k] = qrow[k]
                 have_last = True
                 want_jac = not reuse
                 if not jac and not reuse:  # without the matrix: the plain map (no Broyden)
@@ -272,7 +276,6 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                 est = math.inf
                 if reuse and have_G and math.isfinite(n_size):
                     for k in range(NR):
-                        qrow[k] = qo[0, sens_rows[k]]
                         acc = qrow[k]
                         for i in range(S):
                             acc += G[k, i] * newton[i]
