@@ -20,11 +20,30 @@ import numpy as np
 
 from . import kernel, periodic
 from .model import system
-from .solve import FrequencySolution, force_scale, frequency_solution, range_problems
+from .solve import (
+    filter_quadratures,
+    force_scale,
+    frequency_solution,
+    loss_angle,
+    out_of_range,
+    range_problems,
+    stiffness,
+)
 from .steady import frequency_rtol
 from .sweep_points import STATUS_FAILED, STATUS_NOT_CONVERGED, STATUS_OK
 
-__all__ = ["HISTORY", "PREDICTOR_ORDER", "Grids", "march", "record"]
+__all__ = [
+    "HISTORY",
+    "PREDICTOR_ORDER",
+    "Grids",
+    "MapInputs",
+    "RunSolution",
+    "Share",
+    "map_inputs",
+    "march",
+    "record",
+    "record_run",
+]
 
 #: Order of the polynomial predictor in frequency (continuation from the previous frequencies).
 PREDICTOR_ORDER = 3  # orders 1-5 nearly alike on the benchmark map: 3,648 / 3,607 / 3,674 /
@@ -33,7 +52,59 @@ PREDICTOR_ORDER = 3  # orders 1-5 nearly alike on the benchmark map: 3,648 / 3,6
 HISTORY = PREDICTOR_ORDER + 1
 
 
-def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[FrequencySolution]]:
+class MapInputs(NamedTuple):
+    """What the Newton iteration is given, packed once for a whole map: per frequency (the
+    leading axis) the system, the tolerance, the states' scales and tolerances per amplitude,
+    the step budget, the constants and ω (:func:`map_inputs`)."""
+
+    systems: list
+    rtol: np.ndarray  # (nf,)
+    scale: np.ndarray  # (nf, na, S)
+    atol_y: np.ndarray  # (nf, na, S)
+    atol_f: np.ndarray  # (nf, na)
+    budget: np.ndarray  # (nf,) int64
+    max_steps: np.ndarray  # (nf,) int64
+    c: np.ndarray  # (nf, NC)
+    omega: np.ndarray  # (nf,) [rad/s]
+
+    def share(self, lanes: np.ndarray) -> Share:
+        """The inputs of some of the amplitudes (a share of the map's lanes)."""
+        return Share(self, np.asarray(lanes, np.int64))
+
+
+class Share(NamedTuple):
+    """A map's packed inputs (:class:`MapInputs`) and the lanes one compiled run solves."""
+
+    inputs: MapInputs
+    lanes: np.ndarray
+
+
+def map_inputs(params, eq, f, X, solver, like) -> MapInputs:
+    """Pack the map's frequencies ``f`` [Hz] × amplitudes ``X`` [m] once (``like``: the system
+    packed at another frequency), so that each share's runs only slice them."""
+    X = np.ascontiguousarray(X, float)
+    systems = [system(params, fi, eq, like=like) for fi in f]
+    rtol = np.array([frequency_rtol(solver["rtol"], fi) for fi in f])
+    got = [periodic.kernel_inputs(s, X, r, force_scale(s, X))
+           for s, r in zip(systems, rtol, strict=True)]  # fmt: skip
+    scale, atol_y, atol_f = (np.stack([g[k] for g in got]) for k in range(3))
+    budget, max_steps = (np.array([g[k] for g in got], np.int64) for k in (3, 4))
+    c = np.stack([s.c for s in systems])
+    omega = np.array([s.omega for s in systems])
+    return MapInputs(systems, rtol, scale, atol_y, atol_f, budget, max_steps, c, omega)
+
+
+class RunSolution(NamedTuple):
+    """A compiled run's solutions: the kernel's outputs of the run's frequencies (the leading
+    axis of ``out``) for the amplitudes ``X`` [m]; :func:`record_run` files them."""
+
+    systems: list
+    X: np.ndarray
+    out: periodic.PeriodicOut
+    harmonics: int
+
+
+def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, RunSolution]:
     """Frequencies ``f[i0:i1]`` for the amplitudes ``X`` [m] in one compiled call.
 
     Parameters
@@ -51,31 +122,37 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
         oldest first; empty: start from rest).
     h : numpy.ndarray or None
         First steps per lane [rad] (None: 2π/256).
-    like : System
-        The system packed at another frequency (:func:`~.model.system`).
+    like : System or Share
+        The system packed at another frequency (:func:`~.model.system`), or the map's inputs
+        packed once and the lanes ``X`` are of (:meth:`MapInputs.share`: nothing is packed).
     solver : dict
         ``harmonics``, ``tol``, ``rtol``, ``max_cycles``, ``backend``, ``reuse`` as for
         :func:`~.solve.solve_frequency`.
 
     Returns
     -------
-    (int, list of FrequencySolution)
+    (int, RunSolution)
         The frequency where a lane failed (``i1`` if none did), and the solutions of the
-        frequencies before it.
+        run's frequencies (those before it count).
     """
     M = int(solver["harmonics"])
     n = i1 - i0
     X = np.ascontiguousarray(X, float)
     L = len(X)
-    systems = [system(params, f[i], eq, like=like) for i in range(i0, i1)]
+    if isinstance(like, Share):
+        got, at = like.inputs, like.lanes
+        run = slice(i0, i1)
+        systems = got.systems[run]
+        rtols, budget, max_steps = got.rtol[run], got.budget[run], got.max_steps[run]
+        scale, atol_y = got.scale[run][:, at], got.atol_y[run][:, at]
+        atol_f, c_run, omega = got.atol_f[run][:, at], got.c[run], got.omega[run]
+    else:
+        got = map_inputs(params, eq, f[i0:i1], X, solver, like)
+        systems, rtols, budget, max_steps = got.systems, got.rtol, got.budget, got.max_steps
+        scale, atol_y, atol_f, c_run, omega = got.scale, got.atol_y, got.atol_f, got.c, got.omega
     s0 = systems[0]
     lay = s0.layout
     S = lay.n_states
-    rtols = np.array([frequency_rtol(solver["rtol"], f[i]) for i in range(i0, i1)])
-    inputs = [periodic.kernel_inputs(s, X, r, force_scale(s, X))
-              for s, r in zip(systems, rtols, strict=True)]  # fmt: skip
-    scale, atol_y, atol_f = (np.stack([got[k] for got in inputs]) for k in range(3))
-    budget, max_steps = (np.array([got[k] for got in inputs], np.int64) for k in (3, 4))
     nq = lay.quad_layout(M)["size"]
     out = periodic.PeriodicOut.empty((n,), L, S, nq, len(lay.signals))
     fail = np.zeros((n, L, 4))
@@ -91,14 +168,12 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, list[Freq
         np.ascontiguousarray(f[i0:i1], float), 0, n, n_hist, hist_f, hist_y, steps_h,
         X, scale, atol_y, atol_f, rtols, float(solver["tol"]), M,
         int(solver["max_cycles"]), bool(solver["reuse"]), np.full((L, S, S), np.nan),
-        periodic._sens_rows(lay, M), budget, max_steps, np.stack([s.c for s in systems]),
-        s0.ic, np.array([s.omega for s in systems]), periodic.JACOBIAN_RESIDUAL,
-        periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR, periodic.STEP_TOL, out.y0, out.quad,
-        out.extremes, out.cycles, out.delta_F, out.residual, out.converged, out.steps,
-        out.h_next, out.matrix, out.evaluations, fail,
+        periodic._sens_rows(lay, M), budget, max_steps, c_run, s0.ic, omega,
+        periodic.JACOBIAN_RESIDUAL, periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR,
+        periodic.STEP_TOL, out.y0, out.quad, out.extremes, out.cycles, out.delta_F,
+        out.residual, out.converged, out.steps, out.h_next, out.matrix, out.evaluations, fail,
     )  # fmt: skip
-    sols = [frequency_solution(systems[k], X, out.at(k), M) for k in range(int(j))]
-    return i0 + int(j), sols
+    return i0 + int(j), RunSolution(systems, X, out, M)
 
 
 class Grids(NamedTuple):
@@ -153,3 +228,36 @@ def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
     if y_next is not None:  # (else every point failed: continue from the last)
         ys = [*ys[-(HISTORY - 1) :], y_next]
     return ys, h_next
+
+
+def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst):
+    """The first ``n`` frequencies of a compiled run (from ``i0``; every lane solved) into the
+    grids and ``worst``, at once; returns the continuation's states and steps (as
+    :func:`record` frequency by frequency: the same numbers)."""
+    if n <= 0:
+        raise ValueError("record_run files at least one frequency")
+    out, X, M = run.out, run.X, run.harmonics
+    lay = run.systems[0].layout
+    at = (slice(i0, i0 + n), lanes)
+    omega = np.array([s.omega for s in run.systems[:n]])
+    coef, first, Q, energy = filter_quadratures(lay, out.quad[:n], X, omega[:, None], M)
+    g.K[at], g.phi[at], g.f0[at] = stiffness(coef, X, M), loss_angle(coef, M), coef[..., 0]
+    g.Q[at] = Q
+    g.pmin[at] = out.extremes[:n, :, 0, kernel.EXT_P1MIN]
+    g.pmax[at] = out.extremes[:n, :, 0, kernel.EXT_P1MAX]
+    g.conv[at], g.cyc[at] = out.converged[:n], out.cycles[:n]
+    g.dlt[at], g.steps[at] = out.delta_F[:n], out.steps[:n]
+    g.evals[at] = out.evaluations[:n]
+    if g.x_d is not None:
+        g.x_d[at] = np.abs(first["x_d"])
+    if g.gas is not None:
+        rate = energy[..., 1 + lay.losses.index("gas_volume")]
+        g.gas[at] = rate * np.array([s.frequency_hz for s in run.systems[:n]])[:, None]
+    g.status[at] = np.where(out.converged[:n], STATUS_OK, STATUS_NOT_CONVERGED)
+    for k in np.flatnonzero(out_of_range(params, out.extremes[:n]).any(axis=1)):
+        sol = frequency_solution(run.systems[k], X, out.at(int(k)), M)
+        for key, excess, message in range_problems(params, sol):
+            if key not in worst or excess > worst[key][0]:
+                worst[key] = (excess, message)
+    ys = [*ys, *(out.y0[k].copy() for k in range(n))][-HISTORY:]
+    return ys, out.h_next[n - 1].copy()

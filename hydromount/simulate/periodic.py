@@ -69,9 +69,9 @@ def series(quad: np.ndarray, harmonics: int) -> np.ndarray:
     """Fourier series of F_T from the quadratures: (F_T0, a_1..a_M, b_1..b_M) with
     F_T ≈ F_T0 + Σ a_m sin mθ + b_m cos mθ (Eqs. 28–30: a_m = 2 P_m, b_m = 2 Q_m)."""
     q = np.atleast_2d(quad)
-    out = np.empty((q.shape[0], 1 + 2 * harmonics))
-    out[:, 0] = q[:, 0] / (2.0 * np.pi)
-    out[:, 1:] = q[:, 1 : 1 + 2 * harmonics] / np.pi
+    out = np.empty((*q.shape[:-1], 1 + 2 * harmonics))
+    out[..., 0] = q[..., 0] / (2.0 * np.pi)
+    out[..., 1:] = q[..., 1 : 1 + 2 * harmonics] / np.pi
     return out
 
 

@@ -23,11 +23,15 @@ from .model import System, system
 __all__ = [
     "CycleSamples",
     "FrequencySolution",
+    "filter_quadratures",
     "force_scale",
     "frequency_solution",
+    "loss_angle",
+    "out_of_range",
     "range_problems",
     "sample_cycle",
     "solve_frequency",
+    "stiffness",
 ]
 
 
@@ -80,14 +84,23 @@ class FrequencySolution:
     @property
     def K(self) -> np.ndarray:
         """K = F̂_T1 / X (Eq. 34) [N/m]."""
-        m = self.harmonics
-        return np.hypot(self.coef[:, 1], self.coef[:, 1 + m]) / self.X
+        return stiffness(self.coef, self.X, self.harmonics)
 
     @property
     def phi_K(self) -> np.ndarray:
         """φ_K = φ_1, phase lead of F_T over x (Eq. 34) [rad]."""
-        m = self.harmonics
-        return np.arctan2(self.coef[:, 1 + m], self.coef[:, 1])
+        return loss_angle(self.coef, self.harmonics)
+
+
+def stiffness(coef: np.ndarray, X: np.ndarray, harmonics: int) -> np.ndarray:
+    """K = F̂_T1 / X (Eq. 34) [N/m] from F_T's series ``coef`` (…, 1 + 2M) [N] and the
+    amplitudes ``X`` [m] (broadcast against ``coef``'s leading axes)."""
+    return np.hypot(coef[..., 1], coef[..., 1 + harmonics]) / X
+
+
+def loss_angle(coef: np.ndarray, harmonics: int) -> np.ndarray:
+    """φ_K = φ_1 (Eq. 34) [rad], the phase lead of F_T over x, from F_T's series ``coef``."""
+    return np.arctan2(coef[..., 1 + harmonics], coef[..., 1])
 
 
 def force_scale(s: System, X: np.ndarray) -> np.ndarray:
@@ -166,21 +179,7 @@ def frequency_solution(
     s: System, X: np.ndarray, po: periodic.PeriodicOut, harmonics: int
 ) -> FrequencySolution:
     """The Fourier filter's results (Eqs. 27–36) from the periodic states' kernel output."""
-    ql = s.layout.quad_layout(harmonics)
-    quad = po.quad
-    coef = periodic.series(quad, harmonics)
-    # s ≈ a sin θ + b cos θ: complex amplitude a + j b against sin θ
-    first = {
-        name: (quad[:, ql[f"{name}_sin"]] + 1j * quad[:, ql[f"{name}_cos"]]) / np.pi
-        for name in s.layout.signals
-    }
-    # ẋ = Xω cos θ = Xω sin(θ + π/2), so Q_j* = q̂_j / (j X ω)
-    Q = np.column_stack([first[f"q_i{j + 1}"] for j in range(s.n_paths)]) / (
-        1j * (X * s.omega)[:, None]
-    )
-    energy = np.column_stack(
-        [quad[:, ql["work"]]] + [quad[:, ql[f"{name}_loss"]] for name in s.layout.losses]
-    )
+    coef, first, Q, energy = filter_quadratures(s.layout, po.quad, X, s.omega, harmonics)
     return FrequencySolution(
         system=s,
         X=X,
@@ -202,6 +201,46 @@ def frequency_solution(
     )
 
 
+def filter_quadratures(lay, quad: np.ndarray, X: np.ndarray, omega, harmonics: int) -> tuple:
+    """The Fourier filter (Eqs. 27–36) of the kernel's quadratures ``quad`` (…, NQ): F_T's
+    series (…, 1 + 2M) [N], each harmonic signal's first harmonic {name: complex ŝ, s ≈ Im(ŝ
+    e^{jθ})}, the track flows' Q_j = q̂_j / (jωX) (…, J) [m^2] and the energies per cycle
+    (…, 1 + NL) [J] (∮F_T dx, then each loss).  ``X`` [m] and ``omega`` [rad/s] broadcast
+    against the leading axes (one frequency's lanes, or a run's frequencies × lanes)."""
+    ql = lay.quad_layout(harmonics)
+    coef = periodic.series(quad, harmonics)
+    # s ≈ a sin θ + b cos θ: complex amplitude a + j b against sin θ
+    first = {
+        name: (quad[..., ql[f"{name}_sin"]] + 1j * quad[..., ql[f"{name}_cos"]]) / np.pi
+        for name in lay.signals
+    }
+    # ẋ = Xω cos θ = Xω sin(θ + π/2), so Q_j* = q̂_j / (j X ω)
+    n_paths = lay.flows.stop - lay.flows.start
+    Q = np.stack([first[f"q_i{j + 1}"] for j in range(n_paths)], axis=-1) / (
+        1j * (X * omega)[..., None]
+    )
+    energy = np.stack(
+        [quad[..., ql["work"]]] + [quad[..., ql[f"{name}_loss"]] for name in lay.losses], axis=-1
+    )
+    return coef, first, Q, energy
+
+
+def out_of_range(params: MountParams, extremes: np.ndarray) -> np.ndarray:
+    """Where a cycle's extremes (…, 2, 6 + NH) leave a law's fitted range (V1 above the upper
+    law's, V2 outside the lower law's, |q_j| above a path's flow range): bool (…)."""
+    ext = extremes
+    up, lo = params.upper_chamber.volume_range_m3, params.lower_chamber.volume_range_m3
+    out = (
+        (ext[..., 0, kernel.EXT_V1MAX] > up[1])
+        | (ext[..., 0, kernel.EXT_V2MIN] < lo[0])
+        | (ext[..., 0, kernel.EXT_V2MAX] > lo[1])
+    )
+    for j, path in enumerate(params.track):
+        if path.flow_range_lpm is not None:
+            out |= ext[..., 0, kernel.EXT_Q + j] > path.flow_range_lpm[1] * laws.LPM_M3_S
+    return out
+
+
 def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[str, float, str]]:
     """Where the state leaves a law's fitted range: (law key, how far [SI], message) per lane."""
     out = []
@@ -209,15 +248,7 @@ def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[st
     s = sol.system
     up, lo = params.upper_chamber.volume_range_m3, params.lower_chamber.volume_range_m3
     # the lanes with something to report (the messages are built for those only)
-    out_of_range = (
-        (ext[:, 0, kernel.EXT_V1MAX] > up[1])
-        | (ext[:, 0, kernel.EXT_V2MIN] < lo[0])
-        | (ext[:, 0, kernel.EXT_V2MAX] > lo[1])
-    )
-    for j, path in enumerate(params.track):
-        if path.flow_range_lpm is not None:
-            out_of_range |= ext[:, 0, kernel.EXT_Q + j] > path.flow_range_lpm[1] * laws.LPM_M3_S
-    for i in np.flatnonzero(out_of_range):
+    for i in np.flatnonzero(out_of_range(params, ext)):
         x = sol.X[i]
         where = f"at f = {s.frequency_hz:g} Hz, X = {x * 1e3:g} mm"
 

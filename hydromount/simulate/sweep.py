@@ -11,17 +11,23 @@ import threading
 import time
 import warnings
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..datasets.sweepfile import write_sweep
 from ..errors import RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
-from .cavitation import cavitates, vapour_pressure
-from .equilibrium import Equilibrium, equilibrium
-from .march import PREDICTOR_ORDER, Grids, march, record  # noqa: F401 (the order: re-exported)
+from .cavitation import vapour_pressure
+from .equilibrium import equilibrium
+from .march import (  # noqa: F401 (the order: re-exported)
+    PREDICTOR_ORDER,
+    Grids,
+    MapInputs,
+    map_inputs,
+    march,
+    record,
+    record_run,
+)
 from .march_kernel import predict_states
 from .model import system
 from .sweep_points import (
@@ -33,6 +39,7 @@ from .sweep_points import (
     sweep_threads,
     warn_status,
 )
+from .sweep_result import SweepResult, plot_sweeps
 
 __all__ = [
     "STATUS_FAILED",
@@ -42,194 +49,6 @@ __all__ = [
     "plot_sweeps",
     "sweep",
 ]
-
-
-@dataclass
-class SweepResult:
-    """A sweep's results in SI, as grids over (frequency, amplitude).
-
-    Attributes
-    ----------
-    params_name : str or None
-    frequencies_hz : numpy.ndarray, shape (nf,)  [Hz], ascending
-    amplitudes_m : numpy.ndarray, shape (na,)  [m]
-    K, phi_K, F_T0, p1_min, p1_max : numpy.ndarray, shape (nf, na)
-        [N/m], [rad], [N], [Pa], [Pa]
-    Q : numpy.ndarray of complex, shape (nf, na, J)
-        Q_j* = q̂_j / (jωX) [m^2]
-    converged, cycles, delta_F, steps : numpy.ndarray, shape (nf, na)
-        Convergence per point: met ``tol``, cycles integrated, last cycle-to-cycle change of
-        F_T, accepted steps of the last cycle.
-    status : numpy.ndarray of str, shape (nf, na)
-        ``ok``, ``not-converged`` or ``failed: <reason>`` per point (a failed point's K, φ_K,
-        F_T0, Q, p1 are NaN).
-    tol : float
-    seconds : float
-        Wall time of the sweep [s].
-    vapour_pressure_pa : float
-        The cavitation threshold [Pa] (:mod:`.cavitation`; set it to change the check).
-    """
-
-    params_name: str | None
-    frequencies_hz: np.ndarray
-    amplitudes_m: np.ndarray
-    K: np.ndarray
-    phi_K: np.ndarray
-    F_T0: np.ndarray
-    Q: np.ndarray
-    p1_min: np.ndarray
-    p1_max: np.ndarray
-    converged: np.ndarray
-    cycles: np.ndarray
-    delta_F: np.ndarray
-    steps: np.ndarray
-    tol: float
-    seconds: float
-    equilibrium: Equilibrium | None = None
-    metadata: dict = field(default_factory=dict)
-    status: np.ndarray | None = None
-    gas_mean: np.ndarray | None = None  # (nf, na) the gas model's mean free air [m^3]
-    vapour_pressure_pa: float = field(default_factory=vapour_pressure)
-    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
-    evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
-    threads: int = 1  # threads the amplitudes were dealt out to (sweep_points.sweep_threads)
-
-    def __post_init__(self) -> None:
-        if self.status is None:
-            self.status = np.where(self.converged, STATUS_OK, STATUS_NOT_CONVERGED).astype(object)
-
-    @property
-    def cavitation(self) -> np.ndarray:
-        """(nf, na) True where p1 reaches the vapour pressure (:func:`.cavitation.cavitates`)."""
-        return cavitates(self.p1_min, self.vapour_pressure_pa)
-
-    def status_counts(self) -> dict[str, int]:
-        """How many points are ``ok``, ``not-converged`` and ``failed``."""
-        kinds = [str(v).split(":")[0] for v in self.status.ravel()]
-        return {k: kinds.count(k) for k in (STATUS_OK, STATUS_NOT_CONVERGED, STATUS_FAILED)}
-
-    @property
-    def values(self) -> dict[str, np.ndarray]:
-        """The sweep table in SI, one row per point (frequency-major), keyed by SWEEP_COLUMNS."""
-        nf, na = self.K.shape
-        f = np.repeat(self.frequencies_hz, na)
-        x = np.tile(self.amplitudes_m, nf)
-        J = self.Q.shape[2]
-        q1 = self.Q[:, :, 0].ravel()
-        q2 = self.Q[:, :, 1].ravel() if J > 1 else np.zeros_like(q1)
-        out = {
-            "frequency": f,
-            "amplitude": x,
-            "K": self.K.ravel(),
-            "phi_K": self.phi_K.ravel(),
-            "F_T0": self.F_T0.ravel(),
-            "Q_i1": np.abs(q1),
-            "phi_qi1": np.angle(q1),
-            "Q_i2": np.abs(q2),
-            "phi_qi2": np.angle(q2),
-            "p1_min": self.p1_min.ravel(),
-            "p1_max": self.p1_max.ravel(),
-        }
-        if self.X_d is not None:
-            out["X_d"] = self.X_d.ravel()
-        if self.gas_mean is not None:
-            out["gas_mean"] = self.gas_mean.ravel()
-        return out
-
-    def to_csv(self, path):
-        """Write the ``sweep`` CSV (docs/formats.md) with provenance metadata; returns the path."""
-        meta = {"source": "predicted", "generator": "hydromount sweep"}
-        if self.params_name:
-            meta["params"] = self.params_name
-        meta["tol"] = f"{self.tol:g}"
-        meta["converged"] = f"{int(self.converged.sum())} of {self.converged.size} points"
-        meta["status"] = ", ".join(f"{n} {k}" for k, n in self.status_counts().items())
-        meta["vapour_pressure"] = f"{self.vapour_pressure_pa / 1e3:g} kPa"
-        meta["cavitation"] = f"{int(self.cavitation.sum())} of {self.cavitation.size} points"
-        meta.update(self.metadata)
-        extra = [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
-        return write_sweep(path, self.values, meta, extra, status=list(self.status.ravel()))
-
-    def __repr__(self) -> str:
-        from .._frames import short_repr
-
-        return short_repr(
-            self,
-            params=self.params_name,
-            frequencies=len(self.frequencies_hz),
-            amplitudes_mm=tuple(float(a) * 1e3 for a in self.amplitudes_m),
-            converged=f"{int(self.converged.sum())} of {self.converged.size}",
-        )
-
-    def to_pandas(self):
-        """One row per point, the ``sweep`` CSV's columns (``K [N/mm]``, ``phi_K [deg]``, ...)."""
-        from .._frames import frame
-        from ..datasets.sweepfile import SWEEP_COLUMNS
-
-        values = self.values
-        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in SWEEP_COLUMNS if n in values})
-
-    def to_dict(self) -> dict:
-        """Summary numbers for ``--json``."""
-        i, j = _argmax(self.phi_K)
-        return {
-            "params": self.params_name,
-            "points": int(self.K.size),
-            "frequencies_Hz": [float(self.frequencies_hz[0]), float(self.frequencies_hz[-1]),
-                               len(self.frequencies_hz)],
-            "amplitudes_mm": [float(self.amplitudes_m[0] * 1e3), float(self.amplitudes_m[-1] * 1e3),
-                              len(self.amplitudes_m)],
-            "converged_points": int(self.converged.sum()),
-            "status": self.status_counts(),
-            "cavitation_points": int(self.cavitation.sum()),
-            "vapour_pressure_kPa": self.vapour_pressure_pa / 1e3,
-            "failed": [
-                {"frequency_Hz": float(self.frequencies_hz[i]),
-                 "amplitude_mm": float(self.amplitudes_m[j] * 1e3),
-                 "status": str(self.status[i, j])}
-                for i, j in zip(*np.nonzero(self.failed), strict=True)
-            ],
-            "max_delta_F": _finite_max(self.delta_F),
-            "tol": self.tol,
-            "peak_phi_K_deg": _finite_max(np.degrees(self.phi_K)),
-            "peak_phi_K_frequency_Hz": float(self.frequencies_hz[i]),
-            "peak_phi_K_amplitude_mm": float(self.amplitudes_m[j] * 1e3),
-            "seconds": self.seconds,
-        }  # fmt: skip
-
-    @property
-    def failed(self) -> np.ndarray:
-        """(nf, na) bool: points without a result (status ``failed: …``)."""
-        return np.array([str(v).startswith(STATUS_FAILED) for v in self.status.ravel()]).reshape(
-            self.status.shape
-        )
-
-    def peak_loss_angle(self, amplitude_index: int = -1) -> tuple[float, float]:
-        """(f̂_φ [Hz], φ̂_K [rad]) of one amplitude's curve: the peak loss angle and where."""
-        col = self.phi_K[:, amplitude_index]
-        i = int(np.nanargmax(col)) if np.isfinite(col).any() else 0
-        return float(self.frequencies_hz[i]), float(col[i])
-
-    def summary(self) -> str:
-        d = self.to_dict()
-        return (
-            f"sweep of {self.params_name or 'mount'}: {d['points']} points "
-            f"({len(self.frequencies_hz)} frequencies × {len(self.amplitudes_m)} amplitudes) in "
-            f"{self.seconds:.2f} s; {d['converged_points']} converged (tol {self.tol:.0e}, "
-            f"largest cycle-to-cycle change of F_T {d['max_delta_F'] or np.nan:.1e}); "
-            + ", ".join(f"{n} {k}" for k, n in d["status"].items())
-            + "; peak loss angle "
-            + (
-                f"{d['peak_phi_K_deg']:.2f} deg at {d['peak_phi_K_frequency_Hz']:g} Hz, "
-                f"X = {d['peak_phi_K_amplitude_mm']:g} mm"
-                if d["peak_phi_K_deg"] is not None
-                else "none (no point has a result)"
-            )
-        )
-
-    def plot(self, path=None, others=(), labels=None):
-        """K(ω) and φ_K(ω) per amplitude (Figs. 9–10); ``others`` overlays more sweeps."""
-        return plot_sweeps([self, *others], path, labels=labels)
 
 
 def _predict(f_prev, ys, f_next):
@@ -244,42 +63,43 @@ def _predict(f_prev, ys, f_next):
     return out
 
 
-def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, bar) -> dict:
+def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress,
+           packed: MapInputs | None = None) -> dict:  # fmt: skip
     """The continuation over the frequencies ``f`` for the amplitudes ``X[lanes]``: each
     frequency from the predicted states of the previous ones, its results into ``g``; stops
-    early when ``stop`` is set.  Returns the worst excess of each law's fitted range
-    (key → (excess, message)).
+    early when ``stop`` is set; calls ``progress`` with the points done.  Returns the worst
+    excess of each law's fitted range (key → (excess, message)).
 
     With the compiled Newton iteration, runs of up to :data:`MARCH_RUN` frequencies go to one
-    compiled call (:mod:`.march`; the same numbers, less Python under the GIL); a frequency
-    where a lane fails is solved here, point by point (:func:`.solve_points`)."""
+    compiled call (:mod:`.march`; the same numbers, less Python under the GIL), from the
+    map's inputs ``packed`` once (:func:`.march.map_inputs`) when given; a frequency where a
+    lane fails is solved here, point by point (:func:`.solve_points`)."""
     worst: dict[str, tuple[float, str]] = {}
     ys: list[np.ndarray] = []
     h = None
     Xs = X[lanes]
     n = len(lanes)
-    like = system(params, f[0], eq)  # packed once; each frequency re-packs k_r, b_r, ω only
+    # packed once; each frequency re-packs k_r, b_r, ω only
+    like = system(params, f[0], eq) if packed is None else packed.systems[0]
     compiled = solver["compiled"] and (solver["backend"] or kernel.default_backend()) == "numba"
+    share = like if packed is None else packed.share(lanes)
     i = 0
     try:
         while i < len(f) and not stop.is_set():
             if compiled:
                 end = min(i + MARCH_RUN, len(f))
-                j, sols = march(params, eq, f, Xs, i, end, ys, h, like, solver)
-                for sol in sols:
-                    ys, h = record(params, g, i, lanes, [(np.arange(n), sol, None)], None, h,
-                                    ys, worst)  # fmt: skip
-                    i += 1
-                    if bar is not None:
-                        bar.update(1)
+                j, run = march(params, eq, f, Xs, i, end, ys, h, share, solver)
+                if j > i:
+                    ys, h = record_run(params, g, i, lanes, run, j - i, ys, worst)
+                    progress(n * (j - i))
+                    i = j
                 if j == end:
                     continue
             guess = _predict(f[max(i - len(ys), 0) : i], ys, f[i])
             parts = solve_points(params, eq, f[i], Xs, guess, h, on_failure, solver, like=like)
             ys, h = record(params, g, i, lanes, parts, guess, h, ys, worst)
             i += 1
-            if bar is not None:
-                bar.update(1)
+            progress(n)
     except BaseException:
         stop.set()  # the other shares stop too
         raise
@@ -289,27 +109,21 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, bar) -> 
 #: Most frequencies of one compiled call of :func:`.march.march` (Ctrl-C and the other
 #: share's errors are seen between the calls).
 MARCH_RUN = 10
+#: With two threads or more, the amplitudes are dealt out to up to this many shares per
+#: thread, which the threads take in turn (:func:`_deal`).
+SHARES_PER_THREAD = 5
 
 
-def _finite_max(a: np.ndarray) -> float | None:
-    """The largest finite entry, or None (failed points are NaN)."""
-    finite = np.asarray(a)[np.isfinite(a)]
-    return float(finite.max()) if finite.size else None
-
-
-def _argmax(a: np.ndarray) -> tuple[int, int]:
-    """Index of the largest finite entry (failed points are NaN); (0, 0) if there is none."""
-    if not np.isfinite(a).any():
-        return 0, 0
-    i, j = np.unravel_index(np.nanargmax(a), a.shape)
-    return int(i), int(j)
-
-
-def plot_sweeps(results, path=None, labels=None):
-    """Overlay several sweeps (e.g. channel codes N and A, Fig. 10) on one K/φ_K figure."""
-    from .plots import plot_sweep_results
-
-    return plot_sweep_results(list(results), path, labels)
+def _deal(X: np.ndarray, n_threads: int) -> list[np.ndarray]:
+    """The shares of the amplitudes (lane indices) that the threads take in turn: all of them
+    on one thread; with more, up to :data:`SHARES_PER_THREAD` shares per thread, the largest
+    amplitudes (which cost the most) dealt out first, so that the shares the threads take last
+    are small and the thread whose core is slower (a shared machine's) takes fewer."""
+    if n_threads <= 1:
+        return [np.arange(len(X))]
+    n = min(len(X), SHARES_PER_THREAD * n_threads)
+    order = np.argsort(-X, kind="stable")
+    return [np.sort(order[k::n]) for k in range(n)]
 
 
 def sweep(
@@ -395,25 +209,45 @@ def sweep(
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=nf, unit="freq", desc=f"sweep {params.name or ''}".strip(), leave=False)
+        bar = tqdm(total=nf * na, unit="point", desc=f"sweep {params.name or ''}".strip(),
+                   leave=False)  # fmt: skip
     n_threads = sweep_threads(threads, nf, na, backend or kernel.default_backend())
-    # with two threads or more, the amplitudes are dealt out (interleaved: the cost rises with
-    # X) and each share runs the whole continuation on its own thread: the lanes are
-    # independent, so the numbers are the serial ones
-    shares = [np.arange(k, na, n_threads) for k in range(n_threads)]
     grids = Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, x_d, gas, evals)
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
                   reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
-    stop = threading.Event()
-    pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
     t0 = time.perf_counter()
+    packed = None
+    if solver["compiled"] and (backend or kernel.default_backend()) == "numba":
+        packed = map_inputs(params, eq, f, X, solver, system(params, f[0], eq))
+    # the shares of amplitudes, each running the whole continuation on one thread; with two
+    # threads or more, each thread takes the next share when it is done with one (the lanes
+    # are independent, so the numbers are the serial ones)
+    pending = list(_deal(X, n_threads))
+    lock = threading.Lock()
+    stop = threading.Event()
+
+    def progressed(points: int) -> None:
+        if bar is not None:
+            with lock:
+                bar.update(points)
+
+    def work() -> list[dict]:
+        done = []
+        while not stop.is_set():
+            with lock:
+                if not pending:
+                    break
+                lanes = pending.pop(0)
+            done.append(_march(params, eq, f, X, lanes, grids, solver, on_failure, stop,
+                               progressed, packed))  # fmt: skip
+        return done
+
+    pool = ThreadPoolExecutor(n_threads - 1) if n_threads > 1 else None
     try:
-        futures = [
-            pool.submit(_march, params, eq, f, X, share, grids, solver, on_failure, stop, None)
-            for share in shares[1:]
-        ]
-        found = [_march(params, eq, f, X, shares[0], grids, solver, on_failure, stop, bar)]
-        found += [fut.result() for fut in futures]
+        futures = [pool.submit(work) for _ in range(n_threads - 1)]
+        found = work()
+        for fut in futures:
+            found += fut.result()
     finally:
         stop.set()  # (an error or Ctrl-C here: the other shares stop at their next frequency)
         if pool is not None:

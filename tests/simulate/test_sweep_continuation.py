@@ -168,9 +168,10 @@ def test_range_warning_once_per_law_at_the_worst_point(params_a):
     assert paths[0].endswith("(worst point of the sweep; track.paths.0.flow_range_lpm)")
 
 
-def test_progress_bar_counts_the_frequencies(params_n, monkeypatch):
-    """progress=True: one bar over the map's frequencies (total = their number, one update per
-    frequency, closed at the end), labelled with the parameter set, off the screen after."""
+def test_progress_bar_counts_the_points(params_n, monkeypatch):
+    """progress=True: one bar over the map's points (total = frequencies × amplitudes, updated
+    as each share's runs are done, closed at the end), labelled with the parameter set, off the
+    screen after."""
     import tqdm
 
     bars = []
@@ -187,11 +188,11 @@ def test_progress_bar_counts_the_frequencies(params_n, monkeypatch):
             self.closed = True
 
     monkeypatch.setattr(tqdm, "tqdm", Bar)
-    sweep(params_n, [6.0, 8.0, 6.0], [1e-3], progress=True)
+    sweep(params_n, [6.0, 8.0, 6.0], [0.5e-3, 1e-3], progress=True)
     (bar,) = bars
-    assert bar.kw == {"total": 2, "unit": "freq", "desc": "sweep kim-singh-1993-N",
+    assert bar.kw == {"total": 4, "unit": "point", "desc": "sweep kim-singh-1993-N",
                       "leave": False}  # fmt: skip
-    assert bar.n == 2
+    assert bar.n == 4
     assert bar.closed
     sweep(params_n, [6.0], [1e-3])
     assert len(bars) == 1  # progress off: no bar
@@ -306,10 +307,11 @@ def test_a_failed_point_restarts_from_rest_and_a_failed_frequency_is_skipped():
 
 
 def test_two_threads_deal_the_amplitudes_out(params_n):
-    """With two threads, the amplitudes are dealt out interleaved (0, 2, … and 1, 3, …) and
-    each share runs the whole continuation on its own thread (here in one compiled run of the
-    three frequencies from rest: nothing failed, so no frequency is solved point by point);
-    the result says two threads were used; the numbers are the serial ones."""
+    """With two threads, the amplitudes are dealt out in shares (here three amplitudes, a
+    share each: up to ``SHARES_PER_THREAD`` shares a thread) and each share runs the whole
+    continuation on the thread that took it (here in one compiled run of the three
+    frequencies from rest: nothing failed, so no frequency is solved point by point); the
+    result says two threads were used; the numbers are the serial ones."""
     f, x = [1.0, 3.0, 10.0], [0.3e-3, 0.5e-3, 1e-3]
     serial = sweep(params_n, f, x)
     assert serial.threads == 1  # a small map: serial by default
@@ -326,8 +328,9 @@ def test_two_threads_deal_the_amplitudes_out(params_n):
         calls = _watch_split(mp)
         r = sweep(params_n, f, x)
     assert r.threads == 2
-    assert sorted(run[:5] for run in runs) == [((0.3e-3, 1e-3), 0, 3, 0, True),
-                                               ((0.5e-3,), 0, 3, 0, True)]  # fmt: skip
+    assert sorted(run[:5] for run in runs) == [((0.3e-3,), 0, 3, 0, True),
+                                               ((0.5e-3,), 0, 3, 0, True),
+                                               ((1e-3,), 0, 3, 0, True)]  # fmt: skip
     assert calls == []
     np.testing.assert_array_equal(r.K, serial.K)
     # on two threads the Newton iteration runs compiled (only it releases the GIL); Newton's

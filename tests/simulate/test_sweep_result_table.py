@@ -13,10 +13,9 @@ from hydromount.simulate.sweep import (
     STATUS_NOT_CONVERGED,
     STATUS_OK,
     SweepResult,
-    _argmax,
-    _finite_max,
     _predict,
 )
+from hydromount.simulate.sweep_result import _argmax, _finite_max
 
 F = np.array([5.0, 10.0, 20.0])
 X = np.array([0.5e-3, 2e-3])

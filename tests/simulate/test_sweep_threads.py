@@ -1,6 +1,7 @@
 """A sweep split over two threads gives the serial numbers bit for bit (each amplitude's
 integration is independent of the other lanes in its call), failed points included."""
 
+import importlib
 import warnings
 
 import numpy as np
@@ -15,6 +16,7 @@ from hydromount.simulate.sweep_points import (
     sweep_threads,
 )
 
+sweep_module = importlib.import_module("hydromount.simulate.sweep")
 FIELDS = ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "cycles", "delta_F", "steps",
           "evaluations", "status", "converged")  # fmt: skip
 
@@ -72,3 +74,53 @@ def test_thread_count_rules(monkeypatch):
     assert sweep_threads(None, 50, 10, "numba") == 2
     monkeypatch.setattr("os.cpu_count", lambda: 1)
     assert sweep_threads(None, 50, 10, "numba") == 1
+
+
+def test_shares_are_dealt_largest_amplitudes_first():
+    """One share of every amplitude on one thread; with two, up to SHARES_PER_THREAD shares
+    a thread, each amplitude in exactly one, the largest amplitudes first (they cost the
+    most, so the shares taken last are the cheap ones)."""
+    deal = sweep_module._deal
+    X = np.linspace(0.1e-3, 1e-3, 10)
+    assert [s.tolist() for s in deal(X, 1)] == [list(range(10))]
+    shares = deal(X, 2)
+    assert len(shares) == min(10, 2 * sweep_module.SHARES_PER_THREAD)
+    assert sorted(np.concatenate(shares).tolist()) == list(range(10))
+    assert shares[0].tolist() == [9]  # the largest amplitude first
+    many = deal(np.linspace(0.1e-3, 2e-3, 25)[::-1], 2)  # (the input's order does not matter)
+    assert len(many) == 2 * sweep_module.SHARES_PER_THREAD
+    assert sorted(np.concatenate(many).tolist()) == list(range(25))
+    assert 0 in many[0]
+    assert {len(s) for s in many} == {2, 3}
+
+
+def test_a_thread_that_is_held_up_takes_fewer_shares(params_n, monkeypatch):
+    """The threads take the shares in turn: while the worker thread is held up in its first
+    share (as on a core another job shares), the calling thread takes the other three; the
+    map is the serial one bit for bit."""
+    import threading
+
+    march = sweep_module.march
+    taken = {"main": 0, "worker": 0}
+    released, started = threading.Event(), threading.Event()
+
+    def spy(params, eq, freqs, X, i0, i1, ys, h, like, solver):
+        main = threading.current_thread() is threading.main_thread()
+        if i0 == 0:
+            taken["main" if main else "worker"] += 1
+        if not main:
+            started.set()
+            assert released.wait(60), "the calling thread never took the other shares"
+        else:  # (the worker has its share before the calling thread goes on)
+            assert started.wait(60), "the worker thread never took a share"
+        out = march(params, eq, freqs, X, i0, i1, ys, h, like, solver)
+        if main and taken["main"] == 3 and i1 == len(freqs):
+            released.set()
+        return out
+
+    f, X = [10.0, 20.0], [0.2e-3, 0.4e-3, 0.6e-3, 0.8e-3]
+    serial = sweep(params_n, f, X, threads=1)
+    monkeypatch.setattr(sweep_module, "march", spy)
+    two = sweep(params_n, f, X, threads=2)
+    assert taken == {"main": 3, "worker": 1}
+    _same(serial, two)
