@@ -8,8 +8,7 @@ Runs, in one process:
    wall times, and the right-hand-side evaluations per point (with and without the
    variational equations).  The cold start is measured apart, in child processes:
    ``import hydromount.simulate``, and the first ``hydromount sweep`` with an empty numba
-   cache (whole process), then with the cache filled; then it idles for ``--settle`` seconds
-   (30), as this machine runs slower for a while after such a burst of compiling.
+   cache (whole process), then with the cache filled.
 2. The baseline written the obvious way: ``scipy.integrate.solve_ivp(method="LSODA",
    rtol=1e-6)`` from rest for 12 cycles, the last 4 kept, sampled at 256 points per cycle and
    filtered by least squares (hydromount.simulate.fourier_filter), with the model's equations
@@ -25,7 +24,7 @@ Runs, in one process:
 Prints the wall times, their ratios (serial, 2 threads) to the baseline's, and the largest
 |ΔK|/K and |Δφ_K| of each method against the reference; then the same map for
 ``kim-singh-1993-N-decoupler``.  Usage:
-``python benchmarks/sweep.py [--repeat N] [--quick] [--settle S]``.
+``python benchmarks/sweep.py [--repeat N] [--quick]``.
 """
 
 from __future__ import annotations
@@ -186,8 +185,6 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=7, help="timed repeats of the map (median)")
     ap.add_argument("--quick", action="store_true", help="fewer baseline and reference points")
-    ap.add_argument("--settle", type=float, default=30.0,
-                    help="seconds to idle after the cold start, before the map")  # fmt: skip
     args = ap.parse_args()
     params = load_params("kim-singh-1993-N")
     print(f"hydromount backend: {default_backend()}; machine: {os.cpu_count()} cores")
@@ -201,11 +198,6 @@ def main() -> None:
           f"Newton iteration, sweep_points.COMPILED_MIN_POINTS) {cold['first_big_sweep_s']:.1f} s, "
           f"then {cold['cached_big_sweep_s']:.1f} s")  # fmt: skip
     sweep(params, [50.0], [1e-4, 2e-4], threads=2)  # load (or compile) the compiled iteration too
-    # this machine runs slower for a while after a burst like the cold start's ~20 s of
-    # compiling (the map timed right after it: 1.3-1.6x slower in five runs of seven;
-    # docs/performance.md, sixth pass), so it idles before the map is timed
-    print(f"idle {args.settle:g} s after the cold start (--settle)", flush=True)
-    time.sleep(args.settle)
 
     # serial and two threads, alternated so that both see the same load (the numbers agree bit
     # for bit: each amplitude's integration does not depend on the other lanes of its call)
