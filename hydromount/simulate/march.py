@@ -8,8 +8,10 @@ inputs of a run of frequencies at once and hands them to one compiled loop
 the continuation.  The numbers are those of the frequency-by-frequency path (the same
 operations; ``tests/simulate/test_march.py``).  A frequency where a lane fails ends the run:
 the sweep solves it the ordinary way (each point alone, from the predicted start, then from
-rest, with the failure's reason), then marches on.  :func:`record` files one frequency's
-solutions into the map's grids (:class:`Grids`), whichever path solved them.
+rest, with the failure's reason), then marches on.  The map's inputs are packed once
+(:func:`map_inputs`; each run slices its frequencies and lanes), and a run's solutions go into
+the map's grids (:class:`Grids`) at once (:func:`record_run`); :func:`record` files one
+frequency's solutions of the point-by-point path.
 """
 
 from __future__ import annotations

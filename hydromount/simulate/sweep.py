@@ -160,7 +160,8 @@ def sweep(
         ``"flag"`` (default) keeps the rest of the map and marks the point ``failed: …`` in
         ``status``; ``"raise"`` raises the :class:`DomainError` (what a fit wants).
     threads : int, optional
-        Threads to deal the amplitudes out to, each share running the whole continuation
+        Threads that take the shares of the amplitudes in turn (:func:`_deal`: up to
+        :data:`SHARES_PER_THREAD` a thread), each share running the whole continuation
         (default: :func:`~.sweep_points.sweep_threads`, two for maps of 400 points or more on a
         machine with two cores); the numbers do not depend on it.
 
