@@ -146,8 +146,11 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, RunSoluti
         run = slice(i0, i1)
         systems = got.systems[run]
         rtols, budget, max_steps = got.rtol[run], got.budget[run], got.max_steps[run]
-        scale, atol_y = got.scale[run][:, at], got.atol_y[run][:, at]
-        atol_f, c_run, omega = got.atol_f[run][:, at], got.c[run], got.omega[run]
+        # (C-contiguous, as packed for a run alone: numba compiles the run once per layout,
+        # and numpy's ``a[i:j][:, lanes]`` comes out in another for several lanes)
+        scale, atol_y, atol_f = (np.ascontiguousarray(a[run][:, at])
+                                 for a in (got.scale, got.atol_y, got.atol_f))  # fmt: skip
+        c_run, omega = np.ascontiguousarray(got.c[run]), np.ascontiguousarray(got.omega[run])
     else:
         got = map_inputs(params, eq, f[i0:i1], X, solver, like)
         systems, rtols, budget, max_steps = got.systems, got.rtol, got.budget, got.max_steps

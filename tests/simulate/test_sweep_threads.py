@@ -124,3 +124,17 @@ def test_a_thread_that_is_held_up_takes_fewer_shares(params_n, monkeypatch):
     two = sweep(params_n, f, X, threads=2)
     assert taken == {"main": 3, "worker": 1}
     _same(serial, two)
+
+
+def test_shares_of_one_and_of_several_amplitudes_share_one_compile(params_n):
+    """The runs of a share of one amplitude and of several are handed to the compiled
+    continuation in the same array layouts, so that it is compiled once (a second layout cost
+    a second ~7 s compile, once per machine)."""
+    from hydromount.simulate import kernel
+    from hydromount.simulate.model import system
+
+    sweep(params_n, [20.0, 30.0], np.linspace(0.1e-3, 1e-3, 11), threads=2)  # shares of 1, 2
+    sweep(params_n, [20.0, 30.0], [0.5e-3], threads=2)
+    s = system(params_n, 20.0)
+    march = kernel.build(s.layout.key, "numba").march_for(s.ic, 5)
+    assert len(march.overloads) == 1, list(march.overloads)
