@@ -41,6 +41,7 @@ __all__ = [
     "MapInputs",
     "RunSolution",
     "Share",
+    "keep_worst",
     "map_inputs",
     "march",
     "record",
@@ -214,22 +215,10 @@ def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
         if y_next is None:  # (the state's size is the model's: from the solution)
             y_next = np.zeros((n, sol.y0.shape[1]))
         y_next[sub], h_next[sub] = sol.y0, sol.h_next
-        g.K[i, at], g.phi[i, at], g.f0[i, at], g.Q[i, at] = (
-            sol.K, sol.phi_K, sol.coef[:, 0], sol.Q,
-        )  # fmt: skip
-        g.pmin[i, at] = sol.extremes[:, 0, kernel.EXT_P1MIN]
-        g.pmax[i, at] = sol.extremes[:, 0, kernel.EXT_P1MAX]
-        g.conv[i, at], g.cyc[i, at] = sol.converged, sol.cycles
-        g.dlt[i, at], g.steps[i, at] = sol.delta_F, sol.steps
-        if g.x_d is not None:
-            g.x_d[i, at] = sol.amplitude_of("x_d")
-        g.evals[i, at] = sol.evaluations
-        if g.gas is not None:
-            g.gas[i, at] = sol.gas_mean_m3()
-        g.status[i, at] = np.where(sol.converged, STATUS_OK, STATUS_NOT_CONVERGED)
-        for key, excess, message in range_problems(params, sol):
-            if key not in worst or excess > worst[key][0]:
-                worst[key] = (excess, message)
+        _file(g, (i, at), sol.K, sol.phi_K, sol.coef[:, 0], sol.Q, sol.extremes, sol.converged,
+              sol.cycles, sol.delta_F, sol.steps, sol.evaluations,
+              (lambda sol=sol: sol.amplitude_of("x_d")), sol.gas_mean_m3)  # fmt: skip
+        keep_worst(worst, range_problems(params, sol))
     if y_next is not None:  # (else every point failed: continue from the last)
         ys = [*ys[-(HISTORY - 1) :], y_next]
     return ys, h_next
@@ -243,26 +232,40 @@ def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst)
         raise ValueError("record_run files at least one frequency")
     out, X, M = run.out, run.X, run.harmonics
     lay = run.systems[0].layout
-    at = (slice(i0, i0 + n), lanes)
     omega = np.array([s.omega for s in run.systems[:n]])
     coef, first, Q, energy = filter_quadratures(lay, out.quad[:n], X, omega[:, None], M)
-    g.K[at], g.phi[at], g.f0[at] = stiffness(coef, X, M), loss_angle(coef, M), coef[..., 0]
-    g.Q[at] = Q
-    g.pmin[at] = out.extremes[:n, :, 0, kernel.EXT_P1MIN]
-    g.pmax[at] = out.extremes[:n, :, 0, kernel.EXT_P1MAX]
-    g.conv[at], g.cyc[at] = out.converged[:n], out.cycles[:n]
-    g.dlt[at], g.steps[at] = out.delta_F[:n], out.steps[:n]
-    g.evals[at] = out.evaluations[:n]
-    if g.x_d is not None:
-        g.x_d[at] = np.abs(first["x_d"])
-    if g.gas is not None:
-        rate = energy[..., 1 + lay.losses.index("gas_volume")]
-        g.gas[at] = rate * np.array([s.frequency_hz for s in run.systems[:n]])[:, None]
-    g.status[at] = np.where(out.converged[:n], STATUS_OK, STATUS_NOT_CONVERGED)
+    f_hz = np.array([s.frequency_hz for s in run.systems[:n]])[:, None]
+    _file(g, (slice(i0, i0 + n), lanes), stiffness(coef, X, M), loss_angle(coef, M),
+          coef[..., 0], Q, out.extremes[:n], out.converged[:n], out.cycles[:n],
+          out.delta_F[:n], out.steps[:n], out.evaluations[:n], lambda: np.abs(first["x_d"]),
+          lambda: energy[..., 1 + lay.losses.index("gas_volume")] * f_hz)  # fmt: skip
     for k in np.flatnonzero(out_of_range(params, out.extremes[:n]).any(axis=1)):
         sol = frequency_solution(run.systems[k], X, out.at(int(k)), M)
-        for key, excess, message in range_problems(params, sol):
-            if key not in worst or excess > worst[key][0]:
-                worst[key] = (excess, message)
+        keep_worst(worst, range_problems(params, sol))
     ys = [*ys, *(out.y0[k].copy() for k in range(n))][-HISTORY:]
     return ys, out.h_next[n - 1].copy()
+
+
+def _file(g: Grids, at, K, phi, f0, Q, extremes, converged, cycles, delta, steps, evals, x_d,
+          gas) -> None:  # fmt: skip
+    """Solutions into the grids at ``at`` (one frequency's lanes, or a run's frequencies ×
+    lanes): ``x_d`` and ``gas`` are callables, asked only where the model has them."""
+    g.K[at], g.phi[at], g.f0[at], g.Q[at] = K, phi, f0, Q
+    g.pmin[at] = extremes[..., 0, kernel.EXT_P1MIN]
+    g.pmax[at] = extremes[..., 0, kernel.EXT_P1MAX]
+    g.conv[at], g.cyc[at] = converged, cycles
+    g.dlt[at], g.steps[at] = delta, steps
+    g.evals[at] = evals
+    if g.x_d is not None:
+        g.x_d[at] = x_d()
+    if g.gas is not None:
+        g.gas[at] = gas()
+    g.status[at] = np.where(converged, STATUS_OK, STATUS_NOT_CONVERGED)
+
+
+def keep_worst(worst: dict, problems) -> None:
+    """Keep in ``worst`` (key → (excess, message)) the largest excess of each key among
+    ``problems`` ((key, excess, message), as :func:`~.solve.range_problems` gives)."""
+    for key, excess, message in problems:
+        if key not in worst or excess > worst[key][0]:
+            worst[key] = (excess, message)

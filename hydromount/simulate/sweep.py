@@ -23,6 +23,7 @@ from .march import (  # noqa: F401 (the order: re-exported)
     PREDICTOR_ORDER,
     Grids,
     MapInputs,
+    keep_worst,
     map_inputs,
     march,
     record,
@@ -257,9 +258,7 @@ def sweep(
             bar.close()
     worst: dict[str, tuple[float, str]] = {}
     for share_worst in found:
-        for key, (excess, message) in share_worst.items():
-            if key not in worst or excess > worst[key][0]:
-                worst[key] = (excess, message)
+        keep_worst(worst, ((key, *got) for key, got in share_worst.items()))
     seconds = time.perf_counter() - t0
     for key, (_excess, message) in worst.items():
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
