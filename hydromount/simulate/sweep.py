@@ -71,9 +71,9 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
     early when ``stop`` is set; calls ``progress`` with the points done.  Returns the worst
     excess of each law's fitted range (key → (excess, message)).
 
-    With the compiled Newton iteration, runs of up to :data:`MARCH_RUN` frequencies go to one
-    compiled call (:mod:`.march`; the same numbers, less Python under the GIL), from the
-    map's inputs ``packed`` once (:func:`.march.map_inputs`) when given; a frequency where a
+    With the compiled Newton iteration (``packed``: the map's inputs, packed once by
+    :func:`.march.map_inputs`), runs of up to :data:`MARCH_RUN` frequencies go to one compiled
+    call (:mod:`.march`; the same numbers, less Python under the GIL); a frequency where a
     lane fails is solved here, point by point (:func:`.solve_points`)."""
     worst: dict[str, tuple[float, str]] = {}
     ys: list[np.ndarray] = []
@@ -82,12 +82,11 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
     n = len(lanes)
     # packed once; each frequency re-packs k_r, b_r, ω only
     like = system(params, f[0], eq) if packed is None else packed.systems[0]
-    compiled = solver["compiled"] and (solver["backend"] or kernel.default_backend()) == "numba"
-    share = like if packed is None else packed.share(lanes)
+    share = None if packed is None else packed.share(lanes)  # (packed: the compiled iteration)
     i = 0
     try:
         while i < len(f) and not stop.is_set():
-            if compiled:
+            if share is not None:
                 end = min(i + MARCH_RUN, len(f))
                 j, run = march(params, eq, f, Xs, i, end, ys, h, share, solver)
                 if j > i:
@@ -218,7 +217,7 @@ def sweep(
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
                   reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
     t0 = time.perf_counter()
-    packed = None
+    packed = None  # (the compiled Newton iteration: its inputs packed once for the map)
     if solver["compiled"] and (backend or kernel.default_backend()) == "numba":
         packed = map_inputs(params, eq, f, X, solver, system(params, f[0], eq))
     # the shares of amplitudes, each running the whole continuation on one thread; with two
