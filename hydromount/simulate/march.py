@@ -105,6 +105,7 @@ class RunSolution(NamedTuple):
     X: np.ndarray
     out: periodic.PeriodicOut
     harmonics: int
+    omega: np.ndarray  # (n,) the run's ω [rad/s], as handed to the kernel
 
 
 def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, RunSolution]:
@@ -179,7 +180,7 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, RunSoluti
         periodic.STEP_TOL, out.y0, out.quad, out.extremes, out.cycles, out.delta_F,
         out.residual, out.converged, out.steps, out.h_next, out.matrix, out.evaluations, fail,
     )  # fmt: skip
-    return i0 + int(j), RunSolution(systems, X, out, M)
+    return i0 + int(j), RunSolution(systems, X, out, M, omega)
 
 
 class Grids(NamedTuple):
@@ -232,8 +233,7 @@ def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst)
         raise ValueError("record_run files at least one frequency")
     out, X, M = run.out, run.X, run.harmonics
     lay = run.systems[0].layout
-    omega = np.array([s.omega for s in run.systems[:n]])
-    coef, first, Q, energy = filter_quadratures(lay, out.quad[:n], X, omega[:, None], M)
+    coef, first, Q, energy = filter_quadratures(lay, out.quad[:n], X, run.omega[:n, None], M)
     f_hz = np.array([s.frequency_hz for s in run.systems[:n]])[:, None]
     _file(g, (slice(i0, i0 + n), lanes), stiffness(coef, X, M), loss_angle(coef, M),
           coef[..., 0], Q, out.extremes[:n], out.converged[:n], out.cycles[:n],
