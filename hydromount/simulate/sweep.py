@@ -72,7 +72,7 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
     excess of each law's fitted range (key → (excess, message)).
 
     With the compiled Newton iteration (``packed``: the map's inputs, packed once by
-    :func:`.march.map_inputs`), runs of up to :data:`MARCH_RUN` frequencies go to one compiled
+    :func:`.march.map_inputs`), runs of up to :func:`march_run` frequencies go to one compiled
     call (:mod:`.march`; the same numbers, less Python under the GIL); a frequency where a
     lane fails is solved here, point by point (:func:`.solve_points`)."""
     worst: dict[str, tuple[float, str]] = {}
@@ -84,10 +84,11 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
     like = system(params, f[0], eq) if packed is None else packed.systems[0]
     share = None if packed is None else packed.share(lanes)  # (packed: the compiled iteration)
     i = 0
+    run_length = march_run(n)
     try:
         while i < len(f) and not stop.is_set():
             if share is not None:
-                end = min(i + MARCH_RUN, len(f))
+                end = min(i + run_length, len(f))
                 j, run = march(params, eq, f, Xs, i, end, ys, h, share, solver)
                 if j > i:
                     ys, h = record_run(params, g, i, lanes, run, j - i, ys, worst)
@@ -106,9 +107,20 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
     return worst
 
 
-#: Most frequencies of one compiled call of :func:`.march.march` (Ctrl-C and the other
-#: share's errors are seen between the calls).
-MARCH_RUN = 10
+#: Most points (frequencies × lanes) of one compiled call of :func:`.march.march`: Ctrl-C,
+#: the other share's errors and the progress bar are seen between the calls (for code N ~20 ms
+#: of one core, the decoupler's ~0.5 s); each call costs ~0.2 ms of Python under the GIL, so a
+#: share of one amplitude runs its 50 frequencies in one call (10 frequencies a call before:
+#: the two-thread map 75 → 70 ms, medians of 15 alternated).
+MARCH_POINTS = 100
+
+
+def march_run(lanes: int) -> int:
+    """The frequencies of one compiled call for a share of ``lanes`` amplitudes (at least
+    one; :data:`MARCH_POINTS` points)."""
+    return max(1, MARCH_POINTS // max(1, int(lanes)))
+
+
 #: With two threads or more, the amplitudes are dealt out to up to this many shares per
 #: thread, which the threads take in turn (:func:`_deal`).
 SHARES_PER_THREAD = 5

@@ -47,14 +47,22 @@ def _same(a, b):
 
 
 def test_runs_of_frequencies_are_the_frequency_by_frequency_map(params_n, monkeypatch):
-    """23 frequencies: runs of MARCH_RUN = 10 (0–9, 10–19, 20–22), none failed.  (One model:
-    the runs do not depend on its components, and each other model's compiled iteration
-    would cost the suite ~6 s of compile.)"""
+    """23 frequencies of 3 amplitudes, at most 30 points a run: runs of 10 frequencies
+    (0–9, 10–19, 20–22), none failed.  (One model: the runs do not depend on its components,
+    and each other model's compiled iteration would cost the suite ~6 s of compile.)"""
     f, x = np.arange(1.0, 46.0, 2.0), [0.2e-3, 0.6e-3, 1e-3]
+    monkeypatch.setattr(sweep_module, "MARCH_POINTS", 30)
+    assert sweep_module.march_run(3) == 10
     marched, stepped, runs = _both(monkeypatch, params_n, f, x)
-    assert sweep_module.MARCH_RUN == 10
     assert runs == [(0, 10, 10), (10, 20, 20), (20, 23, 23)]
     _same(marched, stepped)
+
+
+def test_run_length_by_points():
+    """A compiled call takes MARCH_POINTS = 100 points: a share of one amplitude its 100 next
+    frequencies, ten amplitudes 10, and more than 100 amplitudes still one frequency."""
+    assert sweep_module.MARCH_POINTS == 100
+    assert [sweep_module.march_run(n) for n in (1, 3, 10, 100, 250)] == [100, 33, 10, 1, 1]
 
 
 def test_a_failed_point_ends_a_run(monkeypatch):
