@@ -108,10 +108,10 @@ def _march(params, eq, f, X, lanes, g: Grids, solver, on_failure, stop, progress
 
 
 #: Most points (frequencies × lanes) of one compiled call of :func:`.march.march`: Ctrl-C,
-#: the other share's errors and the progress bar are seen between the calls (for code N ~20 ms
-#: of one core, the decoupler's ~0.5 s); each call costs ~0.2 ms of Python under the GIL, so a
-#: share of one amplitude runs its 50 frequencies in one call (10 frequencies a call before:
-#: the two-thread map 75 → 70 ms, medians of 15 alternated).
+#: the other share's errors and the progress bar are seen between the calls (a call: 11–22 ms
+#: of one core for code N, ~0.6 s with the decoupler); each call costs ~0.2 ms of Python under
+#: the GIL, so a share of one amplitude runs its 50 frequencies in one call (10 frequencies a
+#: call before: the two-thread map 75 → 70 ms, medians of 15 alternated).
 MARCH_POINTS = 100
 
 
