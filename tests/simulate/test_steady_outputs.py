@@ -12,12 +12,8 @@ import pytest
 from hydromount.datasets import load_params
 from hydromount.errors import ConvergenceWarning, RangeWarning
 from hydromount.simulate import equilibrium, steady_state
-from hydromount.simulate.steady import (
-    RTOL_KNEE_HZ,
-    _channel_code,
-    _finite_or_none,
-    frequency_rtol,
-)
+from hydromount.simulate.steady import RTOL_KNEE_HZ, frequency_rtol
+from hydromount.simulate.steady_result import _channel_code, _finite_or_none
 
 F, X = 12.0, 0.8e-3
 
