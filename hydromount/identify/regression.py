@@ -9,7 +9,9 @@ forms the normal equations AᵀA:
 2. A_s = QR by Householder reflections (LAPACK through :func:`numpy.linalg.qr`);
 3. b_s = R⁻¹ Qᵀ y, refined by a few steps of iterative refinement of the augmented system
    [I A_s; A_sᵀ 0] [r; b] = [y; 0] (Björck 1967), with the residuals of each step computed in
-   extended precision (``numpy.longdouble``; 80-bit on x86-64, plain double elsewhere);
+   twice the working precision by error-free transformations (:mod:`.compensated`; the same
+   on every platform, unlike ``numpy.longdouble``), so that the refined b_s is the exact
+   least-squares solution of the scaled problem, correctly rounded, whenever c u κ < 1;
 4. the covariance is s² (A_sᵀA_s)⁻¹ = s² R⁻¹R⁻ᵀ with s² = RSS/(n − p), unscaled to D⁻¹ · D⁻¹.
 
 With ``solver="lmfit"`` (the default) the fit is also run by lmfit (MINPACK ``leastsq`` with the
@@ -37,6 +39,8 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from .compensated import residual, transposed_product
 
 __all__ = ["SOLVERS", "LinearFit", "RankDeficient", "linear_least_squares"]
 
@@ -209,13 +213,10 @@ def linear_least_squares(
     q, r = np.linalg.qr(a_s)  # Householder (LAPACK geqrf/orgqr), thin Q
     b = _solve_upper(r, q.T @ yv)
     res = yv - a_s @ b
-    # Iterative refinement of the augmented system, residuals in extended precision.
-    a_l = a_s.astype(np.longdouble)
-    y_l = yv.astype(np.longdouble)
+    # Iterative refinement of the augmented system, residuals in twice the working precision.
     for _ in range(refine_steps):
-        res_l = res.astype(np.longdouble)
-        f = (y_l - res_l - a_l @ b.astype(np.longdouble)).astype(float)
-        g = (-(a_l.T @ res_l)).astype(float)
+        f = residual(yv, res, a_s, b)
+        g = -transposed_product(a_s, res)
         u = _solve_lower_t(r, g)
         qf = q.T @ f
         step = _solve_upper(r, qf - u)
@@ -225,11 +226,11 @@ def linear_least_squares(
         # about c u κ per step (u = 2^-53; Björck, Numerical Methods for Least Squares
         # Problems, sec. 2.9), so the next correction is below an ulp once |step| · c u κ is.
         # On a tall, thin, well-conditioned design (a 1M-row compliance test: κ ≈ 40) that is
-        # after the first step, each step costing 2 n p extended-precision products.
+        # after the first step, each step costing 2 n p compensated products.
         rate = min(1.0, p * np.sqrt(n) * _REFINED * float(sv[0] / sv[-1]))
         if np.all(np.abs(step) * max(rate, _REFINED) <= _REFINED * np.abs(b)):
             break
-    res = (y_l - a_l @ b.astype(np.longdouble)).astype(float)
+    res = residual(yv, np.zeros_like(yv), a_s, b)
     rss = float(res @ res)
     dof = n - p
     r_inv = _solve_upper(r, np.eye(p))

@@ -335,11 +335,14 @@ def _exact_scaled_solution(a, y):
 
 @pytest.mark.parametrize("name", ["Wampler4", "Wampler5"])
 def test_refinement_reaches_the_exact_least_squares_solution(name):
-    """Iterative refinement in extended precision brings the QR solution to the exact
-    least-squares solution of the scaled problem it solves (computed here in rational
-    arithmetic).  Bound 1e-10 relative: the forward error of a refined LS solution is of order
-    u κ² (r/‖A‖‖b‖) ≈ 5e-10 × that ratio for κ = 2220 (measured 2e-11 and 6e-12); without
-    refinement the QR solution is 3e-6 (Wampler5) and 3e-8 (Wampler4) away."""
+    """Iterative refinement with residuals in twice the working precision brings the QR
+    solution to the exact least-squares solution of the scaled problem it solves (computed here
+    in rational arithmetic), correctly rounded.  Bound 2 u relative per coefficient: the
+    refined b_s is the exact one rounded (the refinement contracts the error by c u κ ≈ 1e-12
+    a step, κ = 2220, and stops once the next correction is below half an ulp), then both sides
+    are unscaled by the same division (u).  Refinement whose residuals carry only 11 extra bits
+    (80-bit ``longdouble``) stalls at u_ext κ² r/(‖A‖‖b‖): 6e-10 on Wampler5, whose residual is
+    9e7.  Without refinement the QR solution is 2e-6 (Wampler5) and 2e-8 (Wampler4) away."""
     from test_regression_nist import read_strd
 
     certified, data = read_strd(name)
@@ -347,7 +350,7 @@ def test_refinement_reaches_the_exact_least_squares_solution(name):
     a = x[:, None] ** np.arange(len(certified))
     exact = _exact_scaled_solution(a, y)
     fit = linear_least_squares(a, y, solver="qr")
-    assert np.max(np.abs(fit.coefficients - exact) / np.abs(exact)) < 1e-10
+    assert np.max(np.abs(fit.coefficients - exact) / np.abs(exact)) <= 2 * 2.0**-53
     raw = linear_least_squares(a, y, solver="qr", refine_steps=0)
     assert np.max(np.abs(raw.coefficients - exact) / np.abs(exact)) > 1e-8
     # unit weights are the unweighted problem to the bit (w a = a, w y = y exactly), with the
@@ -389,9 +392,10 @@ def test_rank_threshold_is_relative_to_the_largest_singular_value(t, refused):
 
 def test_refinement_on_an_ill_conditioned_polynomial_basis():
     """Degree 7 on x = 1..29 (integer powers, exact in double; κ of the scaled design 1e5),
-    y = Σ x^k + noise 1e-3: the refined solution is within 10 u κ ≈ 1e-10 of the exact
-    least-squares solution of the scaled problem (measured 2.6 u κ = 2.9e-11; a refinement
-    whose later steps or stopping rate are off lands at 3e-10)."""
+    y = Σ x^k + noise 1e-3: the refined solution is the exact least-squares solution of the
+    scaled problem, correctly rounded: within 2 u per coefficient (the rounding of b_s and of
+    the unscaling; c u κ ≈ 1e-11 < 1, so the refinement converges).  The unrefined QR solution
+    is 2e-6 away, and a refinement with 80-bit residuals 2e-10."""
     x = np.arange(1.0, 30.0)
     a = x[:, None] ** np.arange(8)
     y = a @ np.ones(8) + 1e-3 * np.random.default_rng(0).standard_normal(len(x))
@@ -400,4 +404,6 @@ def test_refinement_on_an_ill_conditioned_polynomial_basis():
     assert 5e4 < fit.condition_scaled < 2e5
     exact = _exact_scaled_solution(a, y)
     err = np.max(np.abs(fit.coefficients - exact) / np.abs(exact))
-    assert err < 10 * u * fit.condition_scaled, err
+    assert err <= 2 * u, err
+    raw = linear_least_squares(a, y, solver="qr", refine_steps=0)
+    assert np.max(np.abs(raw.coefficients - exact) / np.abs(exact)) > 1e3 * u * fit.condition_scaled
