@@ -24,12 +24,14 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
             description=(
                 "--format table: K, phi_K, K' = K cos(phi_K), K'' = K sin(phi_K) and tan(phi_K) "
                 "on the frequency x amplitude grid (SAE J1085 names), a sweep CSV that "
-                "'hydromount compare' reads back, with the parameter file's provenance in its "
-                "metadata lines. --format fmu: an FMI 2.0 co-simulation FMU of the nonlinear "
-                "time-domain model (input x [m] from the static equilibrium, up positive; "
-                "outputs F_T [N], p1 [Pa], and x_d [m] with a decoupler, n [m^3] with the gas "
-                "model; the parameter file's values as parameters); the "
-                "importing tool needs a Python with hydromount installed. See docs/export.md."
+                "'hydromount compare' reads back, with the parameter file's name, SHA-256 and "
+                "a summary of its provenance in its metadata lines. --format fmu: an FMI 2.0 "
+                "co-simulation FMU of the nonlinear time-domain model (input x [m] from the "
+                "static equilibrium, up positive; outputs F_T [N], p1 [Pa], and x_d [m] with a "
+                "decoupler, n [m^3] with the gas model; the parameter file's values as "
+                "parameters; a rubber table is taken at the parameter rubber_frequency_Hz, "
+                "which a warning says); the importing tool needs a Python with hydromount "
+                "installed. See docs/export.md."
             ),
         )
     )
@@ -75,8 +77,13 @@ def _run_fmu(args: argparse.Namespace, params) -> int:
         )
     if Path(args.output).suffix.lower() != ".fmu":
         raise InputError(f"-o {args.output}: an FMU file must end in .fmu")
+    from ..export.fmu import rubber_frequency_warning
+
     out = write_fmu(params, args.output, source=args.params)
     _note(f"wrote {out}")
+    frozen = rubber_frequency_warning(params)
+    if frozen:
+        _note(f"warning: {frozen}")
     from .. import __version__
 
     data = {

@@ -9,6 +9,10 @@ definitions, the outputs' dependence on ``x`` (F_T and p1 directly; x_d and n ar
 no direct dependence), and the ``ModelStructure/InitialUnknowns`` that FMI 2.0 requires for
 outputs computed at initialization (pythonfmu writes none, which
 ``fmpy.validation.validate_fmu`` reports).
+
+A rubber given as a frequency table is a Voigt element in the FMU, its k_r and b_r taken at
+the FMU parameter ``rubber_frequency_Hz`` (default: the table's first frequency) for the whole
+run: :func:`rubber_frequency_warning` says so, and ``hydromount export`` prints it.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from ..params import MountParams
 from .slave import PARAMS_FILE, fmi_name
 from .stepper import outputs_of
 
-__all__ = ["MODEL_IDENTIFIER", "write_fmu"]
+__all__ = ["MODEL_IDENTIFIER", "rubber_frequency_warning", "write_fmu"]
 
 #: The FMU's model identifier (the class in its script, the name of its binaries).
 MODEL_IDENTIFIER = "HydroMount"
@@ -84,6 +88,11 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
     Returns
     -------
     pathlib.Path
+
+    Notes
+    -----
+    A rubber table is evaluated at the FMU parameter ``rubber_frequency_Hz`` only (default its
+    first frequency): :func:`rubber_frequency_warning`.
     """
     from pythonfmu import FmuBuilder
 
@@ -104,6 +113,30 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
         with atomic_path(out) as partial:  # complete or not at all
             _complete(Path(raw), partial, what, starts, outputs_of(params))
     return out
+
+
+def rubber_frequency_warning(params: MountParams) -> str | None:
+    """The warning for an FMU of a parameter set whose rubber is a frequency table, else None.
+
+    The FMU's rubber is a Voigt element: k_r and b_r are read off the table at the FMU
+    parameter ``rubber_frequency_Hz`` (default: the table's first frequency) and held for the
+    whole run, whatever the frequency of the drive.
+
+    Examples
+    --------
+    >>> from hydromount.datasets import load_params
+    >>> rubber_frequency_warning(load_params("kim-singh-1993-N")) is None  # constant k_r, b_r
+    True
+    """
+    freqs = params.rubber.frequency_Hz
+    if not freqs:
+        return None
+    return (
+        f"the rubber is a frequency table ({freqs[0]:g}-{freqs[-1]:g} Hz): the FMU evaluates "
+        f"k_r, b_r at rubber_frequency_Hz = {freqs[0]:g} Hz for the whole run; set that FMU "
+        "parameter to the drive's frequency, or the rubber is frozen at the table's first "
+        "frequency (docs/export.md)"
+    )
 
 
 def _complete(raw: Path, out: Path, what: str, starts: dict[str, float], outputs) -> None:

@@ -10,9 +10,11 @@ Interface: input ``x`` [m] (stroke from the static equilibrium, up positive); ou
 and where the model has them the decoupler plate's travel ``x_d`` [m] and the gas model's free
 air ``n`` [m^3] (:func:`~hydromount.export.stepper.outputs_of`);
 every numeric entry of the parameter file as a parameter, named by its dotted path with list
-indices in brackets (``track.paths[0].length_cm``); ``rubber_frequency_Hz`` (where a rubber
-table's k_r(f), b_r(f) are taken) and ``input_extrapolation`` (order of the polynomial through
-the last inputs that carries x over a step: 0 hold, 1 linear, 2 quadratic).
+indices in brackets (``track.paths[0].length_cm``, ``upper_chamber.covariance_kPa2[0,1]``: FMI
+2.0 structured names, :func:`fmi_name`); ``rubber_frequency_Hz`` (where a rubber table's k_r(f),
+b_r(f) are taken, for the whole run: default the table's first frequency) and
+``input_extrapolation`` (order of the polynomial through the last inputs that carries x over a
+step: 0 hold, 1 linear, 2 quadratic).
 """
 
 from __future__ import annotations
@@ -38,15 +40,24 @@ __all__ = ["DEFAULT_EXTRAPOLATION", "PARAMS_FILE", "MountSlave", "fmi_name"]
 PARAMS_FILE = "params.toml"
 #: Order of the input extrapolation over a communication step (quadratic).
 DEFAULT_EXTRAPOLATION = 2
+#: A run of list indices in a dotted path (``.0.1`` of ``covariance_kPa2.0.1``).
+_INDICES = re.compile(r"(?:\.\d+)+(?=\.|$)")
 
 
 def fmi_name(dotted: str) -> str:
     """A parameter's FMI name: list indices of the dotted path in brackets (structured names).
 
+    FMI 2.0's structured naming convention writes an element of a nested list with one pair
+    of brackets and its indices separated by commas (``name[i,j]``; ``name[i][j]`` is not in
+    the grammar, and ``fmpy.validation`` refuses it).  Indices count from 0, as in the dotted
+    path.
+
     >>> fmi_name("track.paths.0.length_cm"), fmi_name("upper_chamber.coefficients_kPa.1")
     ('track.paths[0].length_cm', 'upper_chamber.coefficients_kPa[1]')
+    >>> fmi_name("upper_chamber.covariance_kPa2.0.1")
+    'upper_chamber.covariance_kPa2[0,1]'
     """
-    return re.sub(r"\.(\d+)(?=\.|$)", r"[\1]", dotted)
+    return _INDICES.sub(lambda m: "[" + m.group(0)[1:].replace(".", ",") + "]", dotted)
 
 
 def _poly_through(points: list[tuple[float, float]], t_ref: float) -> list[float]:
@@ -109,7 +120,8 @@ class MountSlave(Fmi2Slave):
         reg(Real("rubber_frequency_Hz", causality=Fmi2Causality.parameter,
                  variability=Fmi2Variability.fixed, start=self.rubber_frequency_Hz,
                  description="frequency at which a rubber table's k_r(f), b_r(f) are taken "
-                 "(no effect for constant k_r, b_r) [Hz]"))  # fmt: skip
+                 "for the whole run: set it to the drive's frequency (default the table's "
+                 "first frequency; no effect for constant k_r, b_r) [Hz]"))  # fmt: skip
         reg(Integer("input_extrapolation", causality=Fmi2Causality.parameter,
                     variability=Fmi2Variability.fixed, start=self.input_extrapolation,
                     description="order of the polynomial through the last inputs that carries "

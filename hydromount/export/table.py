@@ -3,15 +3,20 @@
 The table is a ``sweep`` CSV (so ``hydromount compare`` reads it back as a spectrum) with the
 columns ``frequency [Hz]``, ``amplitude [mm]``, ``K [N/mm]``, ``phi_K [deg]``, then the storage
 and loss stiffnesses ``K' [N/mm]`` = K cos φ_K and ``K'' [N/mm]`` = K sin φ_K and the loss
-factor ``tan_phi_K [-]``.  Its metadata lines say which parameter file made it (with its
-SHA-256 and its ``[provenance]``), what each quantity means, and the test condition.
+factor ``tan_phi_K [-]``.  Its metadata lines say which parameter file made it (its name and
+SHA-256, and a summary of its ``[provenance]``: :func:`provenance_summary`), what each quantity
+means, and the test condition.  Every line is short enough for the reader
+(:data:`~hydromount.datasets._cells.MAX_CELL_CHARS`), however much provenance a fitted file
+carries.
 """
 
 from __future__ import annotations
 
-import json
 import math
+import re
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -21,7 +26,11 @@ from ..datasets.sweepfile import write_sweep
 from ..params import MountParams
 from ..simulate import sweep
 
-__all__ = ["DEFINITIONS", "TableResult", "stiffness_table"]
+__all__ = ["DEFINITIONS", "TableResult", "provenance_summary", "stiffness_table"]
+
+#: The longest metadata value and key written [characters]: with the ``# ``, the ``: `` and
+#: the key, a line stays far inside the reader's limit of 1000 (``MAX_CELL_CHARS``).
+_MAX_VALUE_CHARS, _MAX_KEY_CHARS = 600, 200
 
 #: The metadata lines that define the columns (SAE J1085 terms; Kim & Singh Eqs. 33–34).
 DEFINITIONS = {
@@ -141,5 +150,96 @@ def stiffness_table(
     meta["converged"] = f"{int(res.converged.sum())} of {res.converged.size} points"
     meta.update(DEFINITIONS)
     if params.provenance:
-        meta["params_provenance"] = json.dumps(params.provenance, default=str, ensure_ascii=False)
+        if "params_file" in meta:
+            where = f"the parameter file {Path(source).name} (params_sha256)"
+        else:
+            where = f"the built-in set {source}" if source else "the parameter set"
+        meta["provenance"] = (
+            "the provenance.* lines summarise the parameters' [provenance] (files with their "
+            f"SHA-256, fits, dates); all of it, with uncertainties and data ranges, is in {where}"
+        )
+        meta.update(provenance_summary(params.provenance))
+    meta = {_key(k): _short(v, _MAX_VALUE_CHARS) for k, v in meta.items()}
     return TableResult(values, meta, res.converged.ravel())
+
+
+def provenance_summary(provenance: Mapping[str, Any]) -> dict[str, str]:
+    """Metadata lines that summarise a parameter file's ``[provenance]``: which data, which fits,
+    when.
+
+    One line per entry, keyed by the entry's dotted path in the parameter file (so that the
+    whole entry can be looked up there):
+
+    - the table's own values (``provenance.built``, ``provenance.defaults_from``; a built-in
+      set's ``source`` and ``notes``);
+    - every file recorded with its hash (a ``{file, sha256}`` table): ``FILE sha256 HEX`` —
+      the bench files, the fragments a mount was built from, the records of a dynamic fit;
+    - every fit (a table with ``date`` and ``fit`` or ``command``): which fit, when, and the
+      free parameters of a dynamic fit.
+
+    Uncertainties, covariances, data ranges, noise and scores are not repeated: they are in the
+    parameter file, which the table names with its SHA-256.
+
+    Examples
+    --------
+    >>> prov = {"built": "2026-01-05", "dynamic_fit": {"fit": "dynamic", "date": "2026-01-06",
+    ...         "free": ["rubber.damping_N_s_m"], "files": [{"file": "r.csv", "sha256": "ab"}]}}
+    >>> for key, value in provenance_summary(prov).items():
+    ...     print(f"{key}: {value}")
+    provenance.built: 2026-01-05
+    provenance.dynamic_fit: fit dynamic; 2026-01-06; free rubber.damping_N_s_m
+    provenance.dynamic_fit.files.0: r.csv sha256 ab
+    """
+    out: dict[str, str] = {}
+
+    def walk(node: Any, path: str) -> None:
+        if isinstance(node, Mapping):
+            if "file" in node and "sha256" in node:
+                out[path] = f"{node['file']} sha256 {node['sha256']}"
+            elif "date" in node and ("fit" in node or "command" in node):
+                out[path] = _fit_line(node)
+            items = node.items()
+        else:
+            items = enumerate(node)
+        for key, value in items:
+            if isinstance(value, (Mapping, list)):
+                walk(value, f"{path}.{key}")
+
+    for key, value in provenance.items():
+        if isinstance(value, Mapping) or (isinstance(value, list) and _nested(value)):
+            walk(value, f"provenance.{key}")
+        else:  # the table's own scalar (or list of scalars)
+            out[f"provenance.{key}"] = (
+                ", ".join(map(str, value)) if isinstance(value, list) else str(value)
+            )
+    return out
+
+
+def _nested(values: list) -> bool:
+    return any(isinstance(v, (Mapping, list)) for v in values)
+
+
+def _fit_line(node: Mapping[str, Any]) -> str:
+    """``fit NAME; DATE[; free A, B]`` of a fit's provenance record."""
+    what = node.get("fit", node.get("command"))
+    if isinstance(what, Mapping):  # fit compliance: {command, method, ...}
+        what = what.get("command", "fit")
+    what = str(what)
+    parts = [what if what.startswith("fit") else f"fit {what}", str(node["date"])]
+    if isinstance(node.get("free"), list):
+        parts.append("free " + ", ".join(map(str, node["free"])))
+    return "; ".join(parts)
+
+
+def _key(key: str) -> str:
+    """A metadata key: no blank, ``:`` or ``#`` (the reader splits a line at its first ``:``)."""
+    return _short(re.sub(r"[\s:#]+", "_", key), _MAX_KEY_CHARS)
+
+
+def _short(text: Any, limit: int) -> str:
+    """One line (whitespace collapsed) of at most ``limit`` characters: a longer one keeps its
+    start and end around an ellipsis."""
+    text = " ".join(str(text).split())
+    if len(text) > limit:
+        text = f"{text[: limit // 2 - 1]} … {text[-(limit // 2 - 2) :]}"
+    return text

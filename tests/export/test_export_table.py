@@ -51,7 +51,11 @@ def test_metadata_provenance_and_definitions(table_csv):
     meta = read_table(path, "sweep").metadata
     assert meta["params_file"] == str(params_file)
     assert meta["params_sha256"] == hashlib.sha256(params_file.read_bytes()).hexdigest()
-    assert json.loads(meta["params_provenance"]) == dict(load_params(NAME).provenance)
+    # the [provenance] summarised, one short line per entry (the built-in set's own values)
+    prov = load_params(NAME).provenance
+    assert meta["provenance.source"] == prov["source"]
+    assert meta["provenance.notes"] == prov["notes"]
+    assert "params_provenance" not in meta
     for key, text in DEFINITIONS.items():
         assert meta[key] == text
     assert meta["source"] == "predicted"
@@ -121,3 +125,42 @@ def test_table_of_every_other_builtin_set(tmp_path, capsys, name):
     # the file's 10 significant digits (see test_round_trip_through_compare)
     assert abs(res["K_error_percent"]) <= 1e-7
     assert abs(res["phi_error_deg"]) <= 1e-7
+
+
+def test_long_provenance_is_summarised_in_short_lines(tmp_path):
+    # a provenance as a lab's files may make it: a long note with a line break, a file recorded
+    # under a key with a colon (a Windows path), numbers that the summary leaves to the file
+    from hydromount.datasets._cells import MAX_CELL_CHARS
+
+    note = "first line\nsecond line " + "x" * 5000
+    prov = {
+        "notes": note,
+        "fits": {"C:/bench/rig 2": {"fit": "track", "date": "2026-01-02", "covariance": [[1.0]],
+                                    "files": [{"file": "C:/bench/t.csv", "sha256": "ab" * 32}]}},
+    }  # fmt: skip
+    d = load_params(NAME).to_dict()
+    d["provenance"] = prov
+    params_file = save_params(type(load_params(NAME)).from_dict(d), tmp_path / "mount.toml")
+    table = stiffness_table(load_params(params_file), [16.0], [1e-3], source=str(params_file))
+    path = table.to_csv(tmp_path / "t.csv")
+    assert max(map(len, path.read_text(encoding="utf-8").splitlines())) <= MAX_CELL_CHARS
+    meta = read_sweep(path).metadata  # reads back
+    assert meta["provenance.notes"].startswith("first line second line xxx")
+    assert meta["provenance.notes"].endswith("xxx")  # cut in the middle
+    assert meta["provenance.fits.C_/bench/rig_2"] == "fit track; 2026-01-02"
+    assert meta["provenance.fits.C_/bench/rig_2.files.0"] == f"C:/bench/t.csv sha256 {'ab' * 32}"
+    assert not any("covariance" in key for key in meta)
+
+
+def test_sweep_writer_refuses_a_line_its_reader_refuses(tmp_path):
+    from hydromount.datasets.sweepfile import write_sweep
+
+    values = {"frequency": np.array([10.0]), "amplitude": np.array([1e-3]),
+              "K": np.array([2e5]), "phi_K": np.array([0.1])}  # fmt: skip
+    out = tmp_path / "s.csv"
+    for bad in ("y" * 1000, "two\nlines"):
+        with pytest.raises(ValueError, match="at most 1000"):
+            write_sweep(out, values, {"note": bad})
+        assert not out.exists()  # nothing written
+    write_sweep(out, values, {"note": "y" * 900})
+    assert read_sweep(out).metadata["note"] == "y" * 900

@@ -8,8 +8,9 @@ import pytest
 from scipy.optimize import brentq
 
 fmpy = pytest.importorskip("fmpy", reason="fmpy is in the test extra")
-from fmpy import read_model_description, simulate_fmu  # noqa: E402
+from fmpy import read_model_description  # noqa: E402
 from fmpy.validation import validate_fmu  # noqa: E402
+from fmu_runs import fmu_run  # noqa: E402
 
 from hydromount.cli import main  # noqa: E402
 from hydromount.datasets import load_params, save_params  # noqa: E402
@@ -57,25 +58,9 @@ def test_fmu_is_valid(fmu):
     assert any(n.startswith("binaries/linux64/") for n in names)
 
 
-def _fmu_run(fmu, f, X, n, cycles, start_values=None, outputs=("F_T", "p1")):
-    """The FMU's outputs over the last cycle, x = X sin(2 pi f t) sampled n times per cycle."""
-    h = 1.0 / (f * n)
-    t = np.arange(cycles * n + 1) * h
-    signal = np.array(
-        list(zip(t, X * np.sin(2 * np.pi * f * t), strict=True)),
-        dtype=[("time", float), ("x", float)],
-    )
-    res = simulate_fmu(
-        str(fmu), stop_time=t[-1], output_interval=h, input=signal, output=list(outputs),
-        start_values=start_values or {},
-    )  # fmt: skip
-    assert np.allclose(res["time"], t)
-    return {name: res[name][-n - 1 :] for name in outputs}
-
-
 def _fmu_force(fmu, f, X, n, cycles, start_values=None):
-    """F_T and p1 of the FMU over the last cycle (:func:`_fmu_run`)."""
-    out = _fmu_run(fmu, f, X, n, cycles, start_values)
+    """F_T and p1 of the FMU over the last cycle (:func:`fmu_runs.fmu_run`)."""
+    out = fmu_run(fmu, f, X, n, cycles, start_values)
     return out["F_T"], out["p1"]
 
 
@@ -121,7 +106,7 @@ def test_fmu_of_each_model_reproduces_simulate(tmp_path, name, extra, unit, cycl
     assert [[d.name for d in u.dependencies] for u in md.outputs] == [["x"], ["x"], []]
     f, X, n = 15.0, 1.0e-3, 250
     ss = steady_state(params, f, X, samples_per_cycle=n)
-    got = _fmu_run(fmu, f, X, n, cycles, outputs=("F_T", "p1", extra))
+    got = fmu_run(fmu, f, X, n, cycles, outputs=("F_T", "p1", extra))
     # 0.5 % of the range, the criterion of the base model's test; measured 0.008 % (decoupler)
     # and 0.003 % (gas) of F_T's range, 0.01 % of p1's, 0.005 % of x_d's and 0.006 % of n's
     for key, want in (
