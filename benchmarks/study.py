@@ -80,7 +80,7 @@ def main() -> None:
         args.workers = len(client.scheduler_info()["workers"])
     else:
         cluster = distributed.LocalCluster(n_workers=args.workers, threads_per_worker=1,
-                                           processes=True, dashboard_address=None,
+                                           processes=True, dashboard_address=":0",
                                            silence_logs=40)  # fmt: skip
         client = distributed.Client(cluster)
     start = time.perf_counter() - t0

@@ -218,7 +218,8 @@ def _local_cluster(workers: int | None):
         n_workers=0,
         threads_per_worker=1,
         processes=True,
-        dashboard_address=None,
+        dashboard_address=":0",  # a free port: None still takes 8787 (its HTTP routes) and
+        # warns when another cluster holds it
         silence_logs=logging.ERROR,  # a worker restart notice is not the user's business
     )
     cluster.scale(workers or os.cpu_count() or 1)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
 from pathlib import Path
 
 from hydromount.datasets import builtin_params
@@ -24,3 +26,21 @@ def write_cases(folder: Path, frequencies=(8.0, 12.0, 16.0), copies: int = 1) ->
     path = folder / "manifest.toml"
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
+
+
+def workers_up(pid: int) -> int:
+    """Worker processes of ``pid`` that are up: a pool's, or Dask's once they have imported
+    everything and named themselves (a Dask worker still importing when Ctrl-C comes prints
+    its KeyboardInterrupt: see hydromount.execute)."""
+    ps = subprocess.run(["ps", "--ppid", str(pid), "-o", "args="], capture_output=True, text=True)
+    lines = [ln for ln in ps.stdout.splitlines() if "resource_tracker" not in ln]
+    return sum("dask worker" in ln or "hydromount" in ln for ln in lines)
+
+
+def group_alive(pgid: int) -> bool:
+    """Whether any process of the process group ``pgid`` is still there."""
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True

@@ -22,7 +22,7 @@ pytestmark = pytest.mark.slow
 def client():
     distributed = pytest.importorskip("distributed")
     cluster = distributed.LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
         silence_logs=40,
     )  # fmt: skip
     c = distributed.Client(cluster)
@@ -52,3 +52,27 @@ def test_report_on_cluster_equals_serial(client, tmp_path):
     assert (tmp_path / "dask" / "scores.csv").read_bytes() == (
         tmp_path / "serial" / "scores.csv"
     ).read_bytes()
+
+
+def test_a_local_cluster_starts_beside_another_on_port_8787():
+    """Another Dask scheduler (a second suite, a notebook's cluster) holds 8787, distributed's
+    default HTTP port: hydromount's LocalCluster takes a free port instead of warning (the
+    suite's filterwarnings = error turned that warning into a failure)."""
+    import socket
+
+    from hydromount.execute import _local_cluster
+
+    holder = socket.socket()
+    try:
+        holder.bind(("", 8787))
+        holder.listen()
+    except OSError:  # already held by someone else: the condition under test all the same
+        pass
+    try:
+        cluster = _local_cluster(1)
+        try:
+            assert cluster.scheduler.http_server.port != 8787
+        finally:
+            cluster.close()
+    finally:
+        holder.close()
