@@ -207,7 +207,10 @@ def plot_overview(
             ):
                 for key, side in ((meas, _MEASURED), (pred, _PREDICTED)):
                     f, y = _xy(pts, key)
-                    ax.plot(f, y, marker=marker[amp], ms=5, lw=1.0 if len(pts) > 1 else 0, **side)
+                    # one point: a marker, no line ("none", not lw=0: a dashed line of width
+                    # 0 has a dash pattern of zeros, which matplotlib 3.9 refuses to draw)
+                    style = side if len(pts) > 1 else {**side, "ls": "none"}
+                    ax.plot(f, y, marker=marker[amp], ms=5, lw=1.0, **style)
     bands = []
     for ax, score, label in (
         (axes[0, 0], "K_error_percent", "K error [%]"),
