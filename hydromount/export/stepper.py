@@ -26,10 +26,10 @@ import numpy as np
 from ..errors import DomainError
 from ..params import MountParams
 from ..simulate import equilibrium
+from ..simulate.assemble import layout as model_layout
 from ..simulate.jit import build, default_backend
 from ..simulate.model import system
 from ..simulate.spec import N_ROWS_EXTRA, SIG_F, SIG_HEAD, SIG_P1, SIG_V1, SIG_V2, Layout
-from ..simulate.spec import layout as model_layout
 
 __all__ = ["DEFAULT_RTOL", "Output", "TimeStepper", "outputs_of"]
 
@@ -99,7 +99,7 @@ def outputs_of(params: MountParams | Layout) -> tuple[Output, ...]:
         out.append(Output("x_d", "m", "decoupler plate travel from its centre, up positive "
                           "(toward chamber 1) [m]", False, lambda sig, y: y[i]))  # fmt: skip
     if lay.has("gas"):
-        k = SIG_HEAD + lay.losses.index("gas_volume")  # the gas component writes n there
+        k = SIG_HEAD + lay.rate("free_air")  # the gas component writes n there
         out.append(Output("n", "m3", "free air in the upper chamber, as its volume at p_atm "
                           "(V-bar_air at rest) [m^3]", False, lambda sig, y: sig[k]))  # fmt: skip
     return tuple(out)
@@ -175,7 +175,7 @@ class TimeStepper:
         self._rhs = build(self.layout.key, backend or default_backend()).rhs
         self._f_buf = np.empty(n)
         self._J = np.zeros((n + N_ROWS_EXTRA, n + 2))
-        self._sig = np.empty(SIG_HEAD + len(self.layout.losses))
+        self._sig = np.empty(SIG_HEAD + len(self.layout.rates))
         self.state = np.zeros(n)
         self.t = 0.0
         self._h = None  # the step size the control proposes next [s]

@@ -1,12 +1,13 @@
-"""Compile the model once per combination of components: the kernel-function registry.
+"""Compile the model once per combination of components.
 
-Kernel functions are plain scalar Python functions marked with :func:`kernel_function`.  For
-the ``numba`` backend each is copied with its global names re-bound to the compiled copies of
-the others and handed to ``numba.njit``; for the ``python`` backend the very same functions run
-interpreted.  The right-hand side (:mod:`.rhs`) and the cycle integrator (:mod:`.kernel_dopri`)
-are closures over the combination's key (which optional components are present, and a hash of
-the kernel sources), so numba's on-disk cache holds one entry per combination and a changed
-source file is never served stale.
+Kernel functions are plain scalar Python functions marked with
+:func:`~.kernelfn.kernel_function` (the registry of :mod:`.kernelfn`).  For the ``numba``
+backend each is copied with its global names re-bound to the compiled copies of the others and
+handed to ``numba.njit``; for the ``python`` backend the very same functions run interpreted.
+The right-hand side (:mod:`.rhs`, generated from the components' phases) and the cycle
+integrator (:mod:`.kernel_dopri`) are closures over the combination's key (which optional
+components are present, and a hash of the kernel sources), so numba's on-disk cache holds one
+entry per combination and a changed source file is never served stale.
 """
 
 from __future__ import annotations
@@ -20,24 +21,14 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "build", "kernel_function", "source_hash"]
+from . import assemble, components, kernel_dopri, march_kernel, periodic_kernel, rhs, spec
+from .kernelfn import HAVE_NUMBA, registered, source_files
 
-_REGISTRY: dict[str, types.FunctionType] = {}
+__all__ = ["build", "default_backend", "source_hash"]
 
 #: The number of harmonics the compiled cycle is specialized for (the default of
 #: ``sweep`` and ``steady_state``); the others run one generic compile (M an argument).
 FIXED_HARMONICS = 5
-
-
-def kernel_function(fn):
-    """Mark a scalar function as part of the compiled model (its name must be unique)."""
-    name = fn.__name__
-    if name in _REGISTRY and _REGISTRY[name] is not fn:
-        other = _REGISTRY[name]
-        if (other.__module__, other.__qualname__) != (fn.__module__, fn.__qualname__):
-            raise ValueError(f"two kernel functions are named {name!r}")
-    _REGISTRY[name] = fn
-    return fn
 
 
 def _numba():
@@ -46,16 +37,6 @@ def _numba():
     except ImportError as exc:  # pragma: no cover - exercised where numba is absent
         return None, str(exc)
     return numba, None
-
-
-def _have_numba() -> tuple[bool, str | None]:
-    import importlib.util
-
-    ok = importlib.util.find_spec("numba") is not None
-    return ok, None if ok else "No module named 'numba'"
-
-
-HAVE_NUMBA, NUMBA_ERROR = _have_numba()
 
 
 def _rebind(fn: types.FunctionType, namespace: dict, suffix: str = "") -> types.FunctionType:
@@ -80,11 +61,9 @@ def _compiled_namespace() -> dict:
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
-    from . import components, march_kernel, periodic_kernel  # noqa: F401  (the kernel functions)
-
     ns: dict = {}
     copies = []
-    for name, fn in _REGISTRY.items():
+    for name, fn in registered().items():
         g = dict(fn.__globals__)
         clone = types.FunctionType(fn.__code__, g, fn.__name__, fn.__defaults__, fn.__closure__)
         clone.__qualname__ = fn.__qualname__
@@ -98,11 +77,10 @@ def _compiled_namespace() -> dict:
 
 @functools.cache
 def source_hash() -> int:
-    """A hash of the kernel's source files (part of the compiled functions' cache key)."""
-    here = Path(__file__).resolve().parent
-    files = sorted([*here.glob("components/*.py"), here / "rhs.py", here / "kernel_dopri.py",
-                    here / "spec.py", here / "jit.py", here / "periodic_kernel.py",
-                    here / "march_kernel.py"])  # fmt: skip
+    """A hash of the kernel's source files (part of the compiled functions' cache key): every
+    file that defines a kernel function, and the framework's that write and compile them."""
+    framework = [Path(m.__file__).resolve() for m in (assemble, components, rhs, spec)]
+    files = sorted({*source_files(), *framework, Path(__file__).resolve()})
     h = hashlib.sha256()
     for f in files:
         h.update(f.read_bytes())
@@ -167,20 +145,12 @@ def build(key: tuple, backend: str) -> Kernel:
 
 @functools.cache
 def _build(key: tuple, backend: str) -> Kernel:
-    from . import (
-        components,  # noqa: F401
-        kernel_dopri,
-        march_kernel,
-        periodic_kernel,
-        rhs,
-    )
-
     full = (*key, source_hash())
     tag = "_" + "".join(str(int(k)) for k in key)
     rhs_py = rhs.make_rhs(full)
     cycle_py, steps_py = kernel_dopri.make_cycle(full)
     if backend == "python":
-        fn = dict(_REGISTRY)
+        fn = registered()
         rhs_ns = {"_rhs": rhs_py, "_rhs_jac": rhs_py}
         steps = _rebind(steps_py, rhs_ns)
         cycle = _rebind(cycle_py, {**rhs_ns, "_steps": steps})

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .jit import HAVE_NUMBA, NUMBA_ERROR, build, default_backend
+from .jit import build, default_backend
+from .kernelfn import HAVE_NUMBA, NUMBA_ERROR
 
 __all__ = [
     "BACKENDS",

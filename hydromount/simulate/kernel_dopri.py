@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .jit import HAVE_NUMBA, NUMBA_ERROR, kernel_function
+from .kernelfn import kernel_function
 from .spec import (
     IC_HTAB,
     IC_NH,
@@ -36,7 +36,7 @@ from .spec import (
     SIG_V2,
 )
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "N_RECORD", "cycle_sizes", "cycle_work", "make_cycle"]
+__all__ = ["N_RECORD", "cycle_sizes", "cycle_work", "make_cycle"]
 
 # Dormand–Prince 5(4) tableau
 _C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -315,12 +315,12 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                         s_m = s_next
                     base = ND + 1 + 2 * M
                     for i in range(NH):
-                        h_i = zt[ic[IC_HTAB + i]]
+                        h_i = zt[ic[ic[IC_HTAB] + i]]
                         k[st, base + 2 * i] = h_i * sn
                         k[st, base + 2 * i + 1] = h_i * cs
                         info[st, _N_INFO_FIXED + i] = abs(h_i)
                         if want_jac:
-                            slot = ic[IC_HTAB + i]
+                            slot = ic[ic[IC_HTAB] + i]
                             for col in range(S):
                                 phi_ = zt[S + slot * S + col]
                                 k[st, BS + (1 + 2 * M + 2 * i) * S + col] = phi_ * sn

@@ -23,6 +23,7 @@ import numpy as np
 from . import kernel, periodic
 from .model import system
 from .solve import (
+    cycle_means,
     filter_quadratures,
     force_scale,
     frequency_solution,
@@ -218,7 +219,8 @@ def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
         y_next[sub], h_next[sub] = sol.y0, sol.h_next
         _file(g, (i, at), sol.K, sol.phi_K, sol.coef[:, 0], sol.Q, sol.extremes, sol.converged,
               sol.cycles, sol.delta_F, sol.steps, sol.evaluations,
-              (lambda sol=sol: sol.amplitude_of("x_d")), sol.gas_mean_m3)  # fmt: skip
+              (lambda sol=sol: sol.amplitude_of("x_d")),
+              (lambda sol=sol: sol.mean_of("free_air")))  # fmt: skip
         keep_worst(worst, range_problems(params, sol))
     if y_next is not None:  # (else every point failed: continue from the last)
         ys = [*ys[-(HISTORY - 1) :], y_next]
@@ -238,7 +240,7 @@ def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst)
     _file(g, (slice(i0, i0 + n), lanes), stiffness(coef, X, M), loss_angle(coef, M),
           coef[..., 0], Q, out.extremes[:n], out.converged[:n], out.cycles[:n],
           out.delta_F[:n], out.steps[:n], out.evaluations[:n], lambda: np.abs(first["x_d"]),
-          lambda: energy[..., 1 + lay.losses.index("gas_volume")] * f_hz)  # fmt: skip
+          lambda: cycle_means(lay, energy, f_hz)["free_air"])  # fmt: skip
     for k in np.flatnonzero(out_of_range(params, out.extremes[:n]).any(axis=1)):
         sol = frequency_solution(run.systems[k], X, out.at(int(k)), M)
         keep_worst(worst, range_problems(params, sol))

@@ -30,12 +30,13 @@ from numpy.typing import ArrayLike
 
 from .. import laws
 from ..params import MountParams
+from .assemble import layout as make_layout
+from .assemble import pack_constants
 from .equilibrium import Equilibrium, equilibrium
 from .jit import build, default_backend
 from .spec import (
     C_BR,
     C_KR,
-    C_W,
     IC_NL,
     IC_S,
     N_ROWS_EXTRA,
@@ -46,9 +47,7 @@ from .spec import (
     SIG_V1,
     SIG_V2,
     Layout,
-    pack_constants,
 )
-from .spec import layout as make_layout
 
 __all__ = [
     "Evaluation",
@@ -114,7 +113,7 @@ class System:
         ∂f/∂y does not depend on the frequency (k_r(f), b_r(f) and ω enter only F_T), so a
         sweep computes it once per parameter set (memoized on the rest of ``c``)."""
         c = np.array(self.c, float)
-        c[[C_KR, C_BR, C_W]] = 0.0
+        c[[C_KR, C_BR]] = 0.0
         return _fastest_rate(self.layout.key, c.tobytes(), np.asarray(self.ic).tobytes())
 
     @cached_property
@@ -164,7 +163,7 @@ def system(
         k_r = float(params.rubber.stiffness(frequency_hz))
         b_r = float(params.rubber.damping(frequency_hz))
         c = like.c.copy()
-        c[C_KR], c[C_BR], c[C_W] = k_r, b_r, 2.0 * np.pi * float(frequency_hz)
+        c[C_KR], c[C_BR] = k_r, b_r
         for name in ("fastest_rate_1_s", "static_upper_slope_pa_m3"):  # (not of the frequency)
             getattr(like, name)  # computed once, on ``like``, and carried in its __dict__
         # a copy of ``like``'s fields (a frozen dataclass: dataclasses.replace costs 4× more)
@@ -230,8 +229,9 @@ def _kernel(s: System, backend: str | None = None):
 @dataclass
 class Evaluation:
     """The right-hand side at a set of points (the point axes last): dy/dt (states first),
-    the signals p1, p2 [Pa], V1, V2 [m^3], F_T [N], the loss rates by name [W] and, when
-    asked, the Jacobian ∂f/∂(y, x, ẋ) with the rows of ∂F_T, ∂p1, ∂p2, ∂V1, ∂V2 below."""
+    the signals p1, p2 [Pa], V1, V2 [m^3], F_T [N], the loss rates by name [W], the rates
+    integrated for a mean by name (their own units) and, when asked, the Jacobian ∂f/∂(y, x,
+    ẋ) with the rows of ∂F_T, ∂p1, ∂p2, ∂V1, ∂V2 below."""
 
     f: np.ndarray
     p1: np.ndarray
@@ -242,6 +242,7 @@ class Evaluation:
     losses: dict
     status: np.ndarray
     J: np.ndarray | None = None
+    means: dict | None = None
 
 
 def evaluate(
@@ -266,7 +267,8 @@ def evaluate(
     xx = np.broadcast_to(np.asarray(x, float), shape).ravel()
     vv = np.broadcast_to(np.asarray(xdot, float), shape).ravel()
     n = xx.size
-    NL = len(s.layout.losses)
+    lay = s.layout
+    NL = len(lay.rates)
     f = np.full((S, n), np.nan)
     sig_all = np.full((SIG_HEAD + NL, n), np.nan)
     status = np.zeros(n, int)
@@ -297,9 +299,10 @@ def evaluate(
         V1=r(sig_all[SIG_V1]),
         V2=r(sig_all[SIG_V2]),
         F_T=r(sig_all[SIG_F]),
-        losses={name: r(sig_all[SIG_HEAD + k]) for k, name in enumerate(s.layout.losses)},
+        losses={name: r(sig_all[SIG_HEAD + lay.rate(name)]) for name in lay.losses},
         status=status.reshape(out_shape),
         J=None if jac is None else r(jac),
+        means={name: r(sig_all[SIG_HEAD + lay.rate(name)]) for name in lay.means},
     )
 
 

@@ -1,61 +1,58 @@
-"""The model's right-hand side, composed from the components' kernel functions.
+"""The model's right-hand side, generated from the components' phases.
 
 :func:`make_rhs` returns, for one combination of components (the layout's key), the scalar
 function
 
     status = rhs(x, xd, y, c, ic, f, J, jac, sig)
 
-that writes dy/dt into ``f``, the signals of :mod:`.spec` (p1, p2, V1, V2, F_T, the loss rates)
+that writes dy/dt into ``f``, the signals of :mod:`.spec` (p1, p2, V1, V2, F_T, the rates)
 into ``sig`` and, when ``jac`` is true, the Jacobian into ``J``: rows 0..S−1 are ∂f/∂(y, x, ẋ),
 the scratch rows below them ∂F_T, ∂p1, ∂p2, ∂V1, ∂V2.  ``status`` is 0, or 1 when V2 ≤ 0 (the
 lower chamber law's domain).  The cycle integrator calls it at every stage; :mod:`.model`,
-:mod:`.linear` and the tests wrap it.  The order is the data flow: the volumes (each component
-adds its own), the chamber pressures (a component may replace the law of p1), each
-component's rows, the force.
+:mod:`.linear` and the tests wrap it.
+
+Its body is straight-line code written from the components' declared phases (each component's
+kernel functions, in the order of :data:`.components.COMPONENTS`), in the order of the data
+flow.  The phases and the arguments each kernel function receives (the shared bus):
+
+``volumes``
+    ``V1, V2 = fn(V1, V2, x, y, c, ic, J, jac, r_v1, r_v2, col_x)``: each component adds its
+    volumes (and their gradients into rows ``r_v1``, ``r_v2``); the first starts from 0.
+``upper_law``, ``lower_law``
+    ``p1 = fn(V1, y, c, ic, J, jac, r_p1, r_v1, ncol)`` (and p2 from V2, rows ``r_p2``,
+    ``r_v2``): the chamber laws and their gradients.  One component's law each; a later
+    component's replaces an earlier one's (the gas model's p1).
+``rows``
+    ``fn(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol)``: a component's
+    derivatives, their rows of J and its rates (dp = p2 − p1).
+``force``
+    ``F = fn(F, x, xd, p1, y, c, ic, J, jac, sig, r_f, r_p1, ncol)``: each component adds to
+    F_T (and its gradient into row ``r_f``); the first starts from 0.
+
+The generated source is compiled with this file's name, so that numba's cache finds it (its
+cache key holds the kernel sources' hash, :func:`~.jit.source_hash`).
 """
 
 from __future__ import annotations
 
-from .components.chambers import chamber_volumes, lower_pressure, upper_pressure
-from .components.decoupler import decoupler_terms, decoupler_volumes
-from .components.gas import gas_pressure, gas_terms
-from .components.rubber import rubber_terms
-from .components.track import track_terms
-from .spec import (
-    IC_IN,
-    IC_S,
-    N_ROWS_EXTRA,
-    R_F,
-    R_P1,
-    R_P2,
-    R_V1,
-    R_V2,
-    SIG_F,
-    SIG_P1,
-    SIG_P2,
-    SIG_V1,
-    SIG_V2,
-)
+from .assemble import OPTIONAL
+from .components import COMPONENTS
 
-__all__ = ["make_rhs"]
+__all__ = ["PHASES", "make_rhs", "rhs_source"]
 
+#: The phases of the right-hand side, in the order of the data flow.
+PHASES = ("volumes", "upper_law", "lower_law", "rows", "force")
 
-def make_rhs(key: tuple, with_jacobian: bool | None = None, ic_const: tuple | None = None):
-    """The right-hand side for a layout key ``(decoupler, …, source hash)``.
+_CALLS = {
+    "volumes": "V1, V2 = {fn}(V1, V2, x, y, c, ic, J, jac, r_v1, r_v2, S)",
+    "upper_law": "p1 = {fn}(V1, y, c, ic, J, jac, r_p1, r_v1, ncol)",
+    "lower_law": "p2 = {fn}(V2, y, c, ic, J, jac, r_p2, r_v2, ncol)",
+    "rows": "{fn}(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol)",
+    "force": "F = {fn}(F, x, xd, p1, y, c, ic, J, jac, sig, r_f, r_p1, ncol)",
+}
 
-    ``with_jacobian`` fixes the ``jac`` argument (the cycle integrator calls a copy without
-    and a copy with the Jacobian, each straight-line code); None leaves it to the caller.
-    ``ic_const`` fixes the integer table (every slot a constant for the compiler; the ``ic``
-    argument is then ignored).
-    """
-    DEC = bool(key[0])
-    GAS = bool(key[1])
-    KEY = (key, ic_const)
-    FIXED = with_jacobian is not None
-    JAC = bool(with_jacobian)
-    CONST = ic_const is not None
-    ICT = tuple(int(i) for i in ic_const) if CONST else (0,)
-
+_TEMPLATE = """\
+def _make(KEY, FIXED, JAC, CONST, ICT):
     def rhs(x, xd, y, c, ic, f, J, jac, sig):
         _ = KEY  # part of the compiled function's cache key
         if FIXED:
@@ -69,36 +66,73 @@ def make_rhs(key: tuple, with_jacobian: bool | None = None, ic_const: tuple | No
             for r in range(S + N_ROWS_EXTRA):
                 for col in range(ncol):
                     J[r, col] = 0.0
-        # ---- the volumes (Eqs. 23, 25), each component adding its own
-        V1, V2 = chamber_volumes(x, y, c, ic, J, jac, r_v1, r_v2, S)
-        if DEC:
-            V1, V2 = decoupler_volumes(V1, V2, y, c, ic, J, jac, r_v1, r_v2)
+        V1 = 0.0
+        V2 = 0.0
+{volumes}
         sig[SIG_V1] = V1
         sig[SIG_V2] = V2
         if not V2 > 0.0:
             return 1
-        # ---- the chamber pressures (Eqs. 15-16, 26)
-        p2, s2 = lower_pressure(V2, c, ic, jac)
-        if GAS:  # the consistent law with the free air n, and the vapour floor
-            p1, s1, s_n = gas_pressure(V1, y, c, ic)
-        else:
-            p1, s1 = upper_pressure(V1, c, ic, jac)
-        if jac:
-            for col in range(ncol):
-                J[r_p1, col] = s1 * J[r_v1, col]
-                J[r_p2, col] = s2 * J[r_v2, col]
-            if GAS:
-                J[r_p1, ic[IC_IN]] += s_n
+{lower_law}
+{upper_law}
         sig[SIG_P1] = p1
         sig[SIG_P2] = p2
         dp = p2 - p1
-        # ---- each component's rows
-        track_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol)
-        if DEC:
-            decoupler_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol)
-        if GAS:
-            gas_terms(p1, y, c, ic, f, J, jac, sig, r_p1, ncol)
-        sig[SIG_F] = rubber_terms(x, xd, p1, c, ic, J, jac, sig, r_f, r_p1, ncol)
+{rows}
+        F = 0.0
+{force}
+        sig[SIG_F] = F
         return 0
 
     return rhs
+"""
+
+
+def _chosen(key: tuple) -> list:
+    """The components of a key (one flag per optional component; the others always)."""
+    on = {name for name, flag in zip(OPTIONAL, key[: len(OPTIONAL)], strict=True) if flag}
+    return [c for c in COMPONENTS if not c.optional or c.name in on]
+
+
+def rhs_source(key: tuple) -> tuple[str, dict]:
+    """The generated source of the right-hand side for a key, and the kernel functions it
+    calls by name."""
+    calls: dict[str, list[str]] = {p: [] for p in PHASES}
+    used: dict = {}
+    for comp in _chosen(key):
+        for phase, fn in comp.phases:
+            if phase not in calls:
+                raise ValueError(f"component {comp.name!r}: unknown phase {phase!r} "
+                                 f"(the phases are {', '.join(PHASES)})")  # fmt: skip
+            line = " " * 8 + _CALLS[phase].format(fn=fn.__name__)
+            if phase in ("upper_law", "lower_law"):
+                calls[phase] = [line]  # a later component's law replaces an earlier one's
+            else:
+                calls[phase].append(line)
+            used[fn.__name__] = fn
+    for phase in ("upper_law", "lower_law"):
+        if not calls[phase]:
+            raise ValueError(f"no component gives the phase {phase!r}")
+    body = {p: "\n".join(lines) if lines else " " * 8 + "pass" for p, lines in calls.items()}
+    return _TEMPLATE.format(**body), used
+
+
+def make_rhs(key: tuple, with_jacobian: bool | None = None, ic_const: tuple | None = None):
+    """The right-hand side for a layout key ``(flag per optional component, …, source hash)``.
+
+    ``with_jacobian`` fixes the ``jac`` argument (the cycle integrator calls a copy without
+    and a copy with the Jacobian, each straight-line code); None leaves it to the caller.
+    ``ic_const`` fixes the integer table (every slot a constant for the compiler; the ``ic``
+    argument is then ignored).
+    """
+    from . import spec
+
+    source, used = rhs_source(key)
+    namespace = {name: getattr(spec, name) for name in dir(spec) if name.isupper()}
+    namespace.update(used)
+    namespace["__name__"] = __name__  # the functions' module (numba's cache imports it on load)
+    exec(compile(source, __file__, "exec"), namespace)
+    fixed = with_jacobian is not None
+    const = ic_const is not None
+    ict = tuple(int(i) for i in ic_const) if const else (0,)
+    return namespace["_make"]((key, ic_const), fixed, bool(with_jacobian), const, ict)

@@ -23,6 +23,7 @@ from .model import System, system
 __all__ = [
     "CycleSamples",
     "FrequencySolution",
+    "cycle_means",
     "filter_quadratures",
     "force_scale",
     "frequency_solution",
@@ -45,7 +46,7 @@ class FrequencySolution:
     coef: np.ndarray  # (L, 1 + 2M) F_T0, a_m, b_m of F_T [N]
     Q: np.ndarray  # (L, J) complex q̂_j / (jωX)  [m^2]
     extremes: np.ndarray  # (L, 2, 6 + NH) values and phases [SI, rad]
-    energy: np.ndarray  # (L, 1 + NL): ∮F_T dx, then each loss per cycle (layout.losses) [J]
+    energy: np.ndarray  # (L, 1 + NL): ∮F_T dx, then each rate's integral per cycle (layout.rates)
     cycles: np.ndarray
     delta_F: np.ndarray
     residual: np.ndarray
@@ -59,11 +60,12 @@ class FrequencySolution:
 
     def loss_J(self, name: str) -> np.ndarray:
         """Energy dissipated per cycle by one component (``track``, ``rubber``, …) [J]."""
-        return self.energy[:, 1 + self.system.layout.losses.index(name)]
+        return self.energy[:, 1 + self.system.layout.rate(name)]
 
-    def gas_mean_m3(self) -> np.ndarray:
-        """The cycle's mean free air n (normal volume) per lane, from ∫ n dt [m^3]."""
-        return self.loss_J("gas_volume") * self.system.frequency_hz
+    def mean_of(self, name: str) -> np.ndarray:
+        """The cycle mean of a rate a component integrates for it (``free_air``: the gas
+        model's free air n, normal volume [m^3]) per lane (:func:`cycle_means`)."""
+        return cycle_means(self.system.layout, self.energy, self.system.frequency_hz)[name]
 
     def amplitude_of(self, signal: str) -> np.ndarray:
         """First-harmonic amplitude of a harmonic signal (e.g. ``x_d``) [its unit]."""
@@ -220,9 +222,16 @@ def filter_quadratures(lay, quad: np.ndarray, X: np.ndarray, omega, harmonics: i
         1j * (X * omega)[..., None]
     )
     energy = np.stack(
-        [quad[..., ql["work"]]] + [quad[..., ql[f"{name}_loss"]] for name in lay.losses], axis=-1
+        [quad[..., ql["work"]]] + [quad[..., ql[f"{name}_rate"]] for name in lay.rates], axis=-1
     )
     return coef, first, Q, energy
+
+
+def cycle_means(lay, energy: np.ndarray, frequency_hz) -> dict[str, np.ndarray]:
+    """The cycle mean of each rate the layout integrates for its mean (``lay.means``), from
+    the integrals ``energy`` (…, 1 + NL) of :func:`filter_quadratures`: ∫ r dt over one period
+    times f.  ``frequency_hz`` broadcasts against the leading axes."""
+    return {name: energy[..., 1 + lay.rate(name)] * frequency_hz for name in lay.means}
 
 
 def out_of_range(params: MountParams, extremes: np.ndarray) -> np.ndarray:

@@ -1,20 +1,29 @@
-"""The model specification: named states, constants, signals and losses, laid out once.
+"""The model specification: what a component declares, and the layout of one model.
 
-The model is the set of components a parameter set asks for (see :mod:`.components`): the
-chamber laws, the inertia track (its transferred volume V and one flow per path), the rubber,
-and the optional decoupler.  Each component declares its states (name, unit, scale), the
-first-harmonic signals and dissipation rates it contributes, and the numbers it needs; its
-right-hand-side terms and their derivatives are its kernel functions, written once.
+The model is the set of components a parameter set asks for (:mod:`.components`): the chamber
+laws, the inertia track, the rubber and the optional decoupler and gas model.  Each component
+is a :class:`Component` that declares, in its own module,
 
-:func:`layout` builds a :class:`Layout` for a parameter set: it maps every name to its slot,
-once, so that no module restates an index rule ("every state after V is a track flow").  The
-compiled kernel reads the slots from the layout's integer table ``ic`` (the ``IC_*`` names
-below) and its numbers from the float table ``c`` (``C_*``, then one section per component).
+- its **states** (name, unit, scale), the **signals** whose first harmonic the cycle
+  integrates, its **rates** (dissipation rates, ``losses``, and rates whose cycle mean is an
+  output, ``means``);
+- its **slots**: named entries of the kernel's integer table ``ic`` (the slot of a state, the
+  offset of a float section, the place of a rate, a count), which the layout fills and the
+  component's kernel functions read as ``ic[SLOT]`` (module constants from
+  :meth:`Component.slot`, allocated once, in the order the components are declared);
+- its **phases**: the kernel functions the generated right-hand side (:mod:`.rhs`) calls, by
+  the phase of the data flow they take part in (volumes, the chamber laws, rows, force).
 
-Scratch rows of the Jacobian matrix ``J`` (shape ``(S + N_ROWS_EXTRA, S + 2)``; the columns are
-the states, then the inputs x and ẋ): ``R_F`` ∂F_T, ``R_P1`` ∂p1, ``R_P2`` ∂p2, ``R_V1`` ∂V1,
-``R_V2`` ∂V2, each counted from S.  The signals written per evaluation (``sig``): ``SIG_P1``,
-``SIG_P2``, ``SIG_V1``, ``SIG_V2``, ``SIG_F``, then the harmonic signals, then the loss rates.
+The framework reads these declarations and names no component: :func:`~.assemble.layout`
+lays a model out, :mod:`.rhs` writes its right-hand side, :mod:`.jit` compiles it.
+
+The float table ``c`` starts with the quantities every component may read (``HEAD``: the
+piston area, the rubber's k_r and b_r at the excitation frequency, p_atm, the static state),
+followed by the components' sections.  Scratch rows of the Jacobian matrix ``J`` (shape
+``(S + N_ROWS_EXTRA, S + 2)``; the columns are the states, then the inputs x and ẋ): ``R_F``
+∂F_T, ``R_P1`` ∂p1, ``R_P2`` ∂p2, ``R_V1`` ∂V1, ``R_V2`` ∂V2, each counted from S.  The
+signals written per evaluation (``sig``): ``SIG_P1``, ``SIG_P2``, ``SIG_V1``, ``SIG_V2``,
+``SIG_F``, then the rates.
 """
 
 from __future__ import annotations
@@ -27,31 +36,33 @@ import numpy as np
 __all__ = [
     "Component",
     "Layout",
+    "Slot",
     "State",
-    "layout",
 ]
 
-# ---- the integer table ic: sizes and slots
-IC_S, IC_J, IC_NH, IC_NL = 0, 1, 2, 3  # states, track paths, harmonic signals, loss rates
-IC_IV, IC_IQ, IC_IXD = 4, 5, 6  # slots of V, q_1, x_d (−1: no decoupler)
-IC_UPPER, IC_LOWER, IC_TRACK, IC_DEC = 7, 8, 9, 10  # sections of c (−1: none)
-IC_L_TRACK, IC_L_RUBBER, IC_L_DEC = 11, 12, 13  # each loss rate's place among the losses
-IC_GAS, IC_IN, IC_L_GAS = 14, 15, 16  # the gas model: its section of c, the slot of n, its loss
-# 17..19: free for later components
-IC_HTAB = 20  # from here: the slots of the states whose first harmonic is integrated
-IC_SIZE = 32
+# ---- the framework's entries of the integer table ic: its sizes, then where the table of the
+# harmonic signals' slots starts; the components' slots follow (allocated by name)
+FRAMEWORK_SLOTS = ("states", "harmonic_signals", "rates", "harmonic_table")
+IC_S, IC_NH, IC_NL, IC_HTAB = range(len(FRAMEWORK_SLOTS))
 
-# ---- the head of the float table c
-C_AP, C_KR, C_BR, C_PATM, C_PBAR, C_V1B, C_V2B, C_AIR, C_W = range(9)
-C_HEAD = 9
+# ---- the head of the float table c: the quantities every component may read
+HEAD = ("piston_area_m2", "k_r_N_m", "b_r_N_s_m", "p_atm_pa", "p_bar_pa", "V1_bar_m3",
+        "V2_bar_m3", "air_m3")  # fmt: skip
+C_AP, C_KR, C_BR, C_PATM, C_PBAR, C_V1B, C_V2B, C_AIR = range(len(HEAD))
+C_HEAD = len(HEAD)
 
-# ---- the signals of one evaluation
-SIG_P1, SIG_P2, SIG_V1, SIG_V2, SIG_F = range(5)
-SIG_HEAD = 5
+# ---- the signals of one evaluation, then the rates
+SIGNALS = ("p1", "p2", "V1", "V2", "F_T")
+SIG_P1, SIG_P2, SIG_V1, SIG_V2, SIG_F = range(len(SIGNALS))
+SIG_HEAD = len(SIGNALS)
 
 # ---- scratch rows of J, counted from S
-R_F, R_P1, R_P2, R_V1, R_V2 = range(5)
-N_ROWS_EXTRA = 5
+ROWS = ("F_T", "p1", "p2", "V1", "V2")
+R_F, R_P1, R_P2, R_V1, R_V2 = range(len(ROWS))
+N_ROWS_EXTRA = len(ROWS)
+
+#: Every component slot declared so far: (component, slot) → its entry of ``ic``.
+_ALLOCATED: dict[tuple[str, str], int] = {}
 
 
 @dataclass(frozen=True)
@@ -68,6 +79,27 @@ class State:
 
 
 @dataclass(frozen=True)
+class Slot:
+    """A named entry of the integer table ``ic`` that a component's kernel functions read.
+
+    ``kind`` says what the layout writes there:
+
+    - ``"state"``: the slot of the state named ``ref`` (the first of several, e.g. ``q_i1``);
+    - ``"section"``: the offset in ``c`` of the float section ``ref`` that ``pack`` returns;
+    - ``"rate"``: the place of the rate ``ref`` among the model's rates;
+    - ``"count"``: ``ref(params)``, a size (e.g. the number of track paths).
+    """
+
+    name: str
+    kind: str
+    ref: str | Callable
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("state", "section", "rate", "count"):
+            raise ValueError(f"slot {self.name!r}: unknown kind {self.kind!r}")
+
+
+@dataclass(frozen=True)
 class Component:
     """A part of the model and what it declares (its kernel functions live in its module).
 
@@ -77,14 +109,21 @@ class Component:
     states : callable(params) -> tuple of State
         The states it adds, in order.
     signals : callable(params) -> tuple of str
-        Signals whose first harmonic and largest magnitude the cycle integrates (q_i1, x_d).
+        States whose first harmonic and largest magnitude the cycle integrates (q_j, x_d).
     losses : tuple of str
-        Its dissipation rates (integrated over the cycle: the energy balance).
-    pack : callable(params, system) -> list of (int, numpy.ndarray)
-        Its sections of the float table ``c`` (SI), each with the ``IC_*`` slot that receives
-        the section's offset.
-    loss_slot : int or None
-        The ``IC_L_*`` slot that receives its loss rate's place among the losses.
+        Its dissipation rates [W] (integrated over the cycle: the energy balance).
+    means : tuple of str
+        Rates that are not losses, integrated for their cycle mean (the gas model's free air).
+    slots : tuple of Slot
+        Its entries of ``ic`` (read by its kernel functions through :meth:`slot`).
+    pack : callable(params, system) -> dict of str to numpy.ndarray, optional
+        Its float sections (SI), by the name its ``section`` slots give.
+    phases : tuple of (str, callable)
+        Its kernel functions by phase of the right-hand side (:mod:`.rhs` lists the phases
+        and the arguments each receives).
+    optional : bool
+        Whether a parameter set may lack it (the compiled kernel is specialized for each
+        combination of optional components).
     active : callable(params) -> bool
         Whether a parameter set has it.
     """
@@ -93,9 +132,33 @@ class Component:
     states: Callable = lambda params: ()
     signals: Callable = lambda params: ()
     losses: tuple[str, ...] = ()
+    means: tuple[str, ...] = ()
+    slots: tuple[Slot, ...] = ()
     pack: Callable | None = None
-    loss_slot: int | None = None
+    phases: tuple[tuple[str, Callable], ...] = ()
+    optional: bool = False
     active: Callable = lambda params: True
+
+    def __post_init__(self) -> None:
+        for s in self.slots:
+            _ALLOCATED.setdefault((self.name, s.name), len(FRAMEWORK_SLOTS) + len(_ALLOCATED))
+
+    @property
+    def rates(self) -> tuple[str, ...]:
+        """Its integrated rates, losses first (their order among the model's rates)."""
+        return (*self.losses, *self.means)
+
+    def slot(self, name: str) -> int:
+        """The entry of ``ic`` that holds the slot ``name`` (a constant for the kernel)."""
+        try:
+            return _ALLOCATED[(self.name, name)]
+        except KeyError:
+            raise KeyError(f"component {self.name!r} declares no slot {name!r}") from None
+
+
+def slot_count() -> int:
+    """Entries of ``ic`` before the harmonic table: the framework's and every declared slot."""
+    return len(FRAMEWORK_SLOTS) + len(_ALLOCATED)
 
 
 @dataclass(frozen=True)
@@ -107,26 +170,31 @@ class Layout:
     components : tuple of str
         The components, in the order they are laid out.
     key : tuple
-        The combination the compiled kernel is specialized for (see :mod:`.jit`).
+        The combination the compiled kernel is specialized for (see :mod:`.jit`): one flag
+        per optional component.
     states : tuple of State
     signals : tuple of str
         Harmonic signals (their first harmonics are integrated; |signal| max is tracked).
+    rates : tuple of str
+        Integrated rates, in the order of the quadratures (each component's losses, then its
+        means).
     losses : tuple of str
-        Dissipation rates, in the order of the quadratures.
+        The rates that are dissipation rates.
     index : dict
         State name → slot.
     ic : numpy.ndarray of int64
-        The integer table of the kernel (``IC_*``).
+        The integer table of the kernel.
     """
 
     components: tuple[str, ...]
     key: tuple
     states: tuple[State, ...]
     signals: tuple[str, ...]
+    rates: tuple[str, ...]
     losses: tuple[str, ...]
     index: dict[str, int]
     ic: np.ndarray
-    sections: dict[str, tuple[int, int]] = field(default_factory=dict)
+    flow_slots: slice = field(default_factory=lambda: slice(0, 0))
     _quads: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -137,6 +205,11 @@ class Layout:
     def state_names(self) -> tuple[str, ...]:
         return tuple(s.name for s in self.states)
 
+    @property
+    def means(self) -> tuple[str, ...]:
+        """The rates integrated for their cycle mean, not dissipated."""
+        return tuple(r for r in self.rates if r not in self.losses)
+
     def slot(self, name: str) -> int:
         """The slot of a state, e.g. ``"V"``, ``"q_i2"``, ``"x_d"``."""
         try:
@@ -146,14 +219,22 @@ class Layout:
                 f"the model has no state {name!r}; its states are {', '.join(self.index)}"
             ) from None
 
+    def rate(self, name: str) -> int:
+        """The place of a rate (a loss or a mean) among the integrated rates."""
+        try:
+            return self.rates.index(name)
+        except ValueError:
+            raise KeyError(
+                f"the model has no rate {name!r}; its rates are {', '.join(self.rates)}"
+            ) from None
+
     def has(self, component: str) -> bool:
         return component in self.components
 
     @property
     def flows(self) -> slice:
         """The slots of the track-path flows q_j."""
-        i = int(self.ic[IC_IQ])
-        return slice(i, i + int(self.ic[IC_J]))
+        return self.flow_slots
 
     def scales(self, X: np.ndarray, omega: float, system) -> np.ndarray:
         """State scales per lane, shape (L, S) (each state's own ``scale``)."""
@@ -169,8 +250,8 @@ class Layout:
 
         ``F0``, ``Fsin``, ``Fcos`` (∫F_T, ∫F_T sin mθ, ∫F_T cos mθ dθ), then per harmonic signal
         ``<name>_sin`` and ``<name>_cos`` (∫ s sin θ dθ, ∫ s cos θ dθ; ``qsin``/``qcos`` are
-        the track flows' as slices), ``work`` (∮ F_T dx), then ``<loss>_loss`` per loss rate
-        [J], and ``size``.
+        the track flows' as slices), ``work`` (∮ F_T dx), then ``<rate>_rate`` per integrated
+        rate (a loss's: [J]), and ``size``.
         """
         got = self._quads.get(harmonics)
         if got is not None:
@@ -185,81 +266,14 @@ class Layout:
         for i, name in enumerate(self.signals):
             out[f"{name}_sin"] = base + 2 * i
             out[f"{name}_cos"] = base + 2 * i + 1
-        J = int(self.ic[IC_J])
-        out["qsin"] = slice(base, base + 2 * J, 2)
-        out["qcos"] = slice(base + 1, base + 1 + 2 * J, 2)
+        flows = [self.signals.index(s.name) for s in self.states[self.flows]]
+        first = flows[0] if flows else 0
+        out["qsin"] = slice(base + 2 * first, base + 2 * (first + len(flows)), 2)
+        out["qcos"] = slice(base + 2 * first + 1, base + 2 * (first + len(flows)) + 1, 2)
         base += 2 * len(self.signals)
         out["work"] = base
-        for i, name in enumerate(self.losses):
-            out[f"{name}_loss"] = base + 1 + i
-        out["size"] = base + 1 + len(self.losses)
+        for i, name in enumerate(self.rates):
+            out[f"{name}_rate"] = base + 1 + i
+        out["size"] = base + 1 + len(self.rates)
         self._quads[harmonics] = out  # (read only: the callers index it)
         return out
-
-
-def layout(params, system=None) -> Layout:
-    """The layout of the model a parameter set asks for (components in their fixed order).
-
-    ``system`` (a :class:`~.model.System`) supplies the numbers for the float sections; the
-    layout's slots do not depend on them.
-    """
-    from .components import COMPONENTS
-
-    chosen = [comp for comp in COMPONENTS if comp.active(params)]
-    states: list[State] = []
-    signals: list[str] = []
-    losses: list[str] = []
-    ic = np.full(IC_SIZE, -1, np.int64)
-    for comp in chosen:
-        states.extend(comp.states(params))
-        signals.extend(comp.signals(params))
-        if comp.loss_slot is not None:
-            ic[comp.loss_slot] = len(losses)
-        losses.extend(comp.losses)
-    index = {s.name: i for i, s in enumerate(states)}
-    if len(signals) > IC_SIZE - IC_HTAB:
-        raise ValueError(f"at most {IC_SIZE - IC_HTAB} harmonic signals, got {len(signals)}")
-    for i, name in enumerate(signals):
-        ic[IC_HTAB + i] = index[name]
-    ic[IC_S], ic[IC_NH], ic[IC_NL] = len(states), len(signals), len(losses)
-    ic[IC_J] = len(params.track)
-    ic[IC_IV] = index["V"]
-    ic[IC_IQ] = index["q_i1"]
-    ic[IC_IXD] = index.get("x_d", -1)
-    ic[IC_IN] = index.get("dn", -1)
-    names = tuple(c.name for c in chosen)
-    key = tuple(int(c.name in names) for c in COMPONENTS if c.name in OPTIONAL)
-    return Layout(names, key, tuple(states), tuple(signals), tuple(losses), index, ic)
-
-
-#: The optional components, in the order of the kernel's specialization key.
-OPTIONAL = ("decoupler", "gas")
-
-
-def pack_constants(params, system, lay: Layout) -> tuple[np.ndarray, np.ndarray]:
-    """The float table ``c`` (head, then each component's section) and ``ic`` with the
-    sections' offsets filled in."""
-    from .components import COMPONENTS
-
-    head = np.empty(C_HEAD)
-    head[C_AP] = system.piston_area_m2
-    head[C_KR] = system.k_r_N_m
-    head[C_BR] = system.b_r_N_s_m
-    head[C_PATM] = system.p_atm_pa
-    head[C_PBAR] = system.p_bar_pa
-    head[C_V1B] = system.V1_bar_m3
-    head[C_V2B] = system.V2_bar_m3
-    head[C_AIR] = system.air_m3
-    head[C_W] = system.omega
-    parts = [head]
-    ic = lay.ic.copy()
-    offset = C_HEAD
-    for comp in COMPONENTS:
-        if comp.name not in lay.components or comp.pack is None:
-            continue
-        for slot, arr in comp.pack(params, system):
-            arr = np.asarray(arr, float)
-            ic[slot] = offset
-            parts.append(arr)
-            offset += arr.size
-    return np.concatenate(parts), ic

@@ -165,7 +165,7 @@ def steady_state(
         X_d_m=float(sol.amplitude_of("x_d")[0]) if has_dec else None,
         x_d=arr.x_d,
         gas_loss_J=float(sol.loss_J("gas")[0]) if has_gas else 0.0,
-        gas_mean_m3=float(sol.gas_mean_m3()[0]) if has_gas else None,
+        gas_mean_m3=float(sol.mean_of("free_air")[0]) if has_gas else None,
         gas=arr.gas,
         _resample=resample,
     )

@@ -11,8 +11,9 @@ from test_spec import _fd_jacobian
 from hydromount import laws, laws_gas
 from hydromount.datasets import load_params
 from hydromount.simulate import steady_state, sweep
+from hydromount.simulate.assemble import layout
 from hydromount.simulate.model import evaluate, system
-from hydromount.simulate.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2, layout
+from hydromount.simulate.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 
 GAS = "kim-singh-1993-N-gas"
 OFF = {
@@ -30,7 +31,9 @@ def gas_set():
 def test_layout_adds_the_free_air(gas_set):
     lay = layout(gas_set)
     assert lay.state_names == ("V", "q_i1", "q_i2", "dn")
-    assert lay.losses[-2:] == ("gas", "gas_volume")
+    assert lay.losses[-1] == "gas"
+    assert lay.rates[-2:] == ("gas", "free_air")  # n's integral, for its mean: not a loss
+    assert lay.means == ("free_air",)
     assert lay.key != layout(load_params("kim-singh-1993-N")).key  # compiled apart
 
 

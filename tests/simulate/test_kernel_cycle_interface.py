@@ -107,8 +107,8 @@ def test_named_quadratures_are_the_integrals_of_the_samples(damped, sampled):
             assert q[ql["qcos"]][j] == q[ql[f"q_i{j + 1}_cos"]]
         work = _trap(F * xd / s.omega, theta)  # ∮ F_T dx = ∫ F_T ẋ dθ/ω
         assert_allclose(q[ql["work"]], work, rtol=1e-4)
-        assert_allclose(q[ql["track_loss"]], _trap(loss / s.omega, theta), rtol=1e-4)
-        assert_allclose(q[ql["rubber_loss"]], _trap(rub / s.omega, theta), rtol=1e-4)
+        assert_allclose(q[ql["track_rate"]], _trap(loss / s.omega, theta), rtol=1e-4)
+        assert_allclose(q[ql["rubber_rate"]], _trap(rub / s.omega, theta), rtol=1e-4)
         # the samples' signals are the laws at the sampled states (REC_* columns)
         assert_allclose(rec[:, 3 + kernel.REC_P1], p1, rtol=1e-12)
         assert_allclose(rec[:, 3 + kernel.REC_P2], p2, rtol=1e-12)

@@ -28,7 +28,7 @@ from hydromount.simulate.model import (
     transmitted_force,
     upper_pressure,
 )
-from hydromount.simulate.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B, C_W
+from hydromount.simulate.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B
 
 # rounding only: the same formulas evaluated in another order (relative 1e-12 of each value)
 RT = 1e-12
@@ -86,8 +86,7 @@ def test_system_carries_the_parameter_set_in_si(mixed):
     assert s.n_states == 3
     # the float table's head: the kernel reads these slots
     head = {C_AP: 5.027e-3, C_KR: s.k_r_N_m, C_BR: s.b_r_N_s_m, C_PATM: 101_325.0,
-            C_PBAR: eq.p_pa, C_V1B: eq.V1_m3, C_V2B: eq.V2_m3, C_AIR: 0.025e-6,
-            C_W: 2 * np.pi * 10}  # fmt: skip
+            C_PBAR: eq.p_pa, C_V1B: eq.V1_m3, C_V2B: eq.V2_m3, C_AIR: 0.025e-6}  # fmt: skip
     for slot, value in head.items():
         assert_allclose(s.c[slot], value, rtol=RT, err_msg=f"c[{slot}]")
     assert s.layout.state_names == ("V", "q_i1", "q_i2")

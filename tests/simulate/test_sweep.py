@@ -7,7 +7,7 @@ import pytest
 
 from hydromount.datasets.sweepfile import SWEEP_COLUMNS, read_sweep
 from hydromount.errors import RangeWarning
-from hydromount.simulate import kernel_dopri, plot_sweeps, steady_state, sweep
+from hydromount.simulate import kernelfn, plot_sweeps, steady_state, sweep
 
 F_FIG10 = np.arange(4.0, 31.0, 1.0)
 
@@ -53,7 +53,7 @@ def test_csv_and_plot(params_n, tmp_path):
     assert plot_sweeps([r, r], tmp_path / "k.png", labels=["a", "b"]).exists()
 
 
-@pytest.mark.skipif(not kernel_dopri.HAVE_NUMBA, reason="numba not installed")
+@pytest.mark.skipif(not kernelfn.HAVE_NUMBA, reason="numba not installed")
 def test_numba_and_python_paths_agree(params_n):
     # the same function compiled and interpreted: same step sequence, same numbers
     a = steady_state(params_n, 45.0, 0.3e-3, backend="numba", samples_per_cycle=32)
@@ -72,4 +72,4 @@ def test_backend_switch(monkeypatch):
     monkeypatch.setenv("HYDROMOUNT_NO_NUMBA", "1")
     assert default_backend() == "python"
     monkeypatch.setenv("HYDROMOUNT_NO_NUMBA", "0")
-    assert default_backend() == ("numba" if kernel_dopri.HAVE_NUMBA else "python")
+    assert default_backend() == ("numba" if kernelfn.HAVE_NUMBA else "python")

@@ -6,20 +6,23 @@ x + δ for x < −δ, else 0:
     V1 += A_d x_d,   V2 −= A_d x_d
     m_d dv_d/dt = A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz(x_d)
 
-Loss rate b_d v_d² (the centring spring and the stops are elastic).  Section of ``c``:
-``[A_d, m_d, b_d, k_d, k_s, δ, 1/m_d]`` (SI).
+Loss rate b_d v_d² (the centring spring and the stops are elastic).  Section ``plate`` of
+``c``: ``[A_d, 1/m_d, b_d, k_d, k_s, δ]`` (SI).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..jit import kernel_function
-from ..spec import IC_DEC, IC_IXD, IC_L_DEC, SIG_HEAD, Component, State
+from ..kernelfn import kernel_function
+from ..spec import SIG_HEAD, Component, Slot, State
 
-__all__ = ["COMPONENT", "decoupler_terms", "decoupler_volumes", "stop_travel"]
+__all__ = ["COMPONENT", "decoupler_rows", "decoupler_volumes", "stop_travel"]
 
-D_AREA, D_MASS, D_DAMP, D_STIFF, D_STOP, D_GAP, D_PER_MASS = range(7)
+#: The section's entries.
+PLATE = ("area_m2", "per_mass_1_kg", "damping_N_s_m", "stiffness_N_m", "stop_stiffness_N_m",
+         "gap_m")  # fmt: skip
+D_AREA, D_PER_MASS, D_DAMP, D_STIFF, D_STOP, D_GAP = range(len(PLATE))
 
 
 @kernel_function
@@ -36,10 +39,11 @@ def stop_travel(xp, gap):
 
 
 @kernel_function
-def decoupler_volumes(V1, V2, y, c, ic, J, jac, r_v1, r_v2):
-    """V1 + A_d x_d and V2 − A_d x_d; with ``jac`` their gradients' x_d column."""
-    i = ic[IC_IXD]
-    a_d = c[ic[IC_DEC] + D_AREA]
+def decoupler_volumes(V1, V2, x, y, c, ic, J, jac, r_v1, r_v2, col_x):
+    """Phase ``volumes``: V1 + A_d x_d and V2 − A_d x_d; with ``jac`` their gradients' x_d
+    column."""
+    i = ic[X_D]
+    a_d = c[ic[SECTION] + D_AREA]
     if jac:
         J[r_v1, i] += a_d
         J[r_v2, i] -= a_d
@@ -47,11 +51,11 @@ def decoupler_volumes(V1, V2, y, c, ic, J, jac, r_v1, r_v2):
 
 
 @kernel_function
-def decoupler_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
-    """f_xd = v_d and f_vd = (A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz)/m_d; their rows of
-    J; the loss rate b_d v_d² into ``sig``."""
-    i = ic[IC_IXD]
-    o = ic[IC_DEC]
+def decoupler_rows(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
+    """Phase ``rows``: f_xd = v_d and f_vd = (A_d (p2 − p1) − b_d v_d − k_d x_d − k_s dz)/m_d;
+    their rows of J; the loss rate b_d v_d² into ``sig``."""
+    i = ic[X_D]
+    o = ic[SECTION]
     a_d, per_m, b_d = c[o + D_AREA], c[o + D_PER_MASS], c[o + D_DAMP]  # (1/m_d: a product
     k_d, k_s = c[o + D_STIFF], c[o + D_STOP]  # costs ~1/4 of a division)
     xp = y[i]
@@ -59,7 +63,7 @@ def decoupler_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
     dz, ddz = stop_travel(xp, c[o + D_GAP])
     f[i] = vd
     f[i + 1] = (a_d * dp - b_d * vd - k_d * xp - k_s * dz) * per_m
-    sig[SIG_HEAD + ic[IC_L_DEC]] = b_d * vd * vd
+    sig[SIG_HEAD + ic[LOSS]] = b_d * vd * vd
     if jac:
         for col in range(ncol):
             J[i, col] = 0.0
@@ -83,15 +87,14 @@ def _states(params):
 
 def _pack(params, system):
     d = params.decoupler
-    sec = np.empty(7)
+    sec = np.empty(len(PLATE))
     sec[D_AREA] = d.area_m2
-    sec[D_MASS] = d.mass_kg
+    sec[D_PER_MASS] = 1.0 / d.mass_kg
     sec[D_DAMP] = d.damping_N_s_m
     sec[D_STIFF] = d.stiffness_N_m
     sec[D_STOP] = d.stop_stiffness_N_m
     sec[D_GAP] = d.gap_m
-    sec[D_PER_MASS] = 1.0 / d.mass_kg
-    return [(IC_DEC, sec)]
+    return {"plate": sec}
 
 
 COMPONENT = Component(
@@ -99,7 +102,14 @@ COMPONENT = Component(
     states=_states,
     signals=lambda params: ("x_d",),
     losses=("decoupler",),
+    slots=(
+        Slot("x_d", "state", "x_d"),
+        Slot("plate", "section", "plate"),
+        Slot("loss", "rate", "decoupler"),
+    ),
     pack=_pack,
-    loss_slot=IC_L_DEC,
+    phases=(("volumes", decoupler_volumes), ("rows", decoupler_rows)),
+    optional=True,
     active=lambda params: getattr(params, "decoupler", None) is not None,
 )
+X_D, SECTION, LOSS = (COMPONENT.slot(n) for n in ("x_d", "plate", "loss"))

@@ -8,10 +8,10 @@ the consistent relation of :mod:`hydromount.laws_gas`, solved for p1 by Newton's
     dn/dt = D / τ,  D = N − n − V_l Ba p1 / p_atm,  τ = τ_r (D > 0), τ_a (D ≤ 0); 0 at n = 0, D ≤ 0
 
 Loss rate −p_atm ln(p1 / p_atm) dn/dt: with it the energy balance closes (∮ p1 dV1 =
-p_atm ∮ n d ln p1 over a cycle; the wall and the vapour volume store no energy).  A second
-integrated rate, ``gas_volume``, is n itself (not a loss): ∫ n dt gives the cycle's mean free
-air.  Section of ``c``: ``[V_l Ba / p_atm (m^3/Pa), N (m^3), 1/τ_r, 1/τ_a (1/s), p_v (Pa),
-V0 (cc)]``, V0 the volume where Eq. (15)'s rising branch crosses p_atm.
+p_atm ∮ n d ln p1 over a cycle; the wall and the vapour volume store no energy).  A mean,
+``free_air``, is n itself (not a loss): ∫ n dt gives the cycle's mean free air.  Section
+``air`` of ``c``: ``[V_l Ba / p_atm (m^3/Pa), N (m^3), 1/τ_r, 1/τ_a (1/s), p_v (Pa), V0
+(cc)]``, V0 the volume where Eq. (15)'s rising branch crosses p_atm.
 """
 
 from __future__ import annotations
@@ -21,11 +21,11 @@ import math
 import numpy as np
 
 from ... import laws_gas
-from ..jit import kernel_function
-from ..spec import C_AIR, C_PATM, IC_GAS, IC_IN, IC_L_GAS, IC_UPPER, SIG_HEAD, Component, State
-from .chambers import CC, chamber_series
+from ..kernelfn import kernel_function
+from ..spec import C_AIR, C_PATM, SIG_HEAD, Component, Slot, State
+from .chambers import CC, UPPER, chamber_series
 
-__all__ = ["COMPONENT", "gas_pressure", "gas_terms"]
+__all__ = ["COMPONENT", "gas_law", "gas_pressure", "gas_rows"]
 
 G_VLBA, G_TOTAL, G_RELEASE, G_ABSORB, G_PV, G_V0 = range(6)
 #: Most Newton iterations of the chamber law (it converges in 3–6 from the upper bracket).
@@ -36,10 +36,10 @@ _NEWTON = 60
 def gas_pressure(V1, y, c, ic):
     """p1 [Pa] from V1 and n (the consistent law, then the floor), dp1/dV1 and dp1/dn
     [Pa/m^3] (zero on the floor)."""
-    o = ic[IC_GAS]
-    u = ic[IC_UPPER]
+    o = ic[SECTION]
+    u = ic[UPPER]
     p_atm = c[C_PATM]
-    n = (c[C_AIR] + y[ic[IC_IN]]) / CC
+    n = (c[C_AIR] + y[ic[DN]]) / CC
     n = max(n, 0.0)
     t = (V1 - c[C_AIR]) / CC
     v0 = c[o + G_V0]
@@ -80,11 +80,23 @@ def gas_pressure(V1, y, c, ic):
 
 
 @kernel_function
-def gas_terms(p1, y, c, ic, f, J, jac, sig, r_p1, ncol):
-    """dn/dt = D/τ and its row of J (from the row of p1, row ``r_p1``); the loss rate
-    −p_atm ln(p1/p_atm) dn/dt into ``sig``."""
-    i = ic[IC_IN]
-    o = ic[IC_GAS]
+def gas_law(V1, y, c, ic, J, jac, r_p1, r_v1, ncol):
+    """Phase ``upper_law`` (in place of the chambers'): p1 [Pa] from V1 and n, floored at
+    p_v; with ``jac`` its gradient into row ``r_p1`` (from V1's, row ``r_v1``, and n's)."""
+    p1, s1, s_n = gas_pressure(V1, y, c, ic)
+    if jac:
+        for col in range(ncol):
+            J[r_p1, col] = s1 * J[r_v1, col]
+        J[r_p1, ic[DN]] += s_n
+    return p1
+
+
+@kernel_function
+def gas_rows(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
+    """Phase ``rows``: dn/dt = D/τ and its row of J (from the row of p1, row ``r_p1``); the
+    loss rate −p_atm ln(p1/p_atm) dn/dt and n (for its mean) into ``sig``."""
+    i = ic[DN]
+    o = ic[SECTION]
     n = c[C_AIR] + y[i]
     d = c[o + G_TOTAL] - n - c[o + G_VLBA] * p1
     if d > 0.0:
@@ -98,8 +110,8 @@ def gas_terms(p1, y, c, ic, f, J, jac, sig, r_p1, ncol):
     loss = 0.0
     if rate != 0.0:
         loss = -c[C_PATM] * math.log(max(p1, 1e-300) / c[C_PATM]) * rate
-    sig[SIG_HEAD + ic[IC_L_GAS]] = loss
-    sig[SIG_HEAD + ic[IC_L_GAS] + 1] = n  # not a loss: ∫ n dt, for the cycle's mean free air
+    sig[SIG_HEAD + ic[LOSS]] = loss
+    sig[SIG_HEAD + ic[FREE_AIR]] = n  # not a loss: ∫ n dt, for the cycle's mean free air
     if jac:
         for col in range(ncol):
             J[i, col] = -inv * c[o + G_VLBA] * J[r_p1, col]
@@ -126,14 +138,23 @@ def _pack(params, system):
     sec[G_ABSORB] = 1.0 / gas.absorption_time_s
     sec[G_PV] = gas.vapour_pressure_pa
     sec[G_V0] = laws_gas.wall_onset(up.exponents, up.coefficients_kPa) / CC
-    return [(IC_GAS, sec)]
+    return {"air": sec}
 
 
 COMPONENT = Component(
     name="gas",
     states=_states,
-    losses=("gas", "gas_volume"),  # the second integrates n itself (the mean, not a loss)
+    losses=("gas",),
+    means=("free_air",),
+    slots=(
+        Slot("dn", "state", "dn"),
+        Slot("air", "section", "air"),
+        Slot("loss", "rate", "gas"),
+        Slot("free_air", "rate", "free_air"),
+    ),
     pack=_pack,
-    loss_slot=IC_L_GAS,
+    phases=(("upper_law", gas_law), ("rows", gas_rows)),
+    optional=True,
     active=lambda params: params.upper_chamber.gas is not None,
 )
+DN, SECTION, LOSS, FREE_AIR = (COMPONENT.slot(n) for n in ("dn", "air", "loss", "free_air"))

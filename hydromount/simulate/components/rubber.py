@@ -7,10 +7,10 @@ Loss rate b_r ẋ².  k_r and b_r are taken at the excitation frequency (the hea
 
 from __future__ import annotations
 
-from ..jit import kernel_function
-from ..spec import C_AP, C_BR, C_KR, C_PBAR, IC_L_RUBBER, SIG_HEAD, Component
+from ..kernelfn import kernel_function
+from ..spec import C_AP, C_BR, C_KR, C_PBAR, SIG_HEAD, Component, Slot
 
-__all__ = ["COMPONENT", "rubber_terms", "transmitted_force"]
+__all__ = ["COMPONENT", "rubber_force", "transmitted_force"]
 
 
 @kernel_function
@@ -20,16 +20,23 @@ def transmitted_force(x, xd, p1, c):
 
 
 @kernel_function
-def rubber_terms(x, xd, p1, c, ic, J, jac, sig, r_f, r_p1, ncol):
-    """F_T; with ``jac`` its gradient into row ``r_f`` (states, then x, ẋ in the last two
-    columns); the loss rate b_r ẋ² into ``sig``."""
+def rubber_force(F, x, xd, p1, y, c, ic, J, jac, sig, r_f, r_p1, ncol):
+    """Phase ``force``: F_T (Eq. 14; the first contribution, so ``F`` is not read); with
+    ``jac`` its gradient into row ``r_f`` (states, then x, ẋ in the last two columns); the loss
+    rate b_r ẋ² into ``sig``."""
     if jac:
         for col in range(ncol):
             J[r_f, col] = -c[C_AP] * J[r_p1, col]
         J[r_f, ncol - 2] += c[C_KR]
         J[r_f, ncol - 1] += c[C_BR]
-    sig[SIG_HEAD + ic[IC_L_RUBBER]] = c[C_BR] * xd * xd
+    sig[SIG_HEAD + ic[LOSS]] = c[C_BR] * xd * xd
     return transmitted_force(x, xd, p1, c)
 
 
-COMPONENT = Component(name="rubber", losses=("rubber",), loss_slot=IC_L_RUBBER)
+COMPONENT = Component(
+    name="rubber",
+    losses=("rubber",),
+    slots=(Slot("loss", "rate", "rubber"),),
+    phases=(("force", rubber_force),),
+)
+LOSS = COMPONENT.slot("loss")

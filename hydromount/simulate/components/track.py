@@ -4,17 +4,21 @@
     I_j dq_j/dt = p2 − p1 − Δp_j(q_j)                 (Eqs. 19–20), I_j = ρ l_j / A_j (Eq. 21)
     Δp_j(q) = a_j q + k_j sign(q) |q|^n_j             (Table 1 for a = 0, n = 2)
 
-Loss rate Σ_j q_j Δp_j(q_j).  Section of ``c``: ``[I_j, a_j, k_j, n_j, 1 / I_j]`` per path.
+Loss rate Σ_j q_j Δp_j(q_j).  Section ``paths`` of ``c``: ``[a_j, k_j, n_j, 1 / I_j]`` per
+path.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..jit import kernel_function
-from ..spec import IC_IQ, IC_IV, IC_J, IC_L_TRACK, IC_TRACK, SIG_HEAD, Component, State
+from ..kernelfn import kernel_function
+from ..spec import SIG_HEAD, Component, Slot, State
 
-__all__ = ["COMPONENT", "path_drop", "track_terms"]
+__all__ = ["COMPONENT", "path_drop", "track_rows"]
+
+#: Numbers per path in the section.
+_PER_PATH = 4
 
 
 @kernel_function
@@ -30,18 +34,19 @@ def path_drop(q, a, k, n):
 
 
 @kernel_function
-def track_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
-    """f_V = Σ q_j and f_qj = (p2 − p1 − Δp_j)/I_j; their rows of J from the pressures'
-    gradients (rows ``r_p1``, ``r_p2``); the loss rate Σ q_j Δp_j into ``sig``."""
-    iv = ic[IC_IV]
-    iq = ic[IC_IQ]
-    o = ic[IC_TRACK]
+def track_rows(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
+    """Phase ``rows``: f_V = Σ q_j and f_qj = (p2 − p1 − Δp_j)/I_j; their rows of J from the
+    pressures' gradients (rows ``r_p1``, ``r_p2``); the loss rate Σ q_j Δp_j into ``sig``."""
+    iv = ic[V_SLOT]
+    iq = ic[Q_SLOT]
+    o = ic[PATHS]
     qsum = 0.0
     loss = 0.0
-    for j in range(ic[IC_J]):
+    for j in range(ic[N_PATHS]):
         q = y[iq + j]
-        per_inert = c[o + 5 * j + 4]  # 1 / I_j (a product costs ~1/4 of a division)
-        drop, slope = path_drop(q, c[o + 5 * j + 1], c[o + 5 * j + 2], c[o + 5 * j + 3])
+        base = o + _PER_PATH * j
+        per_inert = c[base + 3]  # 1 / I_j (a product costs ~1/4 of a division)
+        drop, slope = path_drop(q, c[base], c[base + 1], c[base + 2])
         qsum += q
         loss += q * drop
         f[iq + j] = (dp - drop) * per_inert
@@ -51,7 +56,7 @@ def track_terms(dp, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
             J[iq + j, iq + j] -= slope * per_inert
             J[iv, iq + j] = 1.0
     f[iv] = qsum
-    sig[SIG_HEAD + ic[IC_L_TRACK]] = loss
+    sig[SIG_HEAD + ic[LOSS]] = loss
 
 
 def _states(params):
@@ -68,9 +73,8 @@ def _states(params):
 
 def _pack(params, system):
     inertance = np.asarray(system.inertance, float)
-    sec = np.column_stack([inertance, system.track_a, system.track_k, system.track_n,
-                           1.0 / inertance])  # fmt: skip
-    return [(IC_TRACK, sec.ravel())]
+    sec = np.column_stack([system.track_a, system.track_k, system.track_n, 1.0 / inertance])
+    return {"paths": sec.ravel()}
 
 
 COMPONENT = Component(
@@ -78,6 +82,16 @@ COMPONENT = Component(
     states=_states,
     signals=lambda params: tuple(f"q_i{j + 1}" for j in range(len(params.track))),
     losses=("track",),
+    slots=(
+        Slot("V", "state", "V"),
+        Slot("q", "state", "q_i1"),
+        Slot("paths", "section", "paths"),
+        Slot("n_paths", "count", lambda params: len(params.track)),
+        Slot("loss", "rate", "track"),
+    ),
     pack=_pack,
-    loss_slot=IC_L_TRACK,
+    phases=(("rows", track_rows),),
+)
+V_SLOT, Q_SLOT, PATHS, N_PATHS, LOSS = (
+    COMPONENT.slot(n) for n in ("V", "q", "paths", "n_paths", "loss")
 )

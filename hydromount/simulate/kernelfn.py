@@ -1,0 +1,45 @@
+"""The registry of kernel functions: the scalar functions numba compiles into the model.
+
+A kernel function is a plain Python function of scalars and arrays marked with
+:func:`kernel_function`; the component modules, the cycle integrator and the periodic solver
+mark theirs.  :mod:`.jit` compiles every registered function for the ``numba`` backend (the
+``python`` backend runs the very same functions interpreted) and hashes the files they live
+in, so that a changed source is never served from numba's cache.  This module imports nothing
+of the simulator: everything that declares a kernel function imports it, and it imports none
+of them.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import types
+from pathlib import Path
+
+__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "kernel_function", "registered", "source_files"]
+
+_REGISTRY: dict[str, types.FunctionType] = {}
+
+HAVE_NUMBA = importlib.util.find_spec("numba") is not None
+NUMBA_ERROR = None if HAVE_NUMBA else "No module named 'numba'"
+
+
+def kernel_function(fn):
+    """Mark a scalar function as part of the compiled model (its name must be unique)."""
+    name = fn.__name__
+    if name in _REGISTRY and _REGISTRY[name] is not fn:
+        other = _REGISTRY[name]
+        if (other.__module__, other.__qualname__) != (fn.__module__, fn.__qualname__):
+            raise ValueError(f"two kernel functions are named {name!r}")
+    _REGISTRY[name] = fn
+    return fn
+
+
+def registered() -> dict[str, types.FunctionType]:
+    """Every kernel function by name (a copy)."""
+    return dict(_REGISTRY)
+
+
+def source_files() -> list[Path]:
+    """The files that define a registered kernel function, sorted."""
+    return sorted({Path(inspect.getsourcefile(fn)).resolve() for fn in _REGISTRY.values()})
