@@ -21,14 +21,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import laws
 from ._tables import Section, drop_none, listify
+from .components import sections as component_sections
+from .components.gas import PARAMS as GAS_SECTION
+from .components.gas import GasParams
 from .errors import InputError
-from .params_decoupler import Decoupler
-from .params_gas import GasParams
 
 __all__ = [
     "SCHEMA",
     "Chamber",
-    "Decoupler",
     "EquilibriumOverride",
     "Fluid",
     "MountParams",
@@ -84,7 +84,7 @@ class Chamber:
     trapped_air_cc: float | None = None
     stderr_kPa: tuple[float, ...] | None = None
     covariance_kPa2: tuple[tuple[float, ...], ...] | None = None
-    gas: GasParams | None = None  # [upper_chamber.gas] (hydromount.params_gas)
+    gas: GasParams | None = None  # [upper_chamber.gas] (hydromount.components.gas)
 
     @classmethod
     def from_dict(cls, d: Any, file: str | None = None, prefix: str = "chamber") -> Chamber:
@@ -110,7 +110,7 @@ class Chamber:
                 )
             cov = tuple(tuple(float(x) for x in row) for row in arr)
         gas = s.raw("gas", required=False)
-        gas = None if gas is None else GasParams.from_dict(gas, file, f"{prefix}.gas")
+        gas = None if gas is None else GAS_SECTION.read(gas, file, f"{prefix}.gas")
         s.done()
         return cls(exps, coefs, (vr[0], vr[1]), air, se, cov, gas)
 
@@ -412,9 +412,13 @@ _SECTIONS = (
     "rubber",
     "operating",
     "equilibrium",
-    "decoupler",
     "provenance",
-)
+)  # and the components' own top-level sections (``MountParams.sections``)
+
+
+def _top_sections():
+    """The top-level parameter sections the components declare (``[decoupler]``, …)."""
+    return [sec for sec in component_sections() if "." not in sec.path]
 
 
 @dataclass(frozen=True)
@@ -434,7 +438,9 @@ class MountParams:
     equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
-    decoupler: Decoupler | None = None  # optional [decoupler] (DESIGN.md, Model extensions)
+    #: The components' own top-level sections present in the file, as (path, values) pairs in
+    #: the components' order (``[decoupler]``: hydromount.components.decoupler).
+    sections: tuple[tuple[str, Any], ...] = ()
     #: The file it was read from, for errors found later (e.g. by the equilibrium).
     file: str | None = field(default=None, compare=False, repr=False)
 
@@ -485,14 +491,26 @@ class MountParams:
         equilibrium = (
             EquilibriumOverride() if eq_raw is None else EquilibriumOverride.from_dict(eq_raw, file)
         )
-        dec_raw = s.raw("decoupler", required=False)
-        decoupler = None if dec_raw is None else Decoupler.from_dict(dec_raw, file)
+        extra = []
+        for sec in _top_sections():
+            raw = s.raw(sec.path, required=False)
+            if raw is not None:
+                extra.append((sec.path, sec.read(raw, file)))
         prov = s.raw("provenance", required=False) or {}
         if not isinstance(prov, Mapping):
             raise s.error("provenance", "expected a table")
         s.done()
         out = cls(
-            fluid, upper, lower, paths, rubber, operating, equilibrium, dict(prov), name, decoupler
+            fluid,
+            upper,
+            lower,
+            paths,
+            rubber,
+            operating,
+            equilibrium,
+            dict(prov),
+            name,
+            tuple(extra),
         )
         object.__setattr__(out, "file", file)  # (frozen; not part of the set's identity)
         from .plausibility import check_params  # (plausibility reads MountParams' fields)
@@ -513,13 +531,24 @@ class MountParams:
         d["operating"] = self.operating.to_dict()
         if not self.equilibrium.is_empty:
             d["equilibrium"] = self.equilibrium.to_dict()
-        if self.decoupler is not None:
-            d["decoupler"] = self.decoupler.to_dict()
+        for path, values in self.sections:
+            d[path] = values.to_dict()
         if self.provenance:
             d["provenance"] = copy.deepcopy(dict(self.provenance))
         return d
 
     # ---- dotted paths: the names that `fit dynamic --free` and `sweep --uncertainty` use
+    def section(self, path: str) -> Any:
+        """A component's own section by its dotted path (``"decoupler"``,
+        ``"upper_chamber.gas"``), or None if the set has none."""
+        head, _, rest = path.partition(".")
+        if not rest:
+            return dict(self.sections).get(path)
+        node: Any = getattr(self, head, None)
+        for part in rest.split("."):
+            node = getattr(node, part, None)
+        return node
+
     def numeric_paths(self) -> list[str]:
         """Every dotted path to a numeric scalar entry (provenance excluded)."""
         out: list[str] = []

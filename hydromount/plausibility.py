@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from . import laws
+from .components import sections
 from .errors import InputError, RangeWarning
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -184,6 +185,14 @@ def check_params(params: MountParams, file: str | None = None) -> None:
             _check(v, "chamber_volume", at(f"equilibrium.{key}"), key[:2])
     if over.p_kPa is not None:
         _check(over.p_kPa, "static_pressure", at("equilibrium.p_kPa"), "p̄")
+    for section in sections():  # the components' own sections, as they declare them
+        values = params.section(section.path)
+        if values is None:
+            continue
+        for f, v in section.implausible(values):
+            shown = f"{v:.6g} {f.unit}".strip()
+            message = f"{f.symbol} = {shown} is not plausible; expected {f.plausible_text()}"
+            raise InputError(f"{message}: {f.why}", **at(f"{section.path}.{f.key}"))
 
 
 def _check_law(ch: Any, name: str, file: str | None) -> None:

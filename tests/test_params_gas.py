@@ -2,10 +2,10 @@
 
 import pytest
 
+from hydromount.components.gas import PARAMS as GAS_SECTION
 from hydromount.datasets import load_params, save_params
 from hydromount.errors import InputError
 from hydromount.params import MountParams
-from hydromount.params_gas import GAS_KEYS
 
 
 def test_builtin_gas_set_is_code_n_plus_the_design_values(tmp_path):
@@ -31,7 +31,7 @@ def test_builtin_gas_set_is_code_n_plus_the_design_values(tmp_path):
 def test_dotted_names_reach_the_gas_keys():
     p = load_params("kim-singh-1993-N-gas")
     names = p.numeric_paths()
-    for key in GAS_KEYS:
+    for key in GAS_SECTION.keys:
         assert f"upper_chamber.gas.{key}" in names
     q = p.with_values({"upper_chamber.gas.release_time_ms": 3.0})
     assert q.upper_chamber.gas.release_time_ms == 3.0

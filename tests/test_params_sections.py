@@ -429,9 +429,9 @@ def test_whole_set_round_trip_keeps_every_section(n_set, tmp_path):
     assert dict(q.provenance) == {}
     assert q.to_dict() == d
     dec = load_params("kim-singh-1993-N-decoupler")
-    assert dec.decoupler is not None
+    assert dec.section("decoupler") is not None
     assert MountParams.from_dict(dec.to_dict()) == dec
-    assert dec.to_dict()["decoupler"] == dec.decoupler.to_dict()
+    assert dec.to_dict()["decoupler"] == dec.section("decoupler").to_dict()
 
 
 def test_numeric_paths_of_code_n(n_set):

@@ -3,7 +3,7 @@
 Everything the co-simulation unit needs from :mod:`hydromount.simulate` goes through
 :class:`TimeStepper`: the static state (:func:`hydromount.simulate.equilibrium`), the model's
 numbers and its layout of named states (:func:`hydromount.simulate.model.system`,
-:mod:`hydromount.simulate.spec`), and the compiled right-hand side of the model specification
+:mod:`hydromount.simulate.assemble`), and the compiled right-hand side of the model specification
 (:mod:`hydromount.simulate.rhs`: the base model's Eqs. 14, 19–26 and whichever optional
 components the parameter set has, the decoupler and the gas model), which writes dy/dt and
 the signals p1, p2, V1, V2, F_T of each evaluation.  The outputs are those signals, so the
@@ -23,13 +23,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..components.spec import N_ROWS_EXTRA, SIG_F, SIG_HEAD, SIG_P1, SIG_V1, SIG_V2
 from ..errors import DomainError
 from ..params import MountParams
 from ..simulate import equilibrium
+from ..simulate.assemble import Layout
 from ..simulate.assemble import layout as model_layout
 from ..simulate.jit import build, default_backend
 from ..simulate.model import system
-from ..simulate.spec import N_ROWS_EXTRA, SIG_F, SIG_HEAD, SIG_P1, SIG_V1, SIG_V2, Layout
 
 __all__ = ["DEFAULT_RTOL", "Output", "TimeStepper", "outputs_of"]
 

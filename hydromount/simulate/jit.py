@@ -21,8 +21,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import assemble, components, kernel_dopri, march_kernel, periodic_kernel, rhs, spec
-from .kernelfn import HAVE_NUMBA, registered, source_files
+from .. import components
+from ..components import spec
+from ..components.kernelfn import HAVE_NUMBA, generation, registered, source_files
+from . import assemble, kernel_dopri, march_kernel, periodic_kernel, rhs
 
 __all__ = ["build", "default_backend", "source_hash"]
 
@@ -55,8 +57,13 @@ def _rebind(fn: types.FunctionType, namespace: dict, suffix: str = "") -> types.
     return out
 
 
-@functools.cache
 def _compiled_namespace() -> dict:
+    """Every registered kernel function compiled (lazily, at first call) by numba."""
+    return _compiled_for(generation())
+
+
+@functools.cache
+def _compiled_for(_generation: int) -> dict:
     """Every registered kernel function compiled (lazily, at first call) by numba."""
     numba, err = _numba()
     if numba is None:  # pragma: no cover
@@ -75,11 +82,16 @@ def _compiled_namespace() -> dict:
     return ns
 
 
-@functools.cache
 def source_hash() -> int:
     """A hash of the kernel's source files (part of the compiled functions' cache key): every
     file that defines a kernel function, and the framework's that write and compile them."""
+    return _hash_for(generation())
+
+
+@functools.cache
+def _hash_for(_generation: int) -> int:
     framework = [Path(m.__file__).resolve() for m in (assemble, components, rhs, spec)]
+    framework.append(Path(__file__).resolve().parents[1] / "components" / "kernelfn.py")
     files = sorted({*source_files(), *framework, Path(__file__).resolve()})
     h = hashlib.sha256()
     for f in files:
@@ -140,11 +152,11 @@ def build(key: tuple, backend: str) -> Kernel:
     """The right-hand side and the cycle integrator for a layout key, on a backend (built once,
     also when two sweep threads ask for it at the same time)."""
     with _BUILD_LOCK:
-        return _build(key, backend)
+        return _build(key, backend, generation())
 
 
 @functools.cache
-def _build(key: tuple, backend: str) -> Kernel:
+def _build(key: tuple, backend: str, _generation: int) -> Kernel:
     full = (*key, source_hash())
     tag = "_" + "".join(str(int(k)) for k in key)
     rhs_py = rhs.make_rhs(full)

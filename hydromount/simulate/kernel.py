@@ -1,6 +1,6 @@
 """One excitation cycle of the model in phase θ = ωt: the integrator's interface and backends.
 
-The state (its layout: :mod:`.spec`) is integrated over θ ∈ [0, 2π] by the adaptive
+The state (its layout: :mod:`.assemble`) is integrated over θ ∈ [0, 2π] by the adaptive
 Dormand–Prince 5(4) kernel of :mod:`.kernel_dopri`, augmented with quadratures that the same
 steps integrate, so that the Fourier filter of Eqs. (27)–(32) and the energy balance are exact
 to the integrator's own accuracy (no sampling error at the sharp features of the trapped-air
@@ -10,7 +10,7 @@ branch):
     ∫ s sin θ dθ,  ∫ s cos θ dθ  for each harmonic signal s (q_j, Eqs. 35–36; x_d)
     ∮ F_T dx,  and ∮ each component's loss rate dt (track, rubber, decoupler)
 
-(:meth:`~.spec.Layout.quad_layout` names them) and, on request, the variational equations
+(:meth:`~.assemble.Layout.quad_layout` names them) and, on request, the variational equations
 dΦ/dθ = J Φ / ω (the monodromy matrix for the Newton iteration, see :mod:`.periodic`).
 
 Backends: ``numba`` (compiled) and ``python`` (the same functions run by the interpreter, for
@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..components.kernelfn import HAVE_NUMBA, NUMBA_ERROR
 from .jit import build, default_backend
-from .kernelfn import HAVE_NUMBA, NUMBA_ERROR
 
 __all__ = [
     "BACKENDS",

@@ -20,8 +20,8 @@ import math
 
 import numpy as np
 
-from .kernelfn import kernel_function
-from .spec import (
+from ..components.kernelfn import kernel_function
+from ..components.spec import (
     IC_HTAB,
     IC_NH,
     IC_NL,

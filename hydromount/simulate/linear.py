@@ -26,10 +26,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ..components.spec import R_F
 from ..params import MountParams
 from .equilibrium import Equilibrium, equilibrium
 from .model import evaluate, lower_pressure, system, upper_pressure
-from .spec import R_F
 
 __all__ = ["linear_flows", "linear_response", "linear_stiffness", "track_resonance_hz"]
 

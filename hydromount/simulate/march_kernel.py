@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kernelfn import kernel_function
+from ..components.kernelfn import kernel_function
 
 __all__ = ["make_march", "predict_states"]
 

@@ -2,7 +2,7 @@
 
 The equations are written once, as the components' kernel functions (:mod:`.components`,
 composed by :mod:`.rhs`); this module packs a parameter set's numbers at one frequency into a
-:class:`System` (with its :class:`~.spec.Layout`) and wraps the compiled functions for use on
+:class:`System` (with its :class:`~.assemble.Layout`) and wraps the compiled functions for use on
 arrays.  The base model's states are V, the volume moved from the lower chamber (#2) to the
 upper chamber (#1) through the track, and the flows q_j of the track paths (positive #2 → #1);
 a decoupler adds x_d and ẋ_d.  The input is the stroke x(t) (up positive) and its velocity:
@@ -29,12 +29,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import laws
-from ..params import MountParams
-from .assemble import layout as make_layout
-from .assemble import pack_constants
-from .equilibrium import Equilibrium, equilibrium
-from .jit import build, default_backend
-from .spec import (
+from ..components.spec import (
     C_BR,
     C_KR,
     IC_NL,
@@ -46,8 +41,12 @@ from .spec import (
     SIG_P2,
     SIG_V1,
     SIG_V2,
-    Layout,
 )
+from ..params import MountParams
+from .assemble import Layout, pack_constants
+from .assemble import layout as make_layout
+from .equilibrium import Equilibrium, equilibrium
+from .jit import build, default_backend
 
 __all__ = [
     "Evaluation",
@@ -69,7 +68,7 @@ class System:
 
     Chamber laws are kept as p − p_atm = Σ c_k v^e_k with v = V / 1 cc and c_k in [Pa] (the
     file's kPa coefficients × 1000), which keeps the numbers well scaled.  ``c`` and ``ic`` are
-    the kernel's float and integer tables (:mod:`.spec`).
+    the kernel's float and integer tables (:mod:`hydromount.components.spec`).
     """
 
     frequency_hz: float
@@ -95,7 +94,6 @@ class System:
     layout: Layout | None = None
     c: np.ndarray | None = None
     ic: np.ndarray | None = None
-    decoupler_area_m2: float = 0.0
 
     @property
     def omega(self) -> float:
@@ -196,7 +194,6 @@ def system(
         upper_range_m3=up.volume_range_m3,
         lower_range_m3=lo.volume_range_m3,
         path_names=tuple(p.name for p in params.track),
-        decoupler_area_m2=0.0 if params.decoupler is None else params.decoupler.area_m2,
     )
     lay = make_layout(params)
     c, ic = pack_constants(params, s, lay)

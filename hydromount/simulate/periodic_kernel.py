@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
+from ..components.kernelfn import kernel_function
 from .kernel_dopri import cycle_work
-from .kernelfn import kernel_function
 
 __all__ = ["make_periodic"]
 

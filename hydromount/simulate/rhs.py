@@ -11,9 +11,10 @@ the scratch rows below them ∂F_T, ∂p1, ∂p2, ∂V1, ∂V2.  ``status`` is 0
 lower chamber law's domain).  The cycle integrator calls it at every stage; :mod:`.model`,
 :mod:`.linear` and the tests wrap it.
 
-Its body is straight-line code written from the components' declared phases (each component's
-kernel functions, in the order of :data:`.components.COMPONENTS`), in the order of the data
-flow.  The phases and the arguments each kernel function receives (the shared bus):
+Its body is straight-line code written from the components' declared phases (each
+component's kernel functions, in the order of :func:`hydromount.components.components`), in
+the order of the data flow.  The phases and the arguments each kernel function receives
+(the shared bus):
 
 ``volumes``
     ``V1, V2 = fn(V1, V2, x, y, c, ic, J, jac, r_v1, r_v2, col_x)``: each component adds its
@@ -35,8 +36,8 @@ cache key holds the kernel sources' hash, :func:`~.jit.source_hash`).
 
 from __future__ import annotations
 
-from .assemble import OPTIONAL
-from .components import COMPONENTS
+from ..components import components
+from .assemble import optional_components
 
 __all__ = ["PHASES", "make_rhs", "rhs_source"]
 
@@ -90,8 +91,9 @@ def _make(KEY, FIXED, JAC, CONST, ICT):
 
 def _chosen(key: tuple) -> list:
     """The components of a key (one flag per optional component; the others always)."""
-    on = {name for name, flag in zip(OPTIONAL, key[: len(OPTIONAL)], strict=True) if flag}
-    return [c for c in COMPONENTS if not c.optional or c.name in on]
+    optional = optional_components()
+    on = {name for name, flag in zip(optional, key[: len(optional)], strict=True) if flag}
+    return [c for c in components() if not c.optional or c.name in on]
 
 
 def rhs_source(key: tuple) -> tuple[str, dict]:
@@ -125,7 +127,7 @@ def make_rhs(key: tuple, with_jacobian: bool | None = None, ic_const: tuple | No
     ``ic_const`` fixes the integer table (every slot a constant for the compiler; the ``ic``
     argument is then ignored).
     """
-    from . import spec
+    from ..components import spec
 
     source, used = rhs_source(key)
     namespace = {name: getattr(spec, name) for name in dir(spec) if name.isupper()}

@@ -215,7 +215,7 @@ def sweep(
     dlt = np.full((nf, na), np.nan)
     steps = np.zeros((nf, na), int)
     status = np.full((nf, na), STATUS_OK, dtype=object)
-    x_d = np.full((nf, na), np.nan) if params.decoupler is not None else None
+    x_d = np.full((nf, na), np.nan) if params.section("decoupler") is not None else None
     gas = np.full((nf, na), np.nan) if params.upper_chamber.gas is not None else None
     evals = np.zeros((nf, na, 2), np.int64)
     bar = None

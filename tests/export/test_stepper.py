@@ -70,7 +70,7 @@ def test_outputs_are_the_models_laws(stepper):
     v1 = eq.V1_m3 + 0.4e-6 - s.piston_area_m2 * x
     if st.layout.has("decoupler"):
         y[st.layout.slot("x_d")] = 0.2e-3
-        v1 += params.decoupler.area_m2 * 0.2e-3
+        v1 += params.section("decoupler").area_m2 * 0.2e-3
     up = params.upper_chamber
     if st.layout.has("gas"):
         y[st.layout.slot("dn")] = 0.3e-6  # 0.3 cc of air released: a different p1 from Eq. (15)

@@ -1,6 +1,8 @@
 """The decoupler (DESIGN.md, "Model extensions"): limits, switching, Fig. 9's observation,
 the linear model, the energy balance, the outputs."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -16,7 +18,7 @@ def params_d():
 
 
 def test_parameter_section(params_d):
-    d = params_d.decoupler
+    d = params_d.section("decoupler")
     assert (d.area_cm2, d.gap_mm, d.mass_g) == (12.0, 0.5, 10.0)
     assert (d.damping_N_s_m, d.stiffness_N_m, d.stop_stiffness_N_m) == (5.0, 2000.0, 5e5)
     assert params_d.get("decoupler.gap_mm") == 0.5
@@ -43,7 +45,9 @@ def test_bad_key_names_the_key(params_d):
 def test_vanishing_plate_is_the_base_model(params_n, params_d, f, x):
     """A_d → 0: the plate moves no volume, so K and φ_K are the plain mount's (to the
     integrators' accuracy at rtol 1e-10: the two models take different steps)."""
-    tiny = params_d.with_values({"decoupler.area_cm2": 1e-6})
+    # (built directly: 1e-6 cm^2 is no plate a parameter file may hold, which is the point)
+    plate = replace(params_d.section("decoupler"), area_cm2=1e-6)
+    tiny = replace(params_d, sections=(("decoupler", plate),))
     a = steady_state(params_n, f, x, samples_per_cycle=64, rtol=1e-10, tol=1e-9)
     b = steady_state(tiny, f, x, samples_per_cycle=64, rtol=1e-10, tol=1e-9)
     np.testing.assert_allclose(b.K_N_m, a.K_N_m, rtol=1e-6)
@@ -61,7 +65,7 @@ def test_small_amplitude_short_circuit(params_n, params_d):
     dec = steady_state(params_d, 30.0, 1e-5, samples_per_cycle=64)
     assert dec.K_N_m < base.K_N_m
     assert dec.K_N_m - k_static < 0.05 * (base.K_N_m - k_static)  # actual 0.02
-    assert dec.X_d_m < params_d.decoupler.gap_m  # never on a stop
+    assert dec.X_d_m < params_d.section("decoupler").gap_m  # never on a stop
     assert abs(dec.Q_i1_m2) < 0.1 * abs(base.Q_i1_m2)  # the track carries almost nothing
 
 
@@ -86,7 +90,7 @@ def test_linear_against_nonlinear_at_small_amplitude(params_d, with_track_law, f
     k_lin = linear_stiffness(p, f)
     np.testing.assert_allclose(ss.K_N_m, abs(k_lin), rtol=5e-3)
     np.testing.assert_allclose(ss.phi_K_rad, np.angle(k_lin), atol=5e-3)  # 0.3°
-    assert ss.X_d_m < p.decoupler.gap_m
+    assert ss.X_d_m < p.section("decoupler").gap_m
 
 
 def test_linear_static_limit(params_d):
@@ -111,8 +115,9 @@ def test_energy_balance(params_d, f, x):
 
 def test_outputs_carry_the_plate(params_d, tmp_path):
     ss = steady_state(params_d, 10.0, 0.5e-3, samples_per_cycle=256)
-    assert ss.X_d_m > params_d.decoupler.gap_m  # 0.5 mm stroke: the plate reaches its stops
-    assert np.abs(ss.x_d).max() > params_d.decoupler.gap_m
+    gap = params_d.section("decoupler").gap_m
+    assert ss.X_d_m > gap  # 0.5 mm stroke: the plate reaches its stops
+    assert np.abs(ss.x_d).max() > gap
     th = read_timehistory(write_timehistory(tmp_path / "th.csv", ss.to_timehistory()))
     np.testing.assert_allclose(th.signals["x_d"], ss.x_d, rtol=1e-8, atol=1e-12)
     assert "x_d [mm]" in (tmp_path / "th.csv").read_text()

@@ -9,11 +9,11 @@ from numpy.testing import assert_allclose
 from test_spec import _fd_jacobian
 
 from hydromount import laws, laws_gas
+from hydromount.components.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 from hydromount.datasets import load_params
 from hydromount.simulate import steady_state, sweep
 from hydromount.simulate.assemble import layout
 from hydromount.simulate.model import evaluate, system
-from hydromount.simulate.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 
 GAS = "kim-singh-1993-N-gas"
 OFF = {

@@ -15,6 +15,7 @@ from laws_reference import laws_rhs
 from numpy.testing import assert_allclose, assert_array_equal
 
 from hydromount import laws
+from hydromount.components.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B
 from hydromount.datasets import load_params
 from hydromount.params import Rubber
 from hydromount.simulate.equilibrium import Equilibrium, equilibrium
@@ -28,7 +29,6 @@ from hydromount.simulate.model import (
     transmitted_force,
     upper_pressure,
 )
-from hydromount.simulate.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B
 
 # rounding only: the same formulas evaluated in another order (relative 1e-12 of each value)
 RT = 1e-12
@@ -75,7 +75,6 @@ def test_system_carries_the_parameter_set_in_si(mixed):
     assert_allclose(s.upper_range_m3, (0.0, 7.07e-6), rtol=RT)
     assert_allclose(s.lower_range_m3, (0.0, 63.6e-6), rtol=RT)
     assert s.path_names == ("N1", "N2")
-    assert s.decoupler_area_m2 == 0.0
     # whole exponents written as integers are still held as floats (as every other law's)
     ints = replace(mixed, upper_chamber=replace(mixed.upper_chamber, exponents=(1, 2)),
                    lower_chamber=replace(mixed.lower_chamber, exponents=(2, 6, 7)))  # fmt: skip
@@ -100,7 +99,6 @@ def test_system_takes_the_given_static_state_and_the_decoupler_area(params_n):
     assert (s.p_bar_pa, s.V1_bar_m3, s.V2_bar_m3) == (111_000.0, 0.5e-6, 20e-6)
     assert s.c[C_PBAR] == 111_000.0
     dec = system(load_params("kim-singh-1993-N-decoupler"), 7.0)
-    assert_allclose(dec.decoupler_area_m2, 12e-4, rtol=RT)
     assert dec.n_states == 5
 
 

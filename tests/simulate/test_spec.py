@@ -6,11 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hydromount.components.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 from hydromount.datasets import load_params
 from hydromount.simulate import sweep
 from hydromount.simulate.assemble import layout
 from hydromount.simulate.model import evaluate, system
-from hydromount.simulate.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 
 DATA = Path(__file__).resolve().parents[1] / "data"
 #: A subset of the benchmark map: 8 frequencies × 3 amplitudes (the whole map is the benchmark's).

@@ -13,11 +13,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from hydromount.datasets import load_params
-from hydromount.simulate.assemble import layout, pack_constants
-from hydromount.simulate.components import COMPONENTS
-from hydromount.simulate.model import system
-from hydromount.simulate.spec import (
+from hydromount.components import components
+from hydromount.components.spec import (
     C_HEAD,
     IC_HTAB,
     IC_NH,
@@ -26,8 +23,11 @@ from hydromount.simulate.spec import (
     N_ROWS_EXTRA,
     slot_count,
 )
+from hydromount.datasets import load_params
+from hydromount.simulate.assemble import layout, pack_constants
+from hydromount.simulate.model import system
 
-BY_NAME = {c.name: c for c in COMPONENTS}
+BY_NAME = {c.name: c for c in components()}
 
 
 def at(component: str, slot: str) -> int:
@@ -54,7 +54,7 @@ SECTIONS = {("track", "paths"), ("chambers", "upper"), ("chambers", "lower"),
 
 def test_every_declared_slot_has_its_own_entry():
     """The slots are allocated by name, each once, right after the framework's entries."""
-    entries = [c.slot(s.name) for c in COMPONENTS for s in c.slots]
+    entries = [c.slot(s.name) for c in components() for s in c.slots]
     assert sorted(entries) == list(range(IC_HTAB + 1, slot_count()))
     with pytest.raises(KeyError, match="component 'track' declares no slot 'x_d'"):
         BY_NAME["track"].slot("x_d")

@@ -7,7 +7,8 @@ import pytest
 
 from hydromount.datasets.sweepfile import SWEEP_COLUMNS, read_sweep
 from hydromount.errors import RangeWarning
-from hydromount.simulate import kernelfn, plot_sweeps, steady_state, sweep
+from hydromount.components import kernelfn
+from hydromount.simulate import plot_sweeps, steady_state, sweep
 
 F_FIG10 = np.arange(4.0, 31.0, 1.0)
 

@@ -5,8 +5,9 @@ A free parameter is addressed by its dotted path in the parameter file
 lmfit wants identifiers, so each dotted name maps one-to-one to ``upper_chamber__trapped_air_cc``
 (dots → double underscores).  Default bounds follow from what the key holds: volumes, lengths,
 areas, densities and exponents are positive, stiffness, damping and resistances non-negative;
-polynomial coefficients, the preload and the equilibrium overrides are unbounded.  The gas
-model's keys (``upper_chamber.gas.*``): V_l, τ_r, τ_a positive; Ba and p_v non-negative.
+polynomial coefficients, the preload and the equilibrium overrides are unbounded.  A key of a
+component's own section (``decoupler.*``, ``upper_chamber.gas.*``) has the bounds and unit its
+component declares (:class:`hydromount.components.section.Field`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import math
 import re
 from collections.abc import Mapping, Sequence
 
+from ...components import sections
 from ...errors import InputError
 from ...params import MountParams
 
@@ -34,8 +36,7 @@ __all__ = [
 
 #: Keys whose values must stay strictly positive (the parameter file rejects 0).
 _POSITIVE = ("trapped_air_cc", "length_cm", "area_cm2", "density_kg_m3", "piston_area_m2",
-             "exponents", "p_atm_kPa", "stiffness_scale", "damping_scale", "mass_g",
-             "liquid_volume_cc", "release_time_ms", "absorption_time_s")  # fmt: skip
+             "exponents", "p_atm_kPa", "stiffness_scale", "damping_scale")  # fmt: skip
 #: One factor on a whole tabulated rubber curve k_r(f) or b_r(f): the names a tabulated rubber
 #: is freed by (its table entries are not free one by one).
 TABLE_SCALES = {"rubber.stiffness_scale": "stiffness_N_m", "rubber.damping_scale": "damping_N_s_m"}
@@ -46,8 +47,7 @@ _RUBBER_TABLE = ("frequency_Hz", "stiffness_N_m", "damping_N_s_m")
 #: Keys whose values must not be negative.
 _NON_NEGATIVE = ("stiffness_N_m", "damping_N_s_m", "k_kPa_per_lpm2", "linear_kPa_per_lpm",
                  "k_kPa_per_lpm_n", "exponent", "discharge_coefficient", "volume_range_cc",
-                 "flow_range_lpm", "stderr", "gap_mm", "bunsen_coefficient",
-                 "vapour_pressure_kPa")  # fmt: skip
+                 "flow_range_lpm", "stderr")  # fmt: skip
 #: A strictly positive quantity may go down to this fraction of its start value.
 POSITIVE_FLOOR = 1e-3
 
@@ -59,6 +59,15 @@ _UNITS = (
     ("_kPa", "kPa"), ("_Hz", "Hz"), ("_N", "N"), ("_mm", "mm"), ("_g", "g"), ("_ms", "ms"),
     ("_s", "s"),
 )  # fmt: skip
+
+
+def _declared(dotted: str):
+    """The declared field of a key in a component's own section, or None."""
+    for sec in sections():
+        head, _, key = dotted.rpartition(".")
+        if head == sec.path and key in sec.keys:
+            return sec.field(key)
+    return None
 
 
 def lmfit_name(dotted: str) -> str:
@@ -86,6 +95,9 @@ def unit_of(dotted: str) -> str:
     >>> unit_of("rubber.damping_N_s_m"), unit_of("upper_chamber.coefficients_kPa.1")
     ('N s/m', 'kPa/cc^e')
     """
+    declared = _declared(dotted)
+    if declared is not None:
+        return declared.unit or "-"
     key = _key(dotted)
     if key == "coefficients_kPa":
         return "kPa/cc^e"
@@ -115,6 +127,11 @@ def scale_of(dotted: str, start: float, bounds: tuple[float, float]) -> float:
 
 def default_bounds(dotted: str, start: float) -> tuple[float, float]:
     """Default (low, high) of a free parameter (module docstring); ``-inf``/``inf`` if open."""
+    declared = _declared(dotted)
+    if declared is not None:
+        if declared.fit == "positive":
+            return (POSITIVE_FLOOR * start if start > 0 else 0.0, math.inf)
+        return (0.0, math.inf) if declared.fit == "non-negative" else (-math.inf, math.inf)
     key = _key(dotted)
     if key in _POSITIVE:
         return (POSITIVE_FLOOR * start if start > 0 else 0.0, math.inf)

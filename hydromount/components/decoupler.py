@@ -14,10 +14,103 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernelfn import kernel_function
-from ..spec import SIG_HEAD, Component, Slot, State
+from .. import laws
+from .kernelfn import kernel_function
+from .section import Field, ParamSection
+from .spec import SIG_HEAD, Component, Slot, State
 
-__all__ = ["COMPONENT", "decoupler_rows", "decoupler_volumes", "stop_travel"]
+__all__ = ["COMPONENT", "PARAMS", "Decoupler", "decoupler_rows", "decoupler_volumes",
+           "stop_travel"]  # fmt: skip
+
+#: The ``[decoupler]`` section of a parameter file (DESIGN.md, "Model extensions").
+PARAMS = ParamSection(
+    path="decoupler",
+    class_name="Decoupler",
+    module=__name__,
+    title="The decoupler plate: its area, gap, mass, damping, centring and stop stiffness.",
+    fields=(
+        Field(
+            "area_cm2",
+            "A_d",
+            "cm^2",
+            "area_m2",
+            laws.CM2_M2,
+            0.0,
+            (0.1, 100.0),
+            "from a 0.1 cm^2 membrane to twice the paper's piston area (A_p = 50.3 cm^2; the "
+            "built-in plate: 12 cm^2)",
+            "positive",
+            "the plate's effective area",
+            lo_open=True,
+        ),
+        Field(
+            "gap_mm",
+            "δ",
+            "mm",
+            "gap_m",
+            1e-3,
+            0.0,
+            (0.0, 10.0),
+            "decoupler gaps are 0.1-2 mm (the built-in: 0.5 mm); 0 is a plate always on a "
+            "stop; beyond 10 mm it is no decoupler",
+            "non-negative",
+            "free travel from the centre to either stop",
+        ),
+        Field(
+            "mass_g",
+            "m_d",
+            "g",
+            "mass_kg",
+            1e-3,
+            0.0,
+            (0.01, 1000.0),
+            "from a 10 mg membrane to a 1 kg plate with its entrained fluid (the built-in: 10 g)",
+            "positive",
+            "the plate plus its entrained fluid",
+            lo_open=True,
+        ),
+        Field(
+            "damping_N_s_m",
+            "b_d",
+            "N s/m",
+            "damping_N_s_m",
+            1.0,
+            0.0,
+            (0.0, 1e4),
+            "a plate's viscous damping is 1-100 N s/m (the built-in: 5); 1e4 N s/m locks it",
+            "non-negative",
+            "viscous damping of the plate's motion",
+        ),
+        Field(
+            "stiffness_N_m",
+            "k_d",
+            "N/m",
+            "stiffness_N_m",
+            1.0,
+            0.0,
+            (1.0, 1e7),
+            "a membrane's centring stiffness is 1e2-1e5 N/m (the built-in: 2000); > 0 keeps "
+            "the plate's mean position defined",
+            "positive",
+            "the centring stiffness (a membrane's)",
+            lo_open=True,
+        ),
+        Field(
+            "stop_stiffness_N_m",
+            "k_s",
+            "N/m",
+            "stop_stiffness_N_m",
+            1.0,
+            0.0,
+            (1e3, 1e9),
+            "rubber-coated stops are 1e5-1e7 N/m (the built-in: 5e5); below 1e3 N/m no stop "
+            "holds the plate, above 1e9 N/m it is steel on steel",
+            "non-negative",
+            "the stiffness of either stop beyond ±δ",
+        ),
+    ),
+)
+Decoupler = PARAMS.values
 
 #: The section's entries.
 PLATE = ("area_m2", "per_mass_1_kg", "damping_N_s_m", "stiffness_N_m", "stop_stiffness_N_m",
@@ -74,7 +167,7 @@ def decoupler_rows(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol
 
 
 def _states(params):
-    a_d = params.decoupler.area_m2
+    a_d = params.section("decoupler").area_m2
 
     def stroke(X, omega, s):
         return s.piston_area_m2 * X / a_d
@@ -86,7 +179,7 @@ def _states(params):
 
 
 def _pack(params, system):
-    d = params.decoupler
+    d = params.section("decoupler")
     sec = np.empty(len(PLATE))
     sec[D_AREA] = d.area_m2
     sec[D_PER_MASS] = 1.0 / d.mass_kg
@@ -99,6 +192,7 @@ def _pack(params, system):
 
 COMPONENT = Component(
     name="decoupler",
+    order=40,
     states=_states,
     signals=lambda params: ("x_d",),
     losses=("decoupler",),
@@ -110,6 +204,6 @@ COMPONENT = Component(
     pack=_pack,
     phases=(("volumes", decoupler_volumes), ("rows", decoupler_rows)),
     optional=True,
-    active=lambda params: getattr(params, "decoupler", None) is not None,
+    active=lambda params: params.section("decoupler") is not None,
 )
 X_D, SECTION, LOSS = (COMPONENT.slot(n) for n in ("x_d", "plate", "loss"))

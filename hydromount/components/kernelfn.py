@@ -16,9 +16,19 @@ import inspect
 import types
 from pathlib import Path
 
-__all__ = ["HAVE_NUMBA", "NUMBA_ERROR", "kernel_function", "registered", "source_files"]
+__all__ = [
+    "HAVE_NUMBA",
+    "NUMBA_ERROR",
+    "generation",
+    "kernel_function",
+    "registered",
+    "source_files",
+]
 
 _REGISTRY: dict[str, types.FunctionType] = {}
+#: How many kernel functions have been registered: what is compiled from the registry is
+#: keyed by it, so that a component registered later is compiled too.
+_GENERATION = [0]
 
 HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 NUMBA_ERROR = None if HAVE_NUMBA else "No module named 'numba'"
@@ -31,8 +41,15 @@ def kernel_function(fn):
         other = _REGISTRY[name]
         if (other.__module__, other.__qualname__) != (fn.__module__, fn.__qualname__):
             raise ValueError(f"two kernel functions are named {name!r}")
+    if name not in _REGISTRY:
+        _GENERATION[0] += 1
     _REGISTRY[name] = fn
     return fn
+
+
+def generation() -> int:
+    """The registry's generation: it grows with every new kernel function."""
+    return _GENERATION[0]
 
 
 def registered() -> dict[str, types.FunctionType]:

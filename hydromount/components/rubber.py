@@ -7,8 +7,8 @@ Loss rate b_r ẋ².  k_r and b_r are taken at the excitation frequency (the hea
 
 from __future__ import annotations
 
-from ..kernelfn import kernel_function
-from ..spec import C_AP, C_BR, C_KR, C_PBAR, SIG_HEAD, Component, Slot
+from .kernelfn import kernel_function
+from .spec import C_AP, C_BR, C_KR, C_PBAR, SIG_HEAD, Component, Slot
 
 __all__ = ["COMPONENT", "rubber_force", "transmitted_force"]
 
@@ -35,6 +35,7 @@ def rubber_force(F, x, xd, p1, y, c, ic, J, jac, sig, r_f, r_p1, ncol):
 
 COMPONENT = Component(
     name="rubber",
+    order=30,
     losses=("rubber",),
     slots=(Slot("loss", "rate", "rubber"),),
     phases=(("force", rubber_force),),

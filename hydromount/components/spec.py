@@ -1,4 +1,4 @@
-"""The model specification: what a component declares, and the layout of one model.
+"""The model specification: what a component declares, and the bus it is coupled through.
 
 The model is the set of components a parameter set asks for (:mod:`.components`): the chamber
 laws, the inertia track, the rubber and the optional decoupler and gas model.  Each component
@@ -11,11 +11,13 @@ is a :class:`Component` that declares, in its own module,
   offset of a float section, the place of a rate, a count), which the layout fills and the
   component's kernel functions read as ``ic[SLOT]`` (module constants from
   :meth:`Component.slot`, allocated once, in the order the components are declared);
-- its **phases**: the kernel functions the generated right-hand side (:mod:`.rhs`) calls, by
-  the phase of the data flow they take part in (volumes, the chamber laws, rows, force).
+- its **phases**: the kernel functions the generated right-hand side
+  (:mod:`hydromount.simulate.rhs`) calls, by the phase of the data flow they take part in
+  (volumes, the chamber laws, rows, force).
 
-The framework reads these declarations and names no component: :func:`~.assemble.layout`
-lays a model out, :mod:`.rhs` writes its right-hand side, :mod:`.jit` compiles it.
+The framework reads these declarations and names no component:
+:func:`hydromount.simulate.assemble.layout` lays a model out, :mod:`hydromount.simulate.rhs`
+writes its right-hand side, :mod:`hydromount.simulate.jit` compiles it.
 
 The float table ``c`` starts with the quantities every component may read (``HEAD``: the
 piston area, the rubber's k_r and b_r at the excitation frequency, p_atm, the static state),
@@ -29,15 +31,13 @@ signals written per evaluation (``sig``): ``SIG_P1``, ``SIG_P2``, ``SIG_V1``, ``
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
-
-import numpy as np
+from dataclasses import dataclass
 
 __all__ = [
     "Component",
-    "Layout",
     "Slot",
     "State",
+    "slot_count",
 ]
 
 # ---- the framework's entries of the integer table ic: its sizes, then where the table of the
@@ -119,13 +119,16 @@ class Component:
     pack : callable(params, system) -> dict of str to numpy.ndarray, optional
         Its float sections (SI), by the name its ``section`` slots give.
     phases : tuple of (str, callable)
-        Its kernel functions by phase of the right-hand side (:mod:`.rhs` lists the phases
-        and the arguments each receives).
+        Its kernel functions by phase of the right-hand side (:mod:`hydromount.simulate.rhs`
+        lists the phases and the arguments each receives).
     optional : bool
         Whether a parameter set may lack it (the compiled kernel is specialized for each
         combination of optional components).
     active : callable(params) -> bool
         Whether a parameter set has it.
+    order : float
+        Its place among the components (the order of the states and of each phase's calls):
+        the track 10, the chambers 20, the rubber 30, the decoupler 40, the gas model 50.
     """
 
     name: str
@@ -138,6 +141,7 @@ class Component:
     phases: tuple[tuple[str, Callable], ...] = ()
     optional: bool = False
     active: Callable = lambda params: True
+    order: float = 100.0
 
     def __post_init__(self) -> None:
         for s in self.slots:
@@ -159,121 +163,3 @@ class Component:
 def slot_count() -> int:
     """Entries of ``ic`` before the harmonic table: the framework's and every declared slot."""
     return len(FRAMEWORK_SLOTS) + len(_ALLOCATED)
-
-
-@dataclass(frozen=True)
-class Layout:
-    """Names → slots of one model (one combination of components), built once per set.
-
-    Attributes
-    ----------
-    components : tuple of str
-        The components, in the order they are laid out.
-    key : tuple
-        The combination the compiled kernel is specialized for (see :mod:`.jit`): one flag
-        per optional component.
-    states : tuple of State
-    signals : tuple of str
-        Harmonic signals (their first harmonics are integrated; |signal| max is tracked).
-    rates : tuple of str
-        Integrated rates, in the order of the quadratures (each component's losses, then its
-        means).
-    losses : tuple of str
-        The rates that are dissipation rates.
-    index : dict
-        State name → slot.
-    ic : numpy.ndarray of int64
-        The integer table of the kernel.
-    """
-
-    components: tuple[str, ...]
-    key: tuple
-    states: tuple[State, ...]
-    signals: tuple[str, ...]
-    rates: tuple[str, ...]
-    losses: tuple[str, ...]
-    index: dict[str, int]
-    ic: np.ndarray
-    flow_slots: slice = field(default_factory=lambda: slice(0, 0))
-    _quads: dict = field(default_factory=dict, repr=False, compare=False)
-
-    @property
-    def n_states(self) -> int:
-        return len(self.states)
-
-    @property
-    def state_names(self) -> tuple[str, ...]:
-        return tuple(s.name for s in self.states)
-
-    @property
-    def means(self) -> tuple[str, ...]:
-        """The rates integrated for their cycle mean, not dissipated."""
-        return tuple(r for r in self.rates if r not in self.losses)
-
-    def slot(self, name: str) -> int:
-        """The slot of a state, e.g. ``"V"``, ``"q_i2"``, ``"x_d"``."""
-        try:
-            return self.index[name]
-        except KeyError:
-            raise KeyError(
-                f"the model has no state {name!r}; its states are {', '.join(self.index)}"
-            ) from None
-
-    def rate(self, name: str) -> int:
-        """The place of a rate (a loss or a mean) among the integrated rates."""
-        try:
-            return self.rates.index(name)
-        except ValueError:
-            raise KeyError(
-                f"the model has no rate {name!r}; its rates are {', '.join(self.rates)}"
-            ) from None
-
-    def has(self, component: str) -> bool:
-        return component in self.components
-
-    @property
-    def flows(self) -> slice:
-        """The slots of the track-path flows q_j."""
-        return self.flow_slots
-
-    def scales(self, X: np.ndarray, omega: float, system) -> np.ndarray:
-        """State scales per lane, shape (L, S) (each state's own ``scale``)."""
-        X = np.asarray(X, float)
-        return np.column_stack([s.scale(X, omega, system) for s in self.states])
-
-    def n_rows(self) -> int:
-        """Rows of the kernel's J (states, then the scratch rows)."""
-        return self.n_states + N_ROWS_EXTRA
-
-    def quad_layout(self, harmonics: int) -> dict[str, slice | int]:
-        """Index map of the cycle's quadrature vector.
-
-        ``F0``, ``Fsin``, ``Fcos`` (∫F_T, ∫F_T sin mθ, ∫F_T cos mθ dθ), then per harmonic signal
-        ``<name>_sin`` and ``<name>_cos`` (∫ s sin θ dθ, ∫ s cos θ dθ; ``qsin``/``qcos`` are
-        the track flows' as slices), ``work`` (∮ F_T dx), then ``<rate>_rate`` per integrated
-        rate (a loss's: [J]), and ``size``.
-        """
-        got = self._quads.get(harmonics)
-        if got is not None:
-            return got
-        m = harmonics
-        out: dict[str, slice | int] = {
-            "F0": 0,
-            "Fsin": slice(1, 1 + m),
-            "Fcos": slice(1 + m, 1 + 2 * m),
-        }
-        base = 1 + 2 * m
-        for i, name in enumerate(self.signals):
-            out[f"{name}_sin"] = base + 2 * i
-            out[f"{name}_cos"] = base + 2 * i + 1
-        flows = [self.signals.index(s.name) for s in self.states[self.flows]]
-        first = flows[0] if flows else 0
-        out["qsin"] = slice(base + 2 * first, base + 2 * (first + len(flows)), 2)
-        out["qcos"] = slice(base + 2 * first + 1, base + 2 * (first + len(flows)) + 1, 2)
-        base += 2 * len(self.signals)
-        out["work"] = base
-        for i, name in enumerate(self.rates):
-            out[f"{name}_rate"] = base + 1 + i
-        out["size"] = base + 1 + len(self.rates)
-        self._quads[harmonics] = out  # (read only: the callers index it)
-        return out

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernelfn import kernel_function
-from ..spec import SIG_HEAD, Component, Slot, State
+from .kernelfn import kernel_function
+from .spec import SIG_HEAD, Component, Slot, State
 
 __all__ = ["COMPONENT", "path_drop", "track_rows"]
 
@@ -79,6 +79,7 @@ def _pack(params, system):
 
 COMPONENT = Component(
     name="track",
+    order=10,
     states=_states,
     signals=lambda params: tuple(f"q_i{j + 1}" for j in range(len(params.track))),
     losses=("track",),

@@ -17,8 +17,8 @@ import math
 
 import numpy as np
 
-from ..kernelfn import kernel_function
-from ..spec import C_AIR, C_AP, C_PATM, C_V1B, C_V2B, Component, Slot
+from .kernelfn import kernel_function
+from .spec import C_AIR, C_AP, C_PATM, C_V1B, C_V2B, Component, Slot
 from .track import V_SLOT
 
 __all__ = [
@@ -136,6 +136,7 @@ def _pack(params, system):
 
 COMPONENT = Component(
     name="chambers",
+    order=20,
     slots=(Slot("upper", "section", "upper"), Slot("lower", "section", "lower")),
     pack=_pack,
     phases=(("volumes", chamber_volumes), ("upper_law", upper_law), ("lower_law", lower_law)),

@@ -20,12 +20,93 @@ import math
 
 import numpy as np
 
-from ... import laws_gas
-from ..kernelfn import kernel_function
-from ..spec import C_AIR, C_PATM, SIG_HEAD, Component, Slot, State
+from .. import laws, laws_gas
 from .chambers import CC, UPPER, chamber_series
+from .kernelfn import kernel_function
+from .section import Field, ParamSection
+from .spec import C_AIR, C_PATM, SIG_HEAD, Component, Slot, State
 
-__all__ = ["COMPONENT", "gas_law", "gas_pressure", "gas_rows"]
+__all__ = ["COMPONENT", "PARAMS", "GasParams", "gas_law", "gas_pressure", "gas_rows"]
+
+#: The ``[upper_chamber.gas]`` section of a parameter file (DESIGN.md, "Model extensions");
+#: ``upper_chamber.trapped_air_cc`` (V̄_air) is the free air of the static state.
+PARAMS = ParamSection(
+    path="upper_chamber.gas",
+    class_name="GasParams",
+    module=__name__,
+    title="Gas release, absorption and vapour cavitation in the upper chamber.",
+    fields=(
+        Field(
+            "liquid_volume_cc",
+            "V_l",
+            "cc",
+            "liquid_volume_m3",
+            laws.CC_M3,
+            0.0,
+            (0.1, 1e4),
+            "the liquid that exchanges air with the chamber: 1-500 cc (section "
+            "3.1: 40 cc); 10 litres is no mount",
+            "positive",
+            "liquid that exchanges air with the upper chamber",
+            lo_open=True,
+        ),
+        Field(
+            "bunsen_coefficient",
+            "Ba",
+            "",
+            "bunsen_coefficient",
+            1.0,
+            0.0,
+            (0.0, 1.0),
+            "air dissolves 0.015-0.03 of a liquid's volume at 1 atm (water at 20 °C: "
+            "0.0187); no gas-liquid pair of a mount reaches 1",
+            "non-negative",
+            "normal volume of dissolved air per liquid volume at 1 atm (Henry's law)",
+        ),
+        Field(
+            "release_time_ms",
+            "τ_r",
+            "ms",
+            "release_time_s",
+            1e-3,
+            0.0,
+            (1e-3, math.inf),
+            "release takes 1-100 ms; faster than 1 µs no cycle resolves it; any longer time "
+            "may be given (a very long one freezes the free air)",
+            "positive",
+            "time constant of release (supersaturated liquid)",
+            lo_open=True,
+        ),
+        Field(
+            "absorption_time_s",
+            "τ_a",
+            "s",
+            "absorption_time_s",
+            1.0,
+            0.0,
+            (1e-6, math.inf),
+            "absorption takes 0.1-10 s; faster than 1 µs no cycle resolves it; any longer "
+            "time may be given",
+            "positive",
+            "time constant of absorption",
+            lo_open=True,
+        ),
+        Field(
+            "vapour_pressure_kPa",
+            "p_v",
+            "kPa",
+            "vapour_pressure_pa",
+            laws.KPA_PA,
+            0.0,
+            (0.0, 500.0),
+            "the coolant's vapour pressure, absolute: 2 kPa at 20 °C to 476 kPa "
+            "(water at 150 °C, the hottest a mount runs); 0 turns the floor off",
+            "non-negative",
+            "the floor of p1 (absolute)",
+        ),
+    ),
+)
+GasParams = PARAMS.values
 
 G_VLBA, G_TOTAL, G_RELEASE, G_ABSORB, G_PV, G_V0 = range(6)
 #: Most Newton iterations of the chamber law (it converges in 3–6 from the upper bracket).
@@ -143,6 +224,7 @@ def _pack(params, system):
 
 COMPONENT = Component(
     name="gas",
+    order=50,
     states=_states,
     losses=("gas",),
     means=("free_air",),
