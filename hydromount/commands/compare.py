@@ -50,6 +50,12 @@ def _add_compare(sub: argparse._SubParsersAction) -> None:
         help="score records with gaps or uneven sampling (an interval over 2 median intervals, "
         "or under half of one) instead of refusing them; the gaps are listed in the scores",
     )
+    p.add_argument(
+        "--allow-partial",
+        action="store_true",
+        help="two sweep CSVs on different grids: score the measured points the predicted grid "
+        "covers and count the others (default: refuse, naming them)",
+    )
     p.set_defaults(handler=_run_compare)
 
 
@@ -57,8 +63,17 @@ def _run_compare(args: argparse.Namespace) -> int:
     from ..compare import compare
 
     result = compare(
-        args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps
-    )
+        args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps,
+        allow_partial=args.allow_partial,
+    )  # fmt: skip
+    left = result.to_dict().get("points_left_out", [])
+    if left:
+        compared = result.to_dict()["points_compared"]
+        _note(
+            f"note: {len(left)} of {len(left) + compared} measured points not compared "
+            f"(--allow-partial; listed in points_left_out), the first: "
+            f"{left[0]['frequency_hz']:g} Hz, {left[0]['amplitude_mm']:g} mm, {left[0]['reason']}"
+        )
     for g in result.to_dict().get("gaps", []):
         _note(
             f"gap in the {g['record']} record: {g['interval_s'] * 1e3:.4g} ms "

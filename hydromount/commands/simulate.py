@@ -199,14 +199,9 @@ def _run_sweep(args) -> int:
     note_sweeps(args, results)
     data = {"sweeps": [r.to_dict() for r in results]}
     if args.output:
-        out = Path(args.output)
         paths = []
-        for src, r in zip(sources, results, strict=True):
-            if len(results) == 1:
-                target = out
-            else:
-                stem = r.params_name or Path(src).stem
-                target = out.with_name(f"{out.stem}-{stem}{out.suffix or '.csv'}")
+        for r, target in zip(results, _sweep_targets(Path(args.output), sources, results),
+                             strict=True):  # fmt: skip
             paths.append(str(r.to_csv(target)))
             _note(f"wrote {paths[-1]}")
         data["outputs"] = paths
@@ -223,6 +218,45 @@ def _run_sweep(args) -> int:
         )
     all_ok = all(r.status_counts()["ok"] == r.K.size for r in results)
     return EXIT_OK if all_ok or not args.strict else EXIT_FAILED
+
+
+def _sweep_targets(out, sources: list[str], results: list) -> list:
+    """One output path per set: ``out`` itself for one set, else ``STEM-NAME.csv`` each.
+
+    NAME is the set's name (or its file's stem) with anything but letters, digits, ``.``,
+    ``_`` and ``-`` replaced by ``_`` (a name cannot put a file elsewhere); two sets of the same
+    NAME get their position appended (``-mount-1``, ``-mount-2``), and the note says so, so
+    that no map overwrites another.
+    """
+    import re
+    from collections import Counter
+    from pathlib import Path
+
+    if len(results) == 1:
+        return [out]
+    names = [
+        re.sub(r"[^A-Za-z0-9._-]", "_", r.params_name or Path(src).stem).strip(".") or "set"
+        for src, r in zip(sources, results, strict=True)
+    ]
+    count = Counter(names)
+    twice = sorted(n for n, k in count.items() if k > 1)
+    if twice:
+        _note(
+            "note: several parameter sets are named "
+            + ", ".join(f"'{n}'" for n in twice)
+            + ": their files get the set's position on the command line appended"
+        )
+    suffix = out.suffix or ".csv"
+    targets = [
+        out.with_name(f"{out.stem}-{n}" + (f"-{i + 1}" if count[n] > 1 else "") + suffix)
+        for i, n in enumerate(names)
+    ]
+    if len(set(targets)) < len(targets):  # e.g. sets named 'mount', 'mount' and 'mount-1'
+        raise InputError(
+            f"-o {out}: the sets' names {names} give the same file name twice; "
+            "rename a set (its 'name' key) or sweep them one at a time"
+        )
+    return targets
 
 
 def _uncertainty_options(p: argparse.ArgumentParser) -> None:

@@ -43,6 +43,7 @@ def compare(
     keep_mean: bool = False,
     harmonics: int = 5,
     allow_gaps: bool = False,
+    allow_partial: bool = False,
 ) -> CompareResult | SpectraResult:
     """Compare a measured file (or record) with a prediction, whichever kind the inputs are.
 
@@ -57,6 +58,9 @@ def compare(
         measured frequency and amplitude, :func:`predict_sweep`).
     keep_mean, harmonics, allow_gaps
         As for :func:`compare_histories` (time histories only).
+    allow_partial : bool, optional
+        As for :func:`compare_spectra` (two sweeps only): score the measured points the
+        predicted grid covers and count the others, instead of refusing.
 
     Returns
     -------
@@ -75,9 +79,9 @@ def compare(
         )
     meas = measured if isinstance(measured, SweepData) else read_sweep(measured)
     if isinstance(predicted, SweepData):
-        return compare_spectra(meas, predicted)
+        return compare_spectra(meas, predicted, allow_partial)
     if isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv":
-        return compare_spectra(meas, read_sweep(predicted))
+        return compare_spectra(meas, read_sweep(predicted), allow_partial)
     return compare_spectra(meas, predict_sweep(meas, predicted))
 
 

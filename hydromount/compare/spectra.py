@@ -6,8 +6,9 @@ different digits still match and different test amplitudes never do).  At a matc
 measured frequency is taken from the prediction where the predicted grid has it (within 10⁻⁹
 relative), and otherwise linearly interpolated in frequency between the two neighbouring
 predicted points (K and φ_K separately; φ_K unwrapped first).  A measured point at an amplitude
-the prediction lacks, or outside the predicted frequency range, is left out and reported with
-its reason — never extrapolated.
+the prediction lacks, or outside the predicted frequency range, is never extrapolated: it is an
+error naming the points, or, with ``allow_partial``, left out, counted and reported with its
+reason (so that the worst error is never read off a few common points without saying so).
 """
 
 from __future__ import annotations
@@ -123,7 +124,9 @@ class SpectraResult:
         return plot_spectra(self, path)
 
 
-def compare_spectra(measured: SweepData, predicted: SweepData) -> SpectraResult:
+def compare_spectra(
+    measured: SweepData, predicted: SweepData, allow_partial: bool = False
+) -> SpectraResult:
     """Errors of predicted K and φ_K at each measured (frequency, amplitude) point.
 
     Parameters
@@ -132,6 +135,10 @@ def compare_spectra(measured: SweepData, predicted: SweepData) -> SpectraResult:
         Measured spectrum: ``frequency`` [Hz], ``amplitude`` [m], ``K`` [N/m], ``phi_K`` [rad].
     predicted : SweepData
         Predicted spectrum, on the same or another frequency grid (module docstring).
+    allow_partial : bool, optional
+        Score the measured points the prediction covers and leave the others out, listed in
+        ``points_left_out`` (default False: any measured point the prediction does not cover
+        is an error).
 
     Returns
     -------
@@ -141,7 +148,8 @@ def compare_spectra(measured: SweepData, predicted: SweepData) -> SpectraResult:
     Raises
     ------
     InputError
-        If no measured point can be compared (naming both files and the amplitudes).
+        If no measured point can be compared (naming both files and the amplitudes), or, unless
+        ``allow_partial``, if any measured point cannot (naming how many and the first).
     """
     mv, pv = measured.values, predicted.values
     out = SpectraResult(measured, predicted)
@@ -180,6 +188,15 @@ def compare_spectra(measured: SweepData, predicted: SweepData) -> SpectraResult:
             f"no measured point can be compared with the prediction {predicted.path}: "
             f"measured amplitudes {amps_m} mm, predicted {amps_p} mm "
             f"({out.left_out[0]['reason'] if out.left_out else 'no points'})",
+            file=measured.path,
+        )
+    if out.left_out and not allow_partial:
+        first = out.left_out[0]
+        raise InputError(
+            f"{len(out.left_out)} of {len(mv['frequency'])} measured points cannot be compared "
+            f"with the prediction {predicted.path} (the first: {first['frequency_hz']:g} Hz, "
+            f"{first['amplitude_mm']:g} mm, {first['reason']}); predict on the measured grid, "
+            "or give --allow-partial to score the others and count these",
             file=measured.path,
         )
     return out

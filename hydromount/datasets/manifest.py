@@ -24,6 +24,9 @@ has its score; a case's own thresholds must name scores of that case.  A thresho
 
 from __future__ import annotations
 
+import difflib
+import math
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,9 +35,29 @@ from typing import Any
 from ..errors import InputError
 from .paramfile import BUILTIN_SETS, read_toml
 
-__all__ = ["Case", "Manifest", "Threshold", "parse_thresholds", "read_manifest"]
+__all__ = ["SCORES", "Case", "Manifest", "Threshold", "parse_thresholds", "read_manifest"]
 
 _PREFIXES = ("max_abs_", "min_", "max_")
+
+#: The scores a threshold may name: the numeric keys of ``compare --json`` flattened, for a
+#: time history and for a spectrum (docs/scores.md).  A threshold on any other name would be
+#: checked against nothing and pass, so it is an error naming the key.
+SCORES = (
+    "F_T_fit_percent", "F_T_nrmse", "p1_fit_percent", "p1_nrmse", "p1_min_error_kPa",
+    "K_error_percent", "phi_error_deg", "K_error_rms_percent", "phi_error_rms_deg",
+    "loop_area_error_percent", "loop_shape_distance", "loss_angle_energy_error_deg",
+    "points_compared", "points_interpolated",
+    *(f"worst_{q}_error_at_{c}" for q in ("K", "phi") for c in ("frequency_hz", "amplitude_mm")),
+    *(f"{side}_{name}" for side in ("measured", "predicted") for name in (
+        "K_N_per_mm", "phi_K_deg", "amplitude_mm", "amplitude_metadata_mm", "frequency_hz",
+        "frequency_metadata_hz", "F_T_mean_N", "loop_area_J", "loss_angle_energy_deg",
+        "p1_min_kPa", "cycles_in_record", "cycles_used", "settled_from_s",
+        "sine_fit_residual_percent")),
+)  # fmt: skip
+#: Score names numbered by harmonic (``harmonic_ratio_2``, ``measured_F_T_harmonics_percent_3``).
+_NUMBERED = re.compile(r"^(harmonic_ratio|(measured|predicted)_F_T_harmonics_percent)_\d+$")
+#: Scores that cannot be negative: a ``max_`` limit on them below 0 fails every case.
+_NON_NEGATIVE = re.compile(r"(nrmse|distance|rms_percent|rms_deg|^points_\w+|cycles_\w+)$")
 
 
 @dataclass(frozen=True)
@@ -84,9 +107,36 @@ def parse_thresholds(data: Any, file: str, key: str) -> dict[str, Threshold]:
                 file=file,
                 key=f"{key}.{name}",
             )
+        score = name[len(prefix) :]
+        where = {"file": file, "key": f"{key}.{name}"}
+        if score not in SCORES and not _NUMBERED.match(score):
+            near = difflib.get_close_matches(score, SCORES, n=1)
+            hint = f" (did you mean '{prefix}{near[0]}'?)" if near else ""
+            raise InputError(
+                f"'{score}' is not a score of compare --json{hint}; a threshold on it would "
+                "check nothing (the scores: docs/scores.md)",
+                **where,
+            )
         if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise InputError(f"expected a number, got {value!r}", file=file, key=f"{key}.{name}")
-        out[name] = Threshold(name, name[len(prefix) :], prefix.rstrip("_"), float(value))
+            raise InputError(f"expected a number, got {value!r}", **where)
+        limit = float(value)
+        if not math.isfinite(limit):
+            raise InputError(f"expected a finite number, got {value!r}", **where)
+        kind = prefix.rstrip("_")
+        if limit < 0 and (kind == "max_abs" or (kind == "max" and _NON_NEGATIVE.search(score))):
+            what = f"|{score}|" if kind == "max_abs" else score
+            raise InputError(
+                f"{what} is never negative: a limit of {value!r} fails every case "
+                "(expected a number ≥ 0)",
+                **where,
+            )
+        if kind == "min" and score.endswith("fit_percent") and limit > 100:
+            raise InputError(
+                f"a fit is at most 100 %: a limit of {value!r} fails every case "
+                "(expected a number ≤ 100)",
+                **where,
+            )
+        out[name] = Threshold(name, score, kind, limit)
     return out
 
 

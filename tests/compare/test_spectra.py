@@ -42,7 +42,7 @@ def test_same_grid_errors_per_point():
         lambda f, a: phi_meas(f, a) + np.radians(np.where(f < 15, 2.0, -3.0)),
         "p.csv",
     )
-    d = compare_spectra(meas, pred).to_dict()
+    d = compare_spectra(meas, pred, allow_partial=True).to_dict()
     assert d["points_compared"] == 12
     assert d["points_interpolated"] == 0
     k = [p["K_error_percent"] for p in d["points"]]
@@ -74,13 +74,15 @@ def test_other_grid_is_interpolated_in_frequency():
 def test_points_outside_the_prediction_are_left_out_with_their_reason():
     meas = _sweep([1.0, 5.0, 60.0], [1e-3, 2e-3], k_meas, phi_meas, "m.csv")
     pred = _sweep([2.0, 5.0, 50.0], [1e-3], k_meas, phi_meas, "p.csv")
-    d = compare_spectra(meas, pred).to_dict()
+    d = compare_spectra(meas, pred, allow_partial=True).to_dict()
     assert d["points_compared"] == 1
     left = d["points_left_out"]
     reasons = sorted((q["frequency_hz"], q["amplitude_mm"], q["reason"]) for q in left)
     assert reasons[0] == (1.0, 1.0, "outside the predicted frequency range at this amplitude")
     assert (5.0, 2.0, "no predicted point at this amplitude") in reasons
     assert len(reasons) == 5
+    with pytest.raises(InputError, match=r"^m\.csv: 5 of 6 measured points cannot be compared "):
+        compare_spectra(meas, pred)  # by default a partial comparison is refused
 
 
 def test_nothing_comparable_is_an_error():
