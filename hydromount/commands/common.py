@@ -61,3 +61,30 @@ def _params(source: str):
     from ..datasets import load_params
 
     return load_params(source)
+
+
+def _distinct_files(paths: list[str]) -> list[str]:
+    """The input files of one fit, each once: a file given twice (by any path, or a copy with
+    the same bytes) would count its readings twice, so it is an error naming both."""
+    import hashlib
+    import os
+
+    from ..datasets.source import check_input
+    from ..errors import InputError
+
+    seen: dict[object, str] = {}
+    for path in paths:
+        check_input(path, "a CSV file")
+        real = os.path.realpath(path)
+        with open(real, "rb") as fh:
+            digest = hashlib.sha256(fh.read()).hexdigest()
+        for key in (("path", real), ("bytes", digest)):
+            if key in seen:
+                how = "the same file as" if key[0] == "path" else "a copy (the same bytes) of"
+                raise InputError(
+                    f"given twice to one fit: this is {how} {seen[key]}; its readings "
+                    "would count twice",
+                    file=path,
+                )
+            seen[key] = path
+    return list(paths)

@@ -10,6 +10,7 @@ from ..errors import InputError
 from .common import (
     EXIT_OK,
     _common,
+    _distinct_files,
     _emit,
     _note,
     _params,
@@ -85,7 +86,7 @@ def _run_fit_compliance(args: argparse.Namespace) -> int:
     from ..identify.compliance import fit_compliance, parse_exponents
 
     exponents = parse_exponents(args.exponents) if args.exponents is not None else None
-    data = [read_compliance(path) for path in args.csv]
+    data = [read_compliance(path) for path in _distinct_files(args.csv)]
     fits = [
         fit_compliance(group, exponents, args.confidence, solver=args.solver)
         for group in ([d for d in data if d.chamber == c] for c in CHAMBERS)
@@ -163,7 +164,7 @@ def _run_fit_track(args: argparse.Namespace) -> int:
     from ..identify.track import fit_track, summarize
 
     fits = fit_track(
-        [read_track(f) for f in args.csv],
+        [read_track(f) for f in _distinct_files(args.csv)],
         law=args.law,
         weights=args.weights,
         confidence=args.confidence,
@@ -342,8 +343,9 @@ def _run_fit_dynamic(args: argparse.Namespace) -> int:
 
     tty = sys.stderr.isatty() and not args.json
     fit = fit_dynamic(
-        _params(args.params), args.measured, args.free.split(","), parse_bounds(args.bounds),
-        parse_noise(args.noise), args.confidence, progress if tty else None,
+        _params(args.params), _distinct_files(args.measured), args.free.split(","),
+        parse_bounds(args.bounds), parse_noise(args.noise), args.confidence,
+        progress if tty else None,
     )  # fmt: skip
     if tty:
         print(file=sys.stderr)

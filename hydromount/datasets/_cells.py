@@ -177,7 +177,14 @@ class CsvCells:
         parses it as a category: no Python string per row.
         """
         if j not in self._labels:
-            self._labels[j] = _categories(self._read([j], "category")[j])
+            try:
+                self._labels[j] = _categories(self._read([j], "category")[j])
+            except ValueError:  # pandas' ParserError: split the rows here
+                texts = self.texts(j, range(len(self)))
+                names = list(dict.fromkeys(texts))
+                lookup = {t: k for k, t in enumerate(names)}
+                codes = np.fromiter((lookup[t] for t in texts), dtype=np.int64, count=len(texts))
+                self._labels[j] = codes, names
         return self._labels[j]
 
     def floats(self, indices: list[int]) -> dict[int, np.ndarray]:
@@ -199,7 +206,10 @@ class CsvCells:
         try:
             return self._read([j], float)[j].to_numpy(dtype=float, copy=True)
         except ValueError:
-            cells = self._read([j], str)[j].to_numpy(dtype=object)
+            try:
+                cells = self._read([j], str)[j].to_numpy(dtype=object)
+            except ValueError:  # pandas' ParserError: a row pandas cannot split, read here
+                cells = np.asarray(self.texts(j, range(len(self))), dtype=object)
             return np.fromiter(
                 (to_float(c, self.decimal) if isinstance(c, str) else math.nan for c in cells),
                 dtype=float,
@@ -244,13 +254,20 @@ def data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, co
     decimal = "," if sep != "," and _DECIMAL_COMMA.search(data) else "."
     if b'"' in data:  # quoted cells: the csv module splits them (slower, rare in bench files)
         rows, lines = [], []
-        for k, cells in enumerate(
-            csv.reader(data.decode("utf-8").split("\n"), delimiter=sep), start=header_line + 1
-        ):
-            if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
-                continue
-            rows.append([c.strip() for c in cells])
-            lines.append(k)
+        reader = csv.reader(data.decode("utf-8").split("\n"), delimiter=sep)
+        k = header_line
+        try:
+            for k, cells in enumerate(reader, start=header_line + 1):
+                if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
+                    continue
+                rows.append([c.strip() for c in cells])
+                lines.append(k)
+        except csv.Error as exc:  # a quoted cell over the csv module's field limit
+            raise InputError(
+                f"not CSV ({exc}; a cell holds at most {MAX_CELL_CHARS} characters)",
+                file=name,
+                row=k + 1,
+            ) from None
         store = ListCells(rows, lines, decimal)
         long_rows = [i for i, r in enumerate(rows) if sum(map(len, r)) > MAX_CELL_CHARS]
         _check_long(store, long_rows, name, columns)

@@ -29,6 +29,7 @@ import numpy as np
 
 from ..errors import InputError, LeftOutRow
 from ..laws import P_ATM_PA
+from ..plausibility import RANGES
 from .table import read_table
 
 __all__ = ["CHAMBERS", "ComplianceData", "read_compliance"]
@@ -165,6 +166,14 @@ def read_compliance(path: str | Path) -> ComplianceData:
     if not p_atm > 0:
         raise table.error(
             f"metadata 'p_atm' must be a positive absolute pressure, got '{table.meta('p_atm')}'",
+            row=table.metadata_lines["p_atm"],
+        )
+    if not RANGES["p_atm"].holds(p_atm * 1e-3):
+        r = RANGES["p_atm"]
+        hint = " (a barometer in Pa? write '101325 Pa')" if p_atm * 1e-3 > 1e4 else ""
+        raise table.error(
+            f"metadata 'p_atm' is {p_atm * 1e-3:.6g} kPa, outside the plausible {r.text()} "
+            f"({r.why}){hint}",
             row=table.metadata_lines["p_atm"],
         )
     temperature = table.meta_quantity("temperature", "temperature", default_unit="degC")

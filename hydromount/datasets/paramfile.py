@@ -16,6 +16,7 @@ import tomli_w
 from ..errors import InputError
 from ..params import MountParams
 from .atomic import atomic_write
+from .source import MAX_TOML_BYTES, read_input
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -45,18 +46,19 @@ PAPER_SETS = ("kim-singh-1993-N", "kim-singh-1993-A")
 
 def read_toml(path: str | Path) -> dict[str, Any]:
     """Parse a TOML file; a missing or malformed file is an :class:`InputError`."""
-    p = Path(path)
+    raw = read_input(path, "a TOML file", limit=MAX_TOML_BYTES, count_lines=False)
     try:
-        with p.open("rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise InputError("no such file", file=str(path)) from None
-    except IsADirectoryError:
-        raise InputError("is a directory, expected a TOML file", file=str(path)) from None
+        return tomllib.loads(raw.decode("utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError(f"not valid TOML: {exc}", file=str(path)) from None
     except UnicodeDecodeError:
         raise InputError("not valid TOML: not UTF-8 text", file=str(path)) from None
+    except RecursionError:  # tomllib recurses once per level of nested arrays or tables
+        raise InputError(
+            "not valid TOML here: arrays or inline tables nested too deeply "
+            f"(more than Python's {sys.getrecursionlimit()} levels; a parameter file has 3)",
+            file=str(path),
+        ) from None
 
 
 def write_toml(data: dict[str, Any], path: str | Path) -> Path:

@@ -14,6 +14,9 @@ __all__ = ["file_record", "merged_metadata", "now_iso", "sha256"]
 
 def sha256(path: str | Path) -> str:
     """SHA-256 hex digest of a file's bytes."""
+    from .source import check_input
+
+    check_input(path, "an input")  # a FIFO or a device would never end
     h = hashlib.sha256()
     with Path(path).open("rb") as fh:
         for block in iter(lambda: fh.read(1 << 16), b""):

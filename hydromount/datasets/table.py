@@ -19,6 +19,7 @@ from pathlib import Path
 from ..errors import InputError
 from ._cells import MAX_CELL_CHARS, data_cells
 from .raw_table import _HEADER, Column, RawTable, _show
+from .source import check_input, read_input
 
 __all__ = [
     "KINDS",
@@ -53,12 +54,7 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
         from .xlsx import read_xlsx
 
         return read_xlsx(p, kinds)
-    try:
-        raw = p.read_bytes()
-    except FileNotFoundError:
-        raise InputError("no such file", file=name) from None
-    except IsADirectoryError:
-        raise InputError("is a directory, expected a CSV file", file=name) from None
+    raw = read_input(p, "a CSV file")  # a regular file, within the size and line budget
     if raw.startswith(b"\xef\xbb\xbf"):
         raw = raw[3:]
     try:
@@ -88,7 +84,14 @@ def read_table(path: str | Path, kind: str | Sequence[str]) -> RawTable:
     if not header_text.strip() or header_text.strip().startswith("#"):
         raise InputError("no header row after the metadata lines", file=name)
     sep = max((",", ";", "\t"), key=lambda c: (header_text.count(c), c == ","))
-    header = next(csv.reader([header_text], delimiter=sep))
+    try:
+        header = next(csv.reader([header_text], delimiter=sep))
+    except csv.Error as exc:  # a quoted cell over the csv module's field limit, a stray quote
+        raise InputError(
+            f"the header row is not CSV ({exc}; a cell holds at most {MAX_CELL_CHARS} characters)",
+            file=name,
+            row=header_line,
+        ) from None
     columns = header_columns(header, name, header_line)
     cells = data_cells(raw[pos:], header_line, sep, len(columns), name, columns)
     if not len(cells):
@@ -106,6 +109,7 @@ def read_kind(path: str | Path, kinds: Sequence[str]) -> str:
     if p.suffix.lower() in (".xlsx", ".xlsm"):
         return read_table(p, kinds).kind
     head: list[tuple[int, str]] = []
+    check_input(p, "a CSV file")  # never open a FIFO or a device (it may never end)
     try:
         with p.open("r", encoding="utf-8-sig", newline=None) as fh:
             for number, text in enumerate(fh, start=1):
@@ -156,6 +160,14 @@ def parse_metadata(
                     row=number,
                 )
             found_kind = value
+            meta_lines["hydromount"] = number
+        elif key == "hydromount":
+            raise InputError(
+                f"the kind line is given twice (line {meta_lines['hydromount']}: "
+                f"'{found_kind}', here: '{_show(value)}'): which kind is meant?",
+                file=name,
+                row=number,
+            )
         elif key in metadata:
             raise InputError(f"metadata key '{key}' is given twice", file=name, row=number)
         else:
@@ -192,7 +204,14 @@ def header_columns(header: Sequence[str], name: str, header_line: int) -> list[C
                 row=header_line,
             )
         unit = m.group(2)
-        columns.append(
-            Column(j, cell.strip(), m.group(1).strip(), None if unit is None else unit.strip())
-        )
+        col = Column(j, cell.strip(), m.group(1).strip(), None if unit is None else unit.strip())
+        twin = next((c for c in columns if c.name == col.name), None)
+        if twin is not None:
+            raise InputError(
+                f"column '{col.name}' is given twice (cells {twin.index + 1} '{_show(twin.text)}' "
+                f"and {j + 1} '{_show(col.text)}'): which one is meant?",
+                file=name,
+                row=header_line,
+            )
+        columns.append(col)
     return columns

@@ -12,6 +12,7 @@ from numpy.testing import assert_allclose
 from reader_files import write_and_read, write_and_refuse
 
 from hydromount.datasets.compliance import read_compliance
+from hydromount.errors import InputError
 
 TOP = "# hydromount: compliance\n# chamber: lower\n"
 
@@ -119,12 +120,16 @@ def test_bad_metadata_values_name_the_line(tmp_path, meta, line, why):
     assert str(e) == f"{f}:{line}: {why}"
 
 
-def test_any_positive_barometer_is_read(tmp_path):
-    """The reader asks only p_atm > 0 (plausibility is the fit's check): 0.5 Pa is read."""
-    text = TOP + "# p_atm: 0.5 Pa\np_abs [Pa],volume [cc]\n2.5,1\n"
+def test_a_plausible_barometer_is_read_in_its_unit(tmp_path):
+    """A barometer inside [30, 120] kPa is read in its own unit (95 000 Pa is 95 kPa); the
+    reader refuses one outside (issue 31: 0.5 Pa, or 101325 read as kPa, gave gauge pressures
+    off by a whole atmosphere)."""
+    text = TOP + "# p_atm: 95000 Pa\np_abs [Pa],volume [cc]\n95002.5,1\n"
     _, d = _read(tmp_path, text)
-    assert d.p_atm_pa == 0.5
-    assert_allclose(d.gauge_pa, [2.0], rtol=1e-15)
+    assert d.p_atm_pa == 95000.0
+    assert_allclose(d.gauge_pa, [2.5], rtol=1e-12)
+    with pytest.raises(InputError, match=r":3: metadata 'p_atm' is 0\.0005 kPa, outside the "):
+        _read(tmp_path, TOP + "# p_atm: 0.5 Pa\np_abs [Pa],volume [cc]\n2.5,1\n")
 
 
 def test_a_wide_tube_below_the_limit_is_read(tmp_path):
