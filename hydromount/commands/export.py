@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from .common import EXIT_FAILED, EXIT_OK, _common, _emit, _note, _params, command
-from .simulate import _range
+from .simulate import _map
 
 #: The table's grid unless asked otherwise: the paper's Figs. 9-10 range.
 DEFAULT_FREQUENCY = "1:50:50"
@@ -50,13 +50,13 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_export(args: argparse.Namespace) -> int:
-    params = _params(args.params)
     if args.format == "fmu":
-        return _run_fmu(args, params)
+        return _run_fmu(args, _params(args.params))
     from ..export import stiffness_table
 
-    freqs = _range(args.frequency or DEFAULT_FREQUENCY, "--frequency")
-    amps = [a * 1e-3 for a in _range(args.amplitude or DEFAULT_AMPLITUDE, "--amplitude")]
+    # the grid is checked (and a huge one refused) before the parameter file is read
+    freqs, amps = _map(args.frequency or DEFAULT_FREQUENCY, args.amplitude or DEFAULT_AMPLITUDE)
+    params = _params(args.params)
     progress = sys.stderr.isatty() and not args.json
     table = stiffness_table(params, freqs, amps, source=args.params, progress=progress)
     out = table.to_csv(args.output)

@@ -20,40 +20,16 @@ from .common import (
 
 # --------------------------------------------------------------------------- simulate
 # (owned by the simulate work: equilibrium, simulate, sweep)
-def _positive(text: str, what: str, forms: str = "") -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise InputError(f"{what}: expected a number{forms}, got {text!r}") from None
-    if not value > 0 or value != value or value == float("inf"):
-        raise InputError(f"{what}: expected a positive number, got {text!r}")
-    return value
+def _map(frequency: str, amplitude: str) -> tuple[list[float], list[float]]:
+    """``--frequency`` [Hz] and ``--amplitude`` [mm] of a map: plausible values, and a map
+    of at most :data:`~hydromount.grid.MAX_MAP_POINTS` points (refused up front with its
+    estimated time and memory).  Returns the frequencies [Hz] and amplitudes [m]."""
+    from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, check_points, grid_values
 
-
-def _range(text: str, what: str) -> list[float]:
-    """``LO:HI:N`` (N values from LO to HI), a comma list, or one value."""
-    import numpy as np
-
-    if ":" in text:
-        parts = text.split(":")
-        if len(parts) != 3:
-            raise InputError(f"{what}: expected LO:HI:N, got {text!r}")
-        lo, hi = _positive(parts[0], what, _FORMS), _positive(parts[1], what, _FORMS)
-        try:
-            n = int(parts[2])
-        except ValueError:
-            raise InputError(
-                f"{what}: N in LO:HI:N must be a whole number, got {parts[2]!r}"
-            ) from None
-        if n < 1 or (n > 1 and not hi > lo):
-            raise InputError(f"{what}: expected LO < HI and N ≥ 1 in LO:HI:N, got {text!r}")
-        return [float(v) for v in np.linspace(lo, hi, n)]
-    return [_positive(v, what, _FORMS) for v in text.split(",") if v.strip()] or [
-        _positive("", what, _FORMS)
-    ]
-
-
-_FORMS = " (a range is LO:HI:N, e.g. 1:50:50; a list is 1,2,5)"
+    freqs = grid_values(frequency, "--frequency", FREQUENCY_HZ)
+    amps = grid_values(amplitude, "--amplitude", AMPLITUDE_MM)
+    check_points(freqs.size * amps.size, f"--frequency {frequency} × --amplitude {amplitude}")
+    return freqs.tolist(), (amps * 1e-3).tolist()
 
 
 def _method_option(p: argparse.ArgumentParser) -> None:
@@ -115,10 +91,11 @@ def _add_simulate(sub):
 
 def _run_simulate(args) -> int:
     from ..datasets.timehistory import write_timehistory
+    from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, one_value
     from ..simulate import steady_state
 
-    f = _positive(args.frequency, "--frequency")
-    x_mm = _positive(args.amplitude, "--amplitude")
+    f = one_value(args.frequency, "--frequency", FREQUENCY_HZ)
+    x_mm = one_value(args.amplitude, "--amplitude", AMPLITUDE_MM)
     if args.cycles < 1 or args.samples < 16 or not 1 <= args.harmonics <= 50:
         raise InputError("--cycles ≥ 1, --samples ≥ 16 and 1 ≤ --harmonics ≤ 50 are required")
     params = _params(args.params)
@@ -183,8 +160,7 @@ def _run_sweep(args) -> int:
     from ..datasets.paramfile import PAPER_SETS
     from ..simulate import plot_sweeps, sweep
 
-    freqs = _range(args.frequency, "--frequency")
-    amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
+    freqs, amps = _map(args.frequency, args.amplitude)
     sources = list(args.params)
     if args.compare_codes:
         sources += [name for name in PAPER_SETS if name not in sources]

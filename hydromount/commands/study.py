@@ -130,12 +130,20 @@ def _pair(text: str, what: str) -> tuple[float, float]:
 
 def _run_tune(args: argparse.Namespace) -> int:
     from ..datasets import save_params
+    from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, one_value
     from ..study import parse_target, tune
 
-    params = _params(args.params)
     targets = [parse_target(t) for t in args.target]
-    if not args.amplitude > 0:
-        raise InputError(f"--amplitude: expected a positive number of mm, got {args.amplitude}")
+    for t in targets:  # a frequency target or a target's frequency must be a plausible one
+        if t.frequency_hz is not None:
+            one_value(t.frequency_hz, f"--target {t.name}", FREQUENCY_HZ)
+        elif t.name == "peak_loss_frequency_Hz":
+            one_value(t.value, f"--target {t.name}", FREQUENCY_HZ)
+    one_value(args.amplitude, "--amplitude", AMPLITUDE_MM)
+    search = _pair(args.search, "--search")
+    for v in search:
+        one_value(v, "--search", FREQUENCY_HZ)
+    params = _params(args.params)
     bounds = {}
     for item in args.bounds or ():
         name, eq, rng = item.partition("=")
@@ -143,7 +151,7 @@ def _run_tune(args: argparse.Namespace) -> int:
             raise InputError(f"--bounds: expected NAME=LO:HI, got {item!r}")
         bounds[name.strip()] = _pair(rng, f"--bounds {name.strip()}")
     result = tune(params, args.free.split(","), targets, amplitude_m=args.amplitude * 1e-3,
-                  bounds=bounds, search_hz=_pair(args.search, "--search"),
+                  bounds=bounds, search_hz=search,
                   tolerance_percent=args.tolerance)  # fmt: skip
     if args.output:
         from ..execute import atomic_path

@@ -41,6 +41,7 @@ import numpy as np
 from ..datasets import load_params
 from ..datasets.paramfile import BUILTIN_SETS, read_toml
 from ..errors import InputError
+from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, MAX_STUDY_POINTS, check_points, grid_values
 from ..params import MountParams
 from .variants import factorial, latin_hypercube
 
@@ -91,34 +92,14 @@ class StudySpec:
 
 
 def parse_grid(value: Any, what: str, file: str | None = None) -> np.ndarray:
-    """``"LO:HI:N"`` (N values from LO to HI), a list of numbers, or one number; all > 0.
+    """``"LO:HI:N"`` (N values from LO to HI), a list of numbers, or one number; each plausible
+    (:mod:`hydromount.grid`: ``grid.frequency`` [Hz], ``grid.amplitude`` [mm]).
 
     >>> parse_grid("1:3:3", "grid.frequency")
     array([1., 2., 3.])
     """
-    if isinstance(value, str) and ":" in value:
-        parts = value.split(":")
-        try:
-            lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if len(parts) != 3:
-                raise ValueError
-        except (ValueError, IndexError):
-            raise InputError(f"expected 'LO:HI:N', got {value!r}", file=file, key=what) from None
-        if n < 1 or (n > 1 and not hi > lo) or not lo > 0 or not math.isfinite(hi):
-            raise InputError(
-                f"expected 0 < LO < HI and N ≥ 1 in LO:HI:N, got {value!r}", file=file, key=what
-            )
-        return np.linspace(lo, hi, n)
-    items = value if isinstance(value, list) else [value]
-    try:
-        arr = np.array([float(v) for v in items if not isinstance(v, bool)], float)
-    except (TypeError, ValueError):
-        raise InputError(
-            f"expected 'LO:HI:N' or a list of numbers, got {value!r}", file=file, key=what
-        ) from None
-    if arr.size == 0 or arr.size != len(items) or not (np.isfinite(arr) & (arr > 0)).all():
-        raise InputError(f"expected positive numbers, got {value!r}", file=file, key=what)
-    return arr
+    q = AMPLITUDE_MM if what.endswith("amplitude") else FREQUENCY_HZ
+    return grid_values(value, what, q, file=file, key=what)
 
 
 def _table(d: Mapping[str, Any], key: str, file: str, allowed: tuple[str, ...]) -> None:
@@ -247,10 +228,16 @@ def read_study(path: str | Path) -> StudySpec:
     f = np.unique(parse_grid(grid["frequency"], "grid.frequency", file))
     x = parse_grid(grid["amplitude"], "grid.amplitude", file) * MM_M
     axes = _factorial_axes(raw["vary"], base, file) if "vary" in raw else {}
+    check_points(f.size * x.size, "[grid] frequency × amplitude", file=file, key="grid")
+    n_rows = math.prod(len(v) for v in axes.values())  # priced before the rows are made
+    sampled = _sample(raw["sample"], base, file) if "sample" in raw else None
+    n_rows *= sampled[1] if sampled else 1
+    check_points(n_rows * f.size * x.size, f"{n_rows:,} variants × {f.size * x.size:,} map "
+                 "points", MAX_STUDY_POINTS, file=file, key="grid")  # fmt: skip
     rows = factorial(axes)
     method = "full-factorial" if axes else "base"
-    if "sample" in raw:
-        ranges, n, seed = _sample(raw["sample"], base, file)
+    if sampled:
+        ranges, n, seed = sampled
         overlap = set(ranges) & set(axes)
         if overlap:
             raise InputError(f"{', '.join(sorted(overlap))} both varied and sampled", file=file,
