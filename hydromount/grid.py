@@ -102,6 +102,8 @@ def _number(text: Any, what: str, q: Range, where: dict) -> float:
     if isinstance(text, bool):
         raise _error(what, f"expected a number{_FORMS}, got {text!r}", where)
     try:
+        if isinstance(text, str) and ("_" in text or not text.isascii()):
+            raise ValueError(text)  # float() reads '1_0' as 10 and '١٢' as 12
         v = float(text)
     except (TypeError, ValueError):
         raise _error(what, f"expected a number{_FORMS}, got {text!r}", where) from None

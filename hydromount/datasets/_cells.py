@@ -28,15 +28,43 @@ import numpy as np
 
 from ..errors import InputError
 
-__all__ = ["MAX_CELL_CHARS", "CsvCells", "ListCells", "data_cells", "to_float"]
+__all__ = [
+    "EXCEL_ERROR",
+    "MAX_CELL_CHARS",
+    "CsvCells",
+    "ListCells",
+    "data_cells",
+    "is_comment",
+    "to_float",
+]
 
 #: Longest cell a bench file may hold; a longer one is an error (not a reading).
 MAX_CELL_CHARS = 1000
 
 
+#: Excel's error values: a row whose first cell is one is a reading that failed, not a comment.
+EXCEL_ERROR = re.compile(
+    r"^\s*#(?:N/A|VALUE!|REF!|DIV/0!|NUM!|NAME\?|NULL!|SPILL!|CALC!|GETTING_DATA|FIELD!|BLOCKED!"
+    r"|CONNECT!|BUSY!|UNKNOWN!|EXTERNAL!|PYTHON!)",
+    re.IGNORECASE,
+)
+
+
+def is_comment(text: str) -> bool:
+    """A data-section line (or first cell) that starts with ``#``, unless it is Excel's error."""
+    return text.lstrip().startswith("#") and not EXCEL_ERROR.match(text)
+
+
 def to_float(cell: str, decimal: str = ".") -> float:
-    """``float(cell)`` with the file's decimal mark; NaN when the cell is not a number."""
+    """``float(cell)`` with the file's decimal mark; NaN when the cell is not a number.
+
+    Only ASCII digits are digits, and ``_`` is no digit separator: Python's ``float`` reads
+    ``1_0`` as 10 and Arabic-Indic or full-width digits as numbers, a bench file never means
+    them so (the cell is left out and reported instead).
+    """
     text = cell.strip()
+    if "_" in text or not text.isascii():
+        return math.nan
     if decimal == ",":
         if "." in text:  # '1.500' in a decimal-comma file may be a thousands mark
             return math.nan
@@ -258,7 +286,7 @@ def data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, co
         k = header_line
         try:
             for k, cells in enumerate(reader, start=header_line + 1):
-                if not any(c.strip() for c in cells) or cells[0].lstrip().startswith("#"):
+                if not any(c.strip() for c in cells) or is_comment(cells[0]):
                     continue
                 rows.append([c.strip() for c in cells])
                 lines.append(k)
@@ -280,7 +308,7 @@ def data_cells(data: bytes, header_line: int, sep: str, ncol: int, name: str, co
     skip = []
     for i in np.flatnonzero(_SPECIAL[first]):
         text = data[starts[i] : ends[i]].decode("utf-8")
-        if not text.replace(sep, "").strip() or text.lstrip().startswith("#"):
+        if not text.replace(sep, "").strip() or is_comment(text):
             skip.append(int(i))
     numbers = np.arange(header_line + 1, header_line + 1 + len(starts))
     if skip:

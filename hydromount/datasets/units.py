@@ -26,7 +26,7 @@ SI_UNITS = {
     "area": ("m**2", "an area (cm^2, mm^2, m^2, ...)"),
     "density": ("kg/m**3", "a density (kg/m^3, g/cm^3, ...)"),
     "time": ("s", "a time (s, ms, ...)"),
-    "frequency": ("Hz", "a frequency (Hz, ...)"),
+    "frequency": ("Hz", "a frequency (Hz, rad/s, rpm, ...)"),
     "force": ("N", "a force (N, kN, lbf, ...)"),
     "stiffness": ("N/m", "a stiffness (N/m, N/mm, ...)"),
     "damping": ("N*s/m", "a damping coefficient (N s/m, ...)"),
@@ -147,6 +147,8 @@ _ALIASES: dict[tuple[str, str], str] = {
     **{("stiffness", a): u for a, u in {"n/mm": "N/mm", "n/m": "N/m", "kn/m": "kN/m"}.items()},
     ("angle", "deg"): "deg",
     ("angle", "rad"): "rad",
+    # pint's 'mil' is the angular mil (2π/6400 rad); as a length a lab means a thousandth inch
+    **{("length", a): "thou" for a in ("mil", "mils")},
     **{("temperature", a): "degC" for a in ("degc", "c", "celsius")},
 }
 
@@ -157,7 +159,8 @@ _REFERENCE = re.compile(
     r"(?P<a>a|\(a\)|abs|\(abs\)|absolute|\(absolute\)))$",
     re.IGNORECASE,
 )
-_POWER = re.compile(r"(?<=[a-zA-Z])([23])(?![0-9.])")
+#: ``cm3`` → ``cm**3``: a 2 or 3 that ends a unit's letters (not the 2 of ``cmH2O``).
+_POWER = re.compile(r"(?<=[a-zA-Z])([23])(?![0-9.a-zA-Z])")
 
 
 def pressure_reference(unit: str) -> tuple[str, str | None]:
@@ -202,12 +205,22 @@ def _factor(unit: str, quantity: str) -> tuple[float, float]:
         AssertionError,
     ) as exc:
         raise UnitProblem(f"unknown unit '{unit}': expected {what}") from exc
+    # pint treats the radian as 1, so an angle could hide in any unit (rad*l/min as a flow) and
+    # any plain number pass for an angle (%, 1): count the unit's radians, as a dimension.
+    radians = ureg.get_root_units(u)[1]._units.get("radian", 0)
+    if quantity == "angle" and radians != 1:
+        raise UnitProblem(f"unit '{unit}' is not {what}: an angle's unit is deg, rad or turn")
+    turns = 1.0
+    if quantity == "frequency" and radians == 1:  # rad/s or rpm: ω / 2π is the frequency
+        u, turns = u / ureg.radian, 2 * np.pi
+    elif quantity != "angle" and radians != 0:
+        raise UnitProblem(f"unit '{unit}' is not {what}: it holds an angle (rad, deg, rev)")
     try:
         zero = ureg.Quantity(0.0, u).to(target).magnitude
         one = ureg.Quantity(1.0, u).to(target).magnitude
     except pint.errors.DimensionalityError:
         raise UnitProblem(f"unit '{unit}' is not {what}") from None
-    return float(one - zero), float(zero)
+    return float(one - zero) / turns, float(zero) / turns
 
 
 def to_si(values, unit: str, quantity: str):
@@ -241,6 +254,8 @@ def parse_quantity(text: str, quantity: str, default_unit: str | None = None) ->
     if "," in figure and "." not in figure:
         figure = figure.replace(",", ".")  # a decimal comma: '98,7 kPa'
     try:
+        if "_" in figure or not figure.isascii():  # float() reads '1_0' as 10, '١٢' as 12
+            raise ValueError(figure)
         number = float(figure)
     except ValueError:
         raise UnitProblem(

@@ -25,7 +25,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ..errors import InputError
-from ._cells import MAX_CELL_CHARS, ListCells
+from ._cells import MAX_CELL_CHARS, ListCells, is_comment
 from .source import MAX_INPUT_BYTES, MAX_INPUT_LINES, check_input
 
 __all__ = ["METADATA_SHEET", "read_xlsx"]
@@ -207,7 +207,7 @@ def _sheet_rows(book, name: str):
                 continue
             header, header_line = [_cell_text(c) for c in row], number
             continue
-        if first.startswith("#"):
+        if is_comment(first):
             continue
         rows.append(row)
         lines.append(number)
