@@ -105,9 +105,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     return code
 
 
+#: Commands that draw figures whether or not ``--plot`` is given.
+_DRAWING = ("report", "demo", "study")
+
+
 def _run(args: argparse.Namespace, show_traceback: bool) -> int:
     """Call the command's handler and turn every exception into its exit code and one line."""
     try:
+        if getattr(args, "plot", None) or args.command in _DRAWING:
+            from .datasets.figures import plain_text
+
+            plain_text()  # a name is text, never markup (not imported for commands that don't draw)
         return int(args.handler(args))
     except (InputError, DomainError) as exc:
         _say(f"error: {exc}", show_traceback)

@@ -247,6 +247,10 @@ def _run_build(args: argparse.Namespace) -> int:
     from ..datasets.paramfile import save_params
     from ..identify.build import build_params
 
+    if args.name is not None:  # it labels every file made from the set: one line of text
+        from ..datasets.text import check_name
+
+        check_name(args.name, "--name")
     params = build_params(
         args.upper,
         args.lower,

@@ -186,10 +186,12 @@ def _run_sweep(args) -> int:
         data["plot"] = str(plot_sweeps(results, args.plot, labels=labels))
         _note(f"wrote {data['plot']}")
     _emit(args, "\n".join(r.summary() for r in results), data)
+    from ..datasets.text import escape_control
+
     for r in results:  # the counts of each status, on stderr (DESIGN.md)
         counts = r.status_counts()
         _note(
-            f"sweep of {r.params_name or 'mount'}: "
+            f"sweep of {escape_control(r.params_name or 'mount')}: "
             + ", ".join(f"{n} {k}" for k, n in counts.items())
         )
     all_ok = all(r.status_counts()["ok"] == r.K.size for r in results)

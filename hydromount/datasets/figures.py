@@ -13,7 +13,20 @@ from typing import Any
 from ..errors import InputError
 from .atomic import atomic_path
 
-__all__ = ["save_figure"]
+__all__ = ["PLAIN_TEXT", "plain_text", "save_figure"]
+
+#: matplotlib settings under which a figure's text is text: a ``$`` in a case name, a title or
+#: a parameter set's name is a dollar sign, not mathtext (``$\\notacommand$`` would end the
+#: drawing in a ParseFatalException).  No figure of hydromount uses mathtext on purpose.
+PLAIN_TEXT = {"text.parse_math": False, "text.usetex": False}
+
+
+def plain_text() -> None:
+    """Draw every later figure of this process with :data:`PLAIN_TEXT` (the command line's
+    choice, made for the commands that draw; library functions use ``rc_context``)."""
+    import matplotlib
+
+    matplotlib.rcParams.update(PLAIN_TEXT)
 
 
 def save_figure(fig: Any, path: Any, dpi: int = 120) -> Any:

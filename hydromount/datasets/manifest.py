@@ -34,6 +34,7 @@ from typing import Any
 
 from ..errors import InputError
 from .paramfile import BUILTIN_SETS, read_toml
+from .text import check_name
 
 __all__ = ["SCORES", "Case", "Manifest", "Threshold", "parse_thresholds", "read_manifest"]
 
@@ -192,6 +193,7 @@ def read_manifest(path: str | Path) -> Manifest:
     title = data.get("title")
     if not isinstance(title, str) or not title.strip():
         raise InputError("missing (required): a non-empty string", file=file, key="title")
+    check_name(title, "the title", file=file, key="title")  # it heads pages, XML and CSVs
     defaults = parse_thresholds(data.get("thresholds", {}), file, "thresholds")
     raw_cases = data.get("cases")
     if not isinstance(raw_cases, list) or not raw_cases:
@@ -219,6 +221,7 @@ def read_manifest(path: str | Path) -> Manifest:
         name = c.get("name", Path(c["measured"]).stem)
         if not isinstance(name, str) or not name:
             raise InputError("expected a non-empty string", file=file, key=f"{key}.name")
+        check_name(name, "the case name", file=file, key=f"{key}.name")
         if name in seen:
             raise InputError(f"case name '{name}' is used twice", file=file, key=f"{key}.name")
         seen.add(name)

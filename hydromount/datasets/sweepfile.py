@@ -18,9 +18,9 @@ import numpy as np
 
 from ..errors import InputError, LeftOutRow
 from ..plausibility import check_sweep
-from ._cells import MAX_CELL_CHARS
 from .atomic import atomic_write
 from .table import read_table
+from .text import metadata_value
 from .units import to_si
 
 __all__ = ["SWEEP_COLUMNS", "SweepData", "read_sweep", "write_sweep"]
@@ -105,9 +105,10 @@ def write_sweep(
     ``extra`` appends more columns after DESIGN's, each ``(name, unit, SI → unit scale,
     SI values)``, e.g. the uncertainty band ``K_std [N/mm]``; read_sweep ignores them.
     ``status`` (one per row: ``ok``, ``not-converged``, ``failed: …``) is the last column; a
-    NaN value (a failed point) is written as an empty cell.  A metadata line that the reader
-    would refuse (a line break, more than ``MAX_CELL_CHARS``) is a ``ValueError``, before
-    anything is written.  The file appears complete or not at all
+    NaN value (a failed point) is written as an empty cell.  A metadata value is written as
+    one line (:func:`~hydromount.datasets.text.metadata_value`: a line break or another control
+    character escaped, a value over 900 characters cut), so that the file reads back.  The
+    file appears complete or not at all
     (:func:`~hydromount.datasets.atomic.atomic_write`).
     """
     p = Path(path)
@@ -122,14 +123,10 @@ def write_sweep(
         if len(status) != len(data):
             raise ValueError(f"{len(status)} status entries for {len(data)} rows")
         header.append("status")
-    meta_lines = [f"# {k}: {v}" for k, v in (metadata or {}).items()]
-    for line in meta_lines:  # never a file that read_sweep refuses
-        if "\n" in line or "\r" in line or len(line) > MAX_CELL_CHARS:
-            raise ValueError(
-                f"metadata line {line[:60]!r}...: {len(line)} characters"
-                + (" with a line break" if "\n" in line or "\r" in line else "")
-                + f"; the reader takes one line of at most {MAX_CELL_CHARS}"
-            )
+    # never a file that read_sweep refuses: one line each, control characters escaped
+    meta_lines = [
+        f"# {metadata_value(k)}: {metadata_value(v)}" for k, v in (metadata or {}).items()
+    ]
     with atomic_write(p) as fh:
         fh.write("# hydromount: sweep\n")
         for line in meta_lines:

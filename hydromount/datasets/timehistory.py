@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import InputError, LeftOutRow
 from .atomic import atomic_write
 from .table import read_table
+from .text import metadata_value
 from .units import to_si
 
 __all__ = ["SIGNALS", "TimeHistory", "read_timehistory", "write_timehistory"]
@@ -197,8 +198,8 @@ def write_timehistory(
     data = np.column_stack([np.asarray(v, dtype=float) / to_si(1.0, u, q) for _n, u, q, v in cols])
     with atomic_write(p) as fh:
         fh.write("# hydromount: timehistory\n")
-        for k, v in meta.items():
-            fh.write(f"# {k}: {v}\n")
+        for k, v in meta.items():  # one line each, whatever a name holds (datasets.text)
+            fh.write(f"# {metadata_value(k)}: {metadata_value(v)}\n")
         fh.write(",".join(f"{n} [{u}]" for n, u, _q, _v in cols) + "\n")
         np.savetxt(fh, data, delimiter=",", fmt="%.10g")
     return p

@@ -107,33 +107,13 @@ def evaluate_case(case: Case) -> CaseOutcome:
     import matplotlib
 
     matplotlib.use("Agg")
-    from ..datasets import load_params
+    from ..datasets.figures import PLAIN_TEXT
 
     out = CaseOutcome(case.name, ERROR, str(case.measured), case.params)
     start = time.perf_counter()
     try:
-        if case.measured.exists():
-            out.inputs[str(case.measured)] = sha256(case.measured)
-        params = load_params(case.params)
-        if Path(case.params).exists():
-            out.inputs[case.params] = sha256(case.params)
-        out.params_info = _params_info(params)
-        out.kind, result = _compare_case(case.measured, params)
-        scores = result.to_dict()
-        out.scores = flatten_scores(scores)
-        out.points = case_points(scores)
-        out.summary = result.summary()
-        out.warnings = cavitation_warnings(result, params)
-        keep_figure(out, f"{case.name}: measured and predicted", result.plot())
-        use, unknown = case.applicable(out.scores)
-        if unknown:
-            raise InputError(
-                f"threshold {', '.join(unknown)} names no score of this case; its scores are: "
-                + ", ".join(out.scores)
-            )
-        out.failures = [why for t in use if (why := t.check(out.scores.get(t.score)))]
-        out.badness = max((t.badness(out.scores.get(t.score)) for t in use), default=0.0)
-        out.state = FAIL if out.failures else PASS
+        with matplotlib.rc_context(PLAIN_TEXT):  # a '$' in a name is text (in any worker)
+            _evaluate(case, out)
     except Exception as exc:  # the report's boundary: any failure of a case is shown, not raised
         out.state = ERROR
         out.message = str(exc) if isinstance(exc, InputError) else f"{type(exc).__name__}: {exc}"
@@ -142,6 +122,34 @@ def evaluate_case(case: Case) -> CaseOutcome:
         out.badness = math.inf
     out.seconds = time.perf_counter() - start
     return out
+
+
+def _evaluate(case: Case, out: CaseOutcome) -> None:
+    """The body of :func:`evaluate_case`: fills ``out`` or raises."""
+    from ..datasets import load_params
+
+    if case.measured.exists():
+        out.inputs[str(case.measured)] = sha256(case.measured)
+    params = load_params(case.params)
+    if Path(case.params).exists():
+        out.inputs[case.params] = sha256(case.params)
+    out.params_info = _params_info(params)
+    out.kind, result = _compare_case(case.measured, params)
+    scores = result.to_dict()
+    out.scores = flatten_scores(scores)
+    out.points = case_points(scores)
+    out.summary = result.summary()
+    out.warnings = cavitation_warnings(result, params)
+    keep_figure(out, f"{case.name}: measured and predicted", result.plot())
+    use, unknown = case.applicable(out.scores)
+    if unknown:
+        raise InputError(
+            f"threshold {', '.join(unknown)} names no score of this case; its scores are: "
+            + ", ".join(out.scores)
+        )
+    out.failures = [why for t in use if (why := t.check(out.scores.get(t.score)))]
+    out.badness = max((t.badness(out.scores.get(t.score)) for t in use), default=0.0)
+    out.state = FAIL if out.failures else PASS
 
 
 @dataclass
@@ -269,9 +277,14 @@ def run_report(
     # each writer puts its file under a temporary name and renames it when complete
     # (datasets.atomic: Ctrl-C leaves no partial file)
     html_path, csv_path, pdf_path = out / "index.html", out / "scores.csv", out / "report.pdf"
-    write_html(html_path, manifest, outcomes, versions)
-    _write_scores_csv(csv_path, outcomes)
-    write_pdf(pdf_path, manifest, outcomes)
+    import matplotlib
+
+    from ..datasets.figures import PLAIN_TEXT
+
+    with matplotlib.rc_context(PLAIN_TEXT):  # the title and names are text in every figure
+        write_html(html_path, manifest, outcomes, versions)
+        _write_scores_csv(csv_path, outcomes)
+        write_pdf(pdf_path, manifest, outcomes)
     return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path)
 
 

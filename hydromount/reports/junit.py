@@ -21,7 +21,8 @@ from .scoretable import PathNames, flags, score_label
 __all__ = ["check_junit_path", "junit_tree", "write_junit"]
 
 #: Characters XML 1.0 does not allow (control characters other than tab, LF, CR).
-_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ufffe\uffff]")
+#: What XML 1.0 cannot hold, even escaped (and lone surrogates, which no encoding writes).
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 
 #: The scores a test case's output lists (when the case has them).
 _OUTPUT_SCORES = (
@@ -59,7 +60,7 @@ def junit_tree(result: Any) -> ET.ElementTree:
     )
     props = ET.SubElement(suite, "properties")
     ET.SubElement(props, "property", name="hydromount.version", value=__version__)
-    ET.SubElement(props, "property", name="manifest", value=manifest.path.name)
+    ET.SubElement(props, "property", name="manifest", value=_clean(manifest.path.name))
     for t in manifest.thresholds.values():
         ET.SubElement(props, "property", name=f"threshold.{t.key}", value=f"{t.limit:g}")
     for o in outcomes:

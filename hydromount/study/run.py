@@ -27,6 +27,7 @@ import pandas as pd
 from .. import __version__
 from ..datasets.paramfile import write_toml
 from ..datasets.sweepfile import SWEEP_COLUMNS
+from ..datasets.text import metadata_value
 from ..errors import RangeWarning
 from ..execute import atomic_path, run_tasks
 from ..params import MountParams
@@ -294,7 +295,8 @@ def assemble(spec: StudySpec, runs: list[VariantRun]) -> pd.DataFrame:
 def _write_csv(path: Path, spec: StudySpec, table: pd.DataFrame) -> None:
     with path.open("w", encoding="utf-8", newline="") as fh:
         fh.write("# hydromount: study\n")
-        fh.write(f"# title: {spec.title}\n# base: {spec.base_source}\n")
+        fh.write(f"# title: {metadata_value(spec.title)}\n")
+        fh.write(f"# base: {metadata_value(spec.base_source)}\n")
         fh.write(f"# method: {spec.method}\n# generator: hydromount {__version__} study\n")
         table.to_csv(fh, index=False, lineterminator="\n")
 

@@ -40,6 +40,7 @@ import numpy as np
 
 from ..datasets import load_params
 from ..datasets.paramfile import BUILTIN_SETS, read_toml
+from ..datasets.text import check_name
 from ..errors import InputError
 from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, MAX_STUDY_POINTS, check_points, grid_values
 from ..params import MountParams
@@ -215,6 +216,7 @@ def read_study(path: str | Path) -> StudySpec:
     title = raw.get("title", Path(file).stem)
     if not isinstance(title, str):
         raise InputError("expected a string", file=file, key="title")
+    check_name(title, "the title", file=file, key="title")  # written into results.csv
     if "base" not in raw:
         raise InputError("missing (required): the base parameter set", file=file, key="base")
     base_source, base = _base(raw["base"], Path(file).parent, file)

@@ -152,15 +152,15 @@ def test_long_provenance_is_summarised_in_short_lines(tmp_path):
     assert not any("covariance" in key for key in meta)
 
 
-def test_sweep_writer_refuses_a_line_its_reader_refuses(tmp_path):
+def test_sweep_writer_writes_only_lines_its_reader_reads(tmp_path):
     from hydromount.datasets.sweepfile import write_sweep
 
     values = {"frequency": np.array([10.0]), "amplitude": np.array([1e-3]),
               "K": np.array([2e5]), "phi_K": np.array([0.1])}  # fmt: skip
     out = tmp_path / "s.csv"
-    for bad in ("y" * 1000, "two\nlines"):
-        with pytest.raises(ValueError, match="at most 1000"):
-            write_sweep(out, values, {"note": bad})
-        assert not out.exists()  # nothing written
+    # a line break is escaped (one line, no forged metadata line), a long value cut (issue 31)
+    for bad, back in (("y" * 1000, "y" * 897 + "..."), ("two\nlines", "two\\nlines")):
+        write_sweep(out, values, {"note": bad})
+        assert read_sweep(out).metadata["note"] == back
     write_sweep(out, values, {"note": "y" * 900})
     assert read_sweep(out).metadata["note"] == "y" * 900

@@ -13,7 +13,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from hostile import print_tally, refused, run, tally
+from hostile import refused, run, tally
 
 from hydromount.datasets.compliance import read_compliance
 
@@ -22,12 +22,6 @@ SAMPLES = ROOT / "hydromount/datasets/data/samples"
 UPPER = SAMPLES / "compliance-upper.csv"
 N10 = SAMPLES / "measured/N_10Hz_0.5mm.csv"
 SHEET = "xl/worksheets/sheet1.xml"
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _tally():
-    yield
-    print_tally()
 
 
 def _edit(tmp_path, name, old, new, src=UPPER):
@@ -243,31 +237,32 @@ def test_devices_and_a_sparse_file_are_refused(tmp_path, capsys):
         refused("endless", argv, capsys, "/dev/")
 
 
+#: The child runs the command line, then prints its own peak resident memory (VmHWM: the high
+#: water mark of its address space since exec, not the forked parent's, which ru_maxrss keeps).
+_CHILD = """import sys
+from hydromount.cli import main
+code = main(sys.argv[1:])
+hwm = [l for l in open("/proc/self/status") if l.startswith("VmHWM:")][0].split()[1]
+print("peak-kB", hwm, file=sys.stderr)
+sys.exit(code)
+"""
+
+
 def _child(argv: list[str], timeout: float = 120.0) -> tuple[int, str, float]:
     """Run the command line in a child; (exit code, stderr, its peak resident memory [MB]).
 
-    The timeout is a guard against a hang (the old behaviour), not a timed assertion.
+    The timeout guards against a hang, the old behaviour; it is no timed assertion.
     """
-    code = "import sys; from hydromount.cli import main; sys.exit(main(sys.argv[1:]))"
-    env = {**os.environ, "NUMBA_CACHE_DIR": os.environ.get("NUMBA_CACHE_DIR", "")}
-    p = subprocess.Popen([sys.executable, "-c", code, *map(str, argv)], env=env,
-                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)  # fmt: skip
-    try:
-        _out, err = p.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        raise
-    # wait4 has reaped it already through communicate: read the children's peak instead
-    import resource
-
-    peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return p.returncode, err.decode(), peak_kb / 1024
+    p = subprocess.run([sys.executable, "-c", _CHILD, *map(str, argv)], capture_output=True,
+                       text=True, timeout=timeout)  # fmt: skip
+    lines = p.stderr.splitlines()
+    peak_kb = float(lines[-1].split()[1])
+    return p.returncode, "\n".join(lines[:-1]), peak_kb / 1024
 
 
 def test_dev_zero_as_a_csv_is_refused_in_little_memory():
-    """/dev/zero used to grow to gigabytes: now its type is read, not its bytes.  (The peak
-    is of every child this process ran, an upper bound of this one's; 200 MB is the issue's
-    budget, the interpreter and numpy take about 60 MB.)"""
+    """/dev/zero used to grow to gigabytes: now its type is read, not its bytes (200 MB is the
+    issue's budget; the interpreter with numpy takes about 40 MB)."""
     code, err, peak_mb = _child(["fit", "compliance", "/dev/zero"])
     tally("endless", code, err)
     assert code == 2

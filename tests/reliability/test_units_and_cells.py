@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hostile import print_tally, refused, run, tally
+from hostile import refused, run, tally
 from numpy.testing import assert_allclose
 
 from hydromount.datasets.compliance import read_compliance
@@ -26,12 +26,6 @@ from hydromount.datasets.units import UnitProblem, to_si
 ROOT = Path(__file__).parents[2]
 SAMPLES = ROOT / "hydromount/datasets/data/samples"
 UPPER, RUBBER, TRACK = (SAMPLES / n for n in ("compliance-upper.csv", "rubber.csv", "track-N1.csv"))
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _tally():
-    yield
-    print_tally()
 
 
 def _header_and_rows(src: Path, header_start: str) -> tuple[list[str], int]:

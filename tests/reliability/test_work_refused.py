@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hostile import print_tally, refused
+from hostile import refused
 
 from hydromount.errors import InputError
 from hydromount.grid import (
@@ -25,12 +25,6 @@ from hydromount.grid import (
 
 sys.path.insert(0, str(Path(__file__).parents[1] / "study"))
 from study_files import STUDY, write_study
-
-
-@pytest.fixture(scope="module", autouse=True)
-def _tally():
-    yield
-    print_tally()
 
 
 def _peak_bytes(fn) -> int:
