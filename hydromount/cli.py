@@ -1,7 +1,8 @@
 """The ``hydromount`` command line: thin, it parses and calls the library.
 
 Exit codes: 0 success, 1 a validation failed its thresholds, 2 bad input or usage, 3 an
-internal error (one line; ``--traceback`` shows it), 130 interrupted.  Every
+internal error (one line; ``--traceback`` shows it), 130 interrupted (Ctrl-C, or SIGTERM: a
+batch system's stop ends the workers too).  Every
 command takes ``--json`` to print machine-readable output instead of the table.  The library
 never prints or exits; this module and :mod:`hydromount.commands` do both.  The commands live
 in ``hydromount/commands/`` (identify, simulate, compare), one module per part of the line.
@@ -10,11 +11,14 @@ in ``hydromount/commands/`` (identify, simulate, compare), one module per part o
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
+import threading
 import traceback
 import warnings
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 from . import __version__
 from .commands import (  # noqa: F401  (importing registers them)
@@ -92,7 +96,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("hydromount: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, _sigterm_interrupts():
         for category in (RangeWarning, ConvergenceWarning, MetadataWarning, IdentifiabilityWarning):
             warnings.simplefilter("always", category)  # each said once, below
         code = _run(args, show_traceback)
@@ -103,6 +107,29 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen.add(text)
             print(text, file=sys.stderr)
     return code
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a batch system's stop): raised in the main thread so that the same clean-up as
+    for Ctrl-C runs — the pool's or the cluster's workers stopped, no partial output."""
+
+
+def _terminated(_signum, _frame) -> None:
+    raise Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_interrupts() -> Iterator[None]:
+    """SIGTERM raises :class:`Terminated` while a command runs (the main thread only; the
+    previous handler is put back after, for a caller that runs ``main`` in its process)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 #: Commands that draw figures whether or not ``--plot`` is given.
@@ -120,8 +147,8 @@ def _run(args: argparse.Namespace, show_traceback: bool) -> int:
     except (InputError, DomainError) as exc:
         _say(f"error: {exc}", show_traceback)
         return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        _say("interrupted", show_traceback)
+    except KeyboardInterrupt as exc:
+        _say("interrupted" + (" (SIGTERM)" if isinstance(exc, Terminated) else ""), show_traceback)
         return EXIT_INTERRUPTED
     except BrokenPipeError:  # `hydromount ... | head`: the reader left; nothing to say
         try:

@@ -12,7 +12,10 @@ the results in the items' order, whichever runs them:
   the workers need the same hydromount (and its dependencies) installed;
 - ``scheduler=<distributed.Client>``: a client the caller owns (tests share one cluster).
 
-Ctrl-C (``KeyboardInterrupt``) cancels what has not run, terminates the local pool's or the
+A pool or a local cluster has at most as many workers as the process has cores
+(:func:`capped_workers`; the command line says when it capped a request).  Ctrl-C
+(``KeyboardInterrupt``, and SIGTERM, which the command line turns into one) cancels what has
+not run, terminates the local pool's or the
 local cluster's worker processes at once and re-raises, so the command line exits 130 within a
 second or two with no worker left behind.  On an external cluster the futures are cancelled
 (Dask cannot stop a task that a worker is already running; it finishes and is discarded).
@@ -33,7 +36,7 @@ from typing import Any
 from .datasets.atomic import atomic_path  # the one temp-name-then-rename writer (re-exported)
 from .errors import InputError
 
-__all__ = ["atomic_path", "check_scheduler", "run_tasks"]
+__all__ = ["atomic_path", "capped_workers", "check_scheduler", "machine_cores", "run_tasks"]
 
 
 def check_scheduler(scheduler: Any, workers: int | None = None) -> None:
@@ -53,6 +56,30 @@ def check_scheduler(scheduler: Any, workers: int | None = None) -> None:
         raise InputError(
             "--scheduler needs dask.distributed: pip install 'dask[distributed]'"
         ) from None
+
+
+def machine_cores() -> int:
+    """The cores this process may run on (its CPU affinity: a container's or a batch job's
+    share, not the whole machine's)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def capped_workers(n: int, option: str) -> tuple[int, str | None]:
+    """``n`` worker processes, at most :func:`machine_cores`; and the note saying so (or None).
+
+    More processes than cores only share the cores (the kernel holds the GIL and the CPU), and
+    each takes its own memory: ``--workers 12`` on 2 cores starts 2.
+    """
+    cores = machine_cores()
+    if n <= cores:
+        return n, None
+    return cores, (
+        f"note: {option} {n}: this machine gives hydromount {cores} "
+        f"core{'s' if cores > 1 else ''}; running {cores} worker{'s' if cores > 1 else ''}"
+    )
 
 
 def run_tasks(
@@ -91,6 +118,9 @@ def run_tasks(
     """
     items = list(items)
     results: list[Any] = [None] * len(items)
+    jobs = capped_workers(jobs, "--jobs")[0]  # (the command line says so: capped_workers)
+    if workers is not None:
+        workers = capped_workers(workers, "--workers")[0]
 
     def done(i: int, r: Any) -> None:
         results[i] = r
@@ -133,7 +163,7 @@ def _sigint_blocked() -> Iterator[None]:
 
 def _run_pool(fn, items, jobs, done) -> None:
     n = min(jobs, len(items))
-    pool = ProcessPoolExecutor(max_workers=n)
+    pool = ProcessPoolExecutor(max_workers=n, initializer=_worker_signals)
     try:
         with _sigint_blocked():  # the pool forks its workers on the first submits
             futures = {pool.submit(fn, item): i for i, item in enumerate(items[:n])}
@@ -144,6 +174,14 @@ def _run_pool(fn, items, jobs, done) -> None:
         _terminate_pool(pool)
         raise
     pool.shutdown(wait=True)
+
+
+def _worker_signals() -> None:
+    """A pool worker dies of SIGTERM (the default), whatever handler it inherited: the command
+    line's SIGTERM handler is for its own process (the one that stops the workers)."""
+    import signal
+
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _terminate_pool(pool: ProcessPoolExecutor) -> None:
@@ -222,7 +260,7 @@ def _local_cluster(workers: int | None):
         # warns when another cluster holds it
         silence_logs=logging.ERROR,  # a worker restart notice is not the user's business
     )
-    cluster.scale(workers or os.cpu_count() or 1)
+    cluster.scale(workers or machine_cores())
     return cluster
 
 

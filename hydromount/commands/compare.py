@@ -156,9 +156,10 @@ def _run_report(args: argparse.Namespace) -> int:
 def _check_scheduler(args: argparse.Namespace) -> int | None:
     """--scheduler checked; the LocalCluster's size is --jobs when given."""
     from ..execute import check_scheduler
-    from .study import _quiet_dask
+    from .study import _note_cap, _quiet_dask
 
     check_scheduler(args.scheduler)
+    _note_cap(args.jobs, "--jobs", args.scheduler)
     _quiet_dask()
     return args.jobs if args.scheduler == "local" and args.jobs > 1 else None
 

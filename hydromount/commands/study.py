@@ -60,6 +60,7 @@ def _run_study(args: argparse.Namespace) -> int:
     from ..study import read_study, run_study
 
     check_scheduler(args.scheduler, args.workers)
+    _note_cap(args.workers, "--workers", args.scheduler)
     spec = read_study(args.study)
     _quiet_dask()
     jobs = args.workers if args.scheduler is None and args.workers else 1
@@ -69,6 +70,16 @@ def _run_study(args: argparse.Namespace) -> int:
                            jobs=jobs, progress=bar.update, figure=not args.no_figure)  # fmt: skip
     _emit(args, result.summary(), result.to_dict())
     return EXIT_OK
+
+
+def _note_cap(n: int | None, option: str, scheduler) -> None:
+    """Say when a local pool or cluster will run fewer workers than asked (the cores)."""
+    from ..execute import capped_workers
+
+    if n is not None and scheduler in (None, "local"):
+        note = capped_workers(n, option)[1]
+        if note:
+            _note(note)
 
 
 @command
