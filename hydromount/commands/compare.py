@@ -118,6 +118,12 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
         help="run the cases as Dask tasks: 'local' (a LocalCluster of --jobs workers, or all "
              "cores) or a scheduler address tcp://HOST:8786 (docs/study.md)",
     )  # fmt: skip
+    p.add_argument(
+        "--allow-outside",
+        action="store_true",
+        help="let cases read files outside the manifest's folder (default: a measured or params "
+        "path that leaves it, by '..', an absolute path or a symbolic link, is an error)",
+    )
     p.set_defaults(handler=_run_report)
 
 
@@ -134,7 +140,7 @@ def _run_report(args: argparse.Namespace) -> int:
 
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
-    manifest = read_manifest(args.manifest)
+    manifest = read_manifest(args.manifest, allow_outside=args.allow_outside)
     if args.junit:  # a JUnit path that cannot be written fails before the cases run
         from ..reports.junit import check_junit_path
 
@@ -142,7 +148,8 @@ def _run_report(args: argparse.Namespace) -> int:
     workers = _check_scheduler(args)
     with _progress_bar(len(manifest.cases), "cases") as bar:
         result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
-                            scheduler=args.scheduler, workers=workers)  # fmt: skip
+                            scheduler=args.scheduler, workers=workers,
+                            allow_outside=args.allow_outside)  # fmt: skip
     data, text = result.to_dict(), result.summary()
     if args.junit:
         from ..reports.junit import write_junit

@@ -16,7 +16,8 @@ Example::
     [cases.thresholds]                       # optional, overrides the defaults
     max_abs_K_error_percent = 5.0
 
-Paths are relative to the manifest's folder.  A default threshold applies to each case that
+Paths are relative to the manifest's folder and must stay inside it (``allow_outside``
+lifts that).  A default threshold applies to each case that
 has its score; a case's own thresholds must name scores of that case.  A threshold key is
 ``min_SCORE``, ``max_SCORE`` or ``max_abs_SCORE`` where SCORE is a score name of
 ``compare --json`` with its dots written as underscores (``F_T.fit_percent`` → ``F_T_fit_percent``).
@@ -172,20 +173,50 @@ class Manifest:
     path: Path
 
 
-def read_manifest(path: str | Path) -> Manifest:
+def _inside(base: Path, text: str, allow_outside: bool, file: str, key: str) -> Path:
+    """The case's file, resolved; it must lie in the manifest's folder (or below it).
+
+    A path that leaves it — ``../secret/x.csv``, ``/etc/passwd``, a symbolic link pointing
+    out — is refused unless ``allow_outside``: a report plots and hashes what it reads, so a
+    manifest from elsewhere must not reach files beside or above its folder.
+    """
+    target = (base / text).resolve()
+    if allow_outside or target.is_relative_to(base):
+        return target
+    how = ("an absolute path" if Path(text).is_absolute() else
+           "through '..'" if ".." in Path(text).parts else "through a symbolic link")  # fmt: skip
+    raise InputError(
+        f"'{text}' leaves the manifest's folder {base} ({how}, to {target}); move the file "
+        "into the folder, or give --allow-outside to read it there",
+        file=file,
+        key=key,
+    )
+
+
+def read_manifest(path: str | Path, allow_outside: bool = False) -> Manifest:
     """Read and validate a report manifest; errors name the file and the key.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The manifest.
+    allow_outside : bool, optional
+        Let cases read files outside the manifest's folder (default False: a ``measured`` or
+        ``params`` path that leaves it, by ``..``, an absolute path or a symbolic link, is an
+        error naming the key).
 
     Raises
     ------
     InputError
         For a missing title or case list, a case without ``measured`` or ``params``, a duplicate
-        case name, an unknown key or a bad threshold key.  A measured or parameter file that
-        does not exist is not an error here: that case is reported as errored and the others run.
+        case name, an unknown key, a bad threshold key, or a path that leaves the folder.  A
+        measured or parameter file that does not exist is not an error here: that case is
+        reported as errored and the others run.
     """
     p = Path(path)
     file = str(path)
     data = read_toml(p)
-    base = p.parent
+    base = p.parent.resolve()
     known = {"title", "thresholds", "cases"}
     for k in data:
         if k not in known:
@@ -214,10 +245,10 @@ def read_manifest(path: str | Path) -> Manifest:
         for k in ("measured", "params"):
             if not isinstance(c.get(k), str):
                 raise InputError("missing (required): a path string", file=file, key=f"{key}.{k}")
-        measured = (base / c["measured"]).resolve()
+        measured = _inside(base, c["measured"], allow_outside, file, f"{key}.measured")
         params = c["params"]
         if params not in BUILTIN_SETS:
-            params = str((base / params).resolve())
+            params = str(_inside(base, params, allow_outside, file, f"{key}.params"))
         name = c.get("name", Path(c["measured"]).stem)
         if not isinstance(name, str) or not name:
             raise InputError("expected a non-empty string", file=file, key=f"{key}.name")

@@ -241,6 +241,7 @@ def run_report(
     progress: Callable[[int], Any] | None = None,
     scheduler: Any = None,
     workers: int | None = None,
+    allow_outside: bool = False,
 ) -> ReportResult:
     """Run every case of a manifest and write ``index.html``, ``scores.csv``, ``report.pdf``.
 
@@ -258,13 +259,16 @@ def run_report(
         Run the cases as Dask tasks: ``"local"`` (a LocalCluster of ``workers``), a scheduler
         address or a ``distributed.Client`` (:func:`hydromount.execute.run_tasks`).  The
         report is the same whichever runs it: the cases are ordered worst first by name.
+    allow_outside : bool, optional
+        Let cases read files outside the manifest's folder
+        (:func:`~hydromount.datasets.manifest.read_manifest`).
 
     Raises
     ------
     InputError
         For a bad manifest (the cases' own errors are reported in the page instead).
     """
-    manifest = read_manifest(manifest_path)
+    manifest = read_manifest(manifest_path, allow_outside=allow_outside)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     tick = (lambda _i, _r: progress(1)) if progress else None
