@@ -125,7 +125,7 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         col = table.find(name)
         if col is not None:
             required[name] = (col, quantity)
-    values, _lines, left = table.numeric(required)
+    values, lines, left = table.numeric(required)
     if len(values["t"]) < 2:
         raise InputError(
             f"fewer than two usable rows ({len(left)} left out"
@@ -135,8 +135,17 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         )
     t = values["t"]
     order = slice(None) if np.all(t[1:] > t[:-1]) else np.argsort(t, kind="stable")
-    if np.any(np.diff(t[order]) <= 0):
-        raise InputError("column 't [s]': times must be distinct", file=table.path, column="t")
+    same = np.flatnonzero(np.diff(t[order]) <= 0)
+    if same.size:  # a repeated time: two readings of one instant (which is meant?)
+        i = int(same[0])
+        a, b = sorted(int(v) for v in lines[order][i : i + 2])
+        raise InputError(
+            f"lines {a} and {b} hold the same time t = {t[order][i]:.10g} s "
+            f"({same.size} repeated time{'s' if same.size > 1 else ''}): times must be distinct",
+            file=table.path,
+            row=b,
+            column=required["t"][0].text,
+        )
     frequency = table.meta_quantity("frequency", "frequency", required=True, default_unit="Hz")
     amplitude = table.meta_quantity("amplitude", "length", required=True, default_unit="mm")
     if not frequency > 0:

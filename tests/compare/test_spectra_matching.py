@@ -1,5 +1,8 @@
 """Spectra comparison: matching by amplitude and frequency, phase wrapping, the summary keys.
 
+(Every call gives ``allow_partial=True``: these cases are about which points match and why
+the others are left out; without it any left-out point is an error, tests/compare/test_spectra.py.)
+
 Each case is built so its answer is known: K and φ_K linear in f (linear interpolation is
 exact), a predicted phase that wraps through ±180° (unwrapped, the interpolation is still
 exact), errors of chosen sign and size at chosen points, the documented tolerances (0.1 % in
@@ -31,7 +34,7 @@ def test_each_point_reports_its_values_in_the_documented_units():
     every field of the point in N/mm, degrees and mm."""
     meas = _sweep([10.0], 1e-3, 4.0e5, 30.0, "m.csv")
     pred = _sweep([10.0], 1e-3, 4.2e5, 33.0, "p.csv")
-    (p,) = compare_spectra(meas, pred).to_dict()["points"]
+    (p,) = compare_spectra(meas, pred, allow_partial=True).to_dict()["points"]
     assert p["frequency_hz"] == 10.0
     assert_allclose(p["amplitude_mm"], 1.0, rtol=1e-15)
     assert_allclose(p["K_measured_N_per_mm"], 400.0, rtol=1e-15)
@@ -47,7 +50,10 @@ def test_phase_error_is_wrapped_to_the_short_way_round():
     """Measured −179°, predicted +179°: the error is −2° (not +358°); the other way +2°."""
     meas = _sweep([5.0, 6.0], 1e-3, 3e5, [-179.0, 179.0], "m.csv")
     pred = _sweep([5.0, 6.0], 1e-3, 3e5, [179.0, -179.0], "p.csv")
-    errs = [p["phi_error_deg"] for p in compare_spectra(meas, pred).to_dict()["points"]]
+    errs = [
+        p["phi_error_deg"]
+        for p in compare_spectra(meas, pred, allow_partial=True).to_dict()["points"]
+    ]
     assert_allclose(errs, [-2.0, 2.0], rtol=1e-9)
 
 
@@ -63,7 +69,7 @@ def test_interpolation_through_a_wrapped_phase_and_an_unsorted_grid():
     pred = _sweep(f, 2e-3, 2e5 + 1e4 * f, wrapped, "p.csv")
     meas = _sweep([10.5, 8.25, 11.75], 2e-3, 2e5 + 1e4 * np.array([10.5, 8.25, 11.75]),
                   [-179.0, 176.5, -176.5], "m.csv")  # fmt: skip
-    d = compare_spectra(meas, pred).to_dict()
+    d = compare_spectra(meas, pred, allow_partial=True).to_dict()
     assert d["points_interpolated"] == 3
     assert_allclose([p["K_error_percent"] for p in d["points"]], 0.0, atol=1e-9)
     assert_allclose([p["phi_error_deg"] for p in d["points"]], 0.0, atol=1e-9)
@@ -80,7 +86,7 @@ def test_frequency_match_within_1e_9_relative_and_the_range_ends():
     mf = [10.0 * (1 + eps), 10.0 * (1 - eps), 10.0 * (1 + 3e-9), 4.0, 20.0, 4.0 * (1 - 3e-9),
           20.0 * (1 + 3e-9)]  # fmt: skip
     meas = _sweep(mf, 1e-3, 1e6, 10.0, "m.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     got = {p["frequency_hz"]: p["interpolated"] for p in res.points}
     assert got == {mf[0]: False, mf[1]: False, mf[2]: True, 4.0: False, 20.0: False}
     # a hit takes the grid's own K (1e6 N/m at 10 Hz: error 0), not an interpolation
@@ -97,7 +103,7 @@ def test_one_predicted_frequency_cannot_be_interpolated():
     outside its (one-point) range."""
     pred = _sweep([10.0], 1e-3, 3e5, 20.0, "p.csv")
     meas = _sweep([10.0, 10.5], 1e-3, 3e5, 20.0, "m.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     assert [p["frequency_hz"] for p in res.points] == [10.0]
     assert [q["frequency_hz"] for q in res.left_out] == [10.5]
 
@@ -108,7 +114,7 @@ def test_amplitudes_match_within_a_tenth_of_a_percent():
     assert AMPLITUDE_RTOL == 1e-3
     pred = _sweep([10.0, 10.0], [1e-3 * (1 + 0.9e-3), 2e-3 * (1 + 1.1e-3)], 3e5, 20.0, "p.csv")
     meas = _sweep([10.0, 10.0], [1e-3, 2e-3], 3e5, 20.0, "m.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     assert [p["amplitude_mm"] for p in res.points] == [1.0]
     assert res.left_out == [
         {
@@ -120,14 +126,16 @@ def test_amplitudes_match_within_a_tenth_of_a_percent():
     # the same prediction for a measured amplitude 1.5 % below: relative to the measured one
     meas_neg = _sweep([10.0], -1e-3, 3e5, 20.0, "m.csv")
     pred_neg = _sweep([10.0], -1e-3 * (1 + 0.9e-3), 3e5, 20.0, "p.csv")
-    assert len(compare_spectra(meas_neg, pred_neg).points) == 1  # |a|: a sign does not matter
+    assert (
+        len(compare_spectra(meas_neg, pred_neg, allow_partial=True).points) == 1
+    )  # |a|: a sign does not matter
 
 
 def test_a_measured_K_of_zero_is_left_out():
     """K_meas = 0 has no relative error: left out with its reason, the other point compared."""
     meas = _sweep([5.0, 10.0], 1e-3, [0.0, 3e5], 20.0, "m.csv")
     pred = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     assert [p["frequency_hz"] for p in res.points] == [10.0]
     assert res.left_out == [{"frequency_hz": 5.0, "amplitude_mm": 1.0, "reason": "measured K is 0"}]
 
@@ -139,7 +147,7 @@ def test_summary_figures_are_the_worst_with_sign_and_the_rms():
     meas = _sweep(f, 0.5e-3, 3e5, 20.0, "m.csv")
     pred = _sweep(f, 0.5e-3, 3e5 * np.array([1.04, 0.94, 1.01]), 20.0 + np.array([-1, 0.5, 2]),
                   "p.csv")  # fmt: skip
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     d = res.to_dict()
     assert_allclose(d["K_error_percent"], -6.0, rtol=1e-9)
     assert_allclose(d["phi_error_deg"], 2.0, rtol=1e-9)
@@ -164,7 +172,7 @@ def test_rows_left_out_of_either_file_are_reported():
     """A row each reader left out travels into the result under the file it came from."""
     meas = _sweep([10.0], 1e-3, 3e5, 20.0, "m.csv", [LeftOutRow(7, "empty cell in 'K'")])
     pred = _sweep([10.0], 1e-3, 3e5, 20.0, "p.csv", [LeftOutRow(9, "status failed: x")])
-    d = compare_spectra(meas, pred).to_dict()
+    d = compare_spectra(meas, pred, allow_partial=True).to_dict()
     assert d["measured"]["rows_left_out"] == [LeftOutRow(7, "empty cell in 'K'").to_dict()]
     assert d["predicted"]["rows_left_out"] == [LeftOutRow(9, "status failed: x").to_dict()]
 
@@ -175,7 +183,7 @@ def test_nothing_comparable_names_both_files_the_amplitudes_and_the_reason():
     meas = _sweep([5.0, 10.0, 10.0], [1e-3, 1e-3, 2e-3], 3e5, 20.0, "m.csv")
     pred = _sweep([5.0, 10.0], 0.5e-3, 3e5, 20.0, "p.csv")
     with pytest.raises(InputError) as err:
-        compare_spectra(meas, pred)
+        compare_spectra(meas, pred, allow_partial=True)
     assert str(err.value) == (
         "m.csv: no measured point can be compared with the prediction p.csv: measured "
         "amplitudes [1.0, 2.0] mm, predicted [0.5] mm (no predicted point at this amplitude)"
@@ -183,7 +191,7 @@ def test_nothing_comparable_names_both_files_the_amplitudes_and_the_reason():
     assert err.value.file == "m.csv"
     out = _sweep([50.0], 1e-3, 3e5, 20.0, "m.csv")
     with pytest.raises(InputError, match=r"\(outside the predicted frequency range"):
-        compare_spectra(out, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"))
+        compare_spectra(out, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"), allow_partial=True)
 
 
 def test_two_predicted_frequencies_are_enough_to_interpolate():
@@ -191,7 +199,7 @@ def test_two_predicted_frequencies_are_enough_to_interpolate():
     (exact); a measured point beyond either end is left out."""
     pred = _sweep([10.0, 20.0], 1e-3, [3e5, 4e5], [20.0, 30.0], "p.csv")
     meas = _sweep([12.5, 25.0], 1e-3, 3.25e5, 22.5, "m.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     (p,) = res.points
     assert p["interpolated"] is True
     assert_allclose([p["K_error_percent"], p["phi_error_deg"]], 0.0, atol=1e-9)
@@ -204,7 +212,7 @@ def test_measured_columns_of_different_lengths_are_refused():
     meas = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "m.csv")
     meas.values["K"] = meas.values["K"][:1]
     with pytest.raises(ValueError, match="zip"):
-        compare_spectra(meas, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"))
+        compare_spectra(meas, _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "p.csv"), allow_partial=True)
 
 
 def test_both_tolerances_are_inclusive():
@@ -217,7 +225,7 @@ def test_both_tolerances_are_inclusive():
     assert abs((1e9 + 1) / 2**26 - f) == 1e-9 * f
     meas = _sweep([f], a, 3e5, 20.0, "m.csv")
     pred = _sweep([(1e9 + 1) / 2**26, 20.0], 1001 / 2**20, [3e5, 4e5], 20.0, "p.csv")
-    (p,) = compare_spectra(meas, pred).points
+    (p,) = compare_spectra(meas, pred, allow_partial=True).points
     assert p["interpolated"] is False
     assert_allclose(p["K_error_percent"], 0.0, atol=1e-12)
 
@@ -227,7 +235,7 @@ def test_only_a_measured_K_of_exactly_zero_is_left_out():
     points after a left-out one are still compared (the loop goes on)."""
     meas = _sweep([5.0, 10.0, 20.0], 1e-3, [0.0, 1.0, 3e5], 20.0, "m.csv")
     pred = _sweep([5.0, 10.0, 20.0], 1e-3, [3e5, 2.0, 3e5], 20.0, "p.csv")
-    res = compare_spectra(meas, pred)
+    res = compare_spectra(meas, pred, allow_partial=True)
     assert [p["frequency_hz"] for p in res.points] == [10.0, 20.0]
     assert_allclose(res.points[0]["K_error_percent"], 100.0, rtol=1e-12)
 
@@ -238,7 +246,7 @@ def test_repr_and_the_frame_of_one_point_and_of_none():
     from hydromount.compare import SpectraResult
 
     meas = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "m.csv")
-    res = compare_spectra(meas, _sweep([5.0], 1e-3, 3.3e5, 20.0, "p.csv"))
+    res = compare_spectra(meas, _sweep([5.0], 1e-3, 3.3e5, 20.0, "p.csv"), allow_partial=True)
     assert repr(res) == "SpectraResult(points=1, left_out=1)"
     df = res.to_pandas()
     assert len(df) == 1
@@ -256,7 +264,7 @@ def test_nothing_comparable_message_rounds_amplitudes_and_reports_the_first_reas
     meas = _sweep([50.0, 10.0], [1.23456789e-3, 2e-3], 3e5, 20.0, "m.csv")
     pred = _sweep([5.0, 10.0], [1.23456789e-3, 0.51234567e-3], 3e5, 20.0, "p.csv")
     with pytest.raises(InputError) as err:
-        compare_spectra(meas, pred)
+        compare_spectra(meas, pred, allow_partial=True)
     assert str(err.value) == (
         "m.csv: no measured point can be compared with the prediction p.csv: measured "
         "amplitudes [1.234568, 2.0] mm, predicted [0.512346, 1.234568] mm (outside the "
@@ -265,4 +273,4 @@ def test_nothing_comparable_message_rounds_amplitudes_and_reports_the_first_reas
     none = SweepData({k: np.empty(0) for k in ("frequency", "amplitude", "K", "phi_K")},
                      path="e.csv")  # fmt: skip
     with pytest.raises(InputError, match=r"measured amplitudes \[\] mm, .* \(no points\)$"):
-        compare_spectra(none, pred)
+        compare_spectra(none, pred, allow_partial=True)
