@@ -61,7 +61,8 @@ NUMBER = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True).map(repr),
     st.integers(min_value=-(10**400), max_value=10**400).map(str),
     st.sampled_from(["", " ", "-0", "0", "nan", "inf", "-inf", "1e-308", "5e-324", "1,5", "0x10",
-                     "1_000", "１２", "1e", "--1", "+", "\u00a0", "\x00", "é", '"', "'", "#"]),
+                     "1_000", "１２", "1e", "--1", "+", "\u00a0", "\x00", "é", '"', "'", "#",
+                     "#N/A", "#DIV/0!", "1_0", "١٢", "\u2028", "$\\x$"]),  # (issue 31)
     st.text(max_size=12),
     st.integers(min_value=1, max_value=200_000).map(lambda n: "9" * n),
 )  # fmt: skip
