@@ -150,7 +150,8 @@ def fit_compliance(
     n_terms = len(exps)
     if len(v) <= n_terms:
         raise InputError(
-            f"{len(v)} usable readings for {n_terms} terms: need at least {n_terms + 1}",
+            f"{len(v)} usable readings for {n_terms} terms: need at least {n_terms + 1} "
+            "(fewer exponents, --exponents, or more readings)",
             file=sources[0],
         )
     design = np.power(v[:, None], np.asarray(exps))

@@ -282,7 +282,10 @@ def test_errors_name_the_problem_and_the_file():
         )
     with pytest.raises(InputError) as err:
         fit_compliance(_cd([1.0, 2.0], [2.0, 4.0], path="few.csv"), (0, 1))
-    assert err.value.message == "2 usable readings for 2 terms: need at least 3"
+    assert err.value.message == (
+        "2 usable readings for 2 terms: need at least 3 (fewer exponents, --exponents, or more "
+        "readings)"
+    )
     assert err.value.file == "few.csv"
     assert fit_compliance(_cd([1.0, 2.0, 3.0], [2.0, 4.0, 6.1]), (0, 1)).dof == 1
     with pytest.raises(InputError) as err:
