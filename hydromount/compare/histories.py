@@ -294,11 +294,12 @@ def _is_params(obj: Any) -> bool:
         return False
     if p.suffix.lower() == ".toml" or not p.is_file():
         return True  # a built-in name, or load_params says the file is missing
-    try:
-        with p.open(encoding="utf-8", errors="replace") as fh:
-            first = next((line for line in fh if line.strip()), "")
+    try:  # the first 64 kB only: a huge file with no line break is not read whole here
+        with p.open("rb") as fh:
+            head = fh.read(1 << 16).decode("utf-8", errors="replace")
     except OSError:
         return True
+    first = next((line for line in head.splitlines() if line.strip()), "")
     return not first.lstrip("# \t").startswith("hydromount:")
 
 

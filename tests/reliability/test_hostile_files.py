@@ -235,6 +235,10 @@ def test_devices_and_a_sparse_file_are_refused(tmp_path, capsys):
     for argv in (["compare", "/dev/zero", "kim-singh-1993-N"], ["compare", N10, "/dev/zero"],
                  ["equilibrium", "/dev/zero"], ["fit", "track", "/dev/urandom"]):  # fmt: skip
         refused("endless", argv, capsys, "/dev/")
+    # a 2 GiB file without a line break as the prediction: its first 64 kB tell it is no CSV,
+    # and its size refuses it as a parameter file (it used to be read whole: 4 GB, 20 s)
+    blob = sparse.rename(tmp_path / "sparse.bin")
+    refused("endless", ["compare", N10, blob], capsys, f"{blob}: is 2 GiB: larger than the 16 MiB")
 
 
 #: The child runs the command line, then prints its own peak resident memory (VmHWM: the high
