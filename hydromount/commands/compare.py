@@ -50,6 +50,12 @@ def _add_compare(sub: argparse._SubParsersAction) -> None:
         help="score records with gaps or uneven sampling (an interval over 2 median intervals, "
         "or under half of one) instead of refusing them; the gaps are listed in the scores",
     )
+    p.add_argument(
+        "--allow-partial",
+        action="store_true",
+        help="two sweep CSVs on different grids: score the measured points the predicted grid "
+        "covers and count the others (default: refuse, naming them)",
+    )
     p.set_defaults(handler=_run_compare)
 
 
@@ -57,8 +63,17 @@ def _run_compare(args: argparse.Namespace) -> int:
     from ..compare import compare
 
     result = compare(
-        args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps
-    )
+        args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps,
+        allow_partial=args.allow_partial,
+    )  # fmt: skip
+    left = result.to_dict().get("points_left_out", [])
+    if left:
+        compared = result.to_dict()["points_compared"]
+        _note(
+            f"note: {len(left)} of {len(left) + compared} measured points not compared "
+            f"(--allow-partial; listed in points_left_out), the first: "
+            f"{left[0]['frequency_hz']:g} Hz, {left[0]['amplitude_mm']:g} mm, {left[0]['reason']}"
+        )
     for g in result.to_dict().get("gaps", []):
         _note(
             f"gap in the {g['record']} record: {g['interval_s'] * 1e3:.4g} ms "
@@ -103,6 +118,12 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
         help="run the cases as Dask tasks: 'local' (a LocalCluster of --jobs workers, or all "
              "cores) or a scheduler address tcp://HOST:8786 (docs/study.md)",
     )  # fmt: skip
+    p.add_argument(
+        "--allow-outside",
+        action="store_true",
+        help="let cases read files outside the manifest's folder (default: a measured or params "
+        "path that leaves it, by '..', an absolute path or a symbolic link, is an error)",
+    )
     p.set_defaults(handler=_run_report)
 
 
@@ -119,7 +140,7 @@ def _run_report(args: argparse.Namespace) -> int:
 
     if args.jobs < 1:
         raise InputError(f"--jobs must be at least 1, got {args.jobs}")
-    manifest = read_manifest(args.manifest)
+    manifest = read_manifest(args.manifest, allow_outside=args.allow_outside)
     if args.junit:  # a JUnit path that cannot be written fails before the cases run
         from ..reports.junit import check_junit_path
 
@@ -127,7 +148,8 @@ def _run_report(args: argparse.Namespace) -> int:
     workers = _check_scheduler(args)
     with _progress_bar(len(manifest.cases), "cases") as bar:
         result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
-                            scheduler=args.scheduler, workers=workers)  # fmt: skip
+                            scheduler=args.scheduler, workers=workers,
+                            allow_outside=args.allow_outside)  # fmt: skip
     data, text = result.to_dict(), result.summary()
     if args.junit:
         from ..reports.junit import write_junit
@@ -141,9 +163,10 @@ def _run_report(args: argparse.Namespace) -> int:
 def _check_scheduler(args: argparse.Namespace) -> int | None:
     """--scheduler checked; the LocalCluster's size is --jobs when given."""
     from ..execute import check_scheduler
-    from .study import _quiet_dask
+    from .study import _note_cap, _quiet_dask
 
     check_scheduler(args.scheduler)
+    _note_cap(args.jobs, "--jobs", args.scheduler)
     _quiet_dask()
     return args.jobs if args.scheduler == "local" and args.jobs > 1 else None
 

@@ -60,6 +60,7 @@ def _run_study(args: argparse.Namespace) -> int:
     from ..study import read_study, run_study
 
     check_scheduler(args.scheduler, args.workers)
+    _note_cap(args.workers, "--workers", args.scheduler)
     spec = read_study(args.study)
     _quiet_dask()
     jobs = args.workers if args.scheduler is None and args.workers else 1
@@ -69,6 +70,16 @@ def _run_study(args: argparse.Namespace) -> int:
                            jobs=jobs, progress=bar.update, figure=not args.no_figure)  # fmt: skip
     _emit(args, result.summary(), result.to_dict())
     return EXIT_OK
+
+
+def _note_cap(n: int | None, option: str, scheduler) -> None:
+    """Say when a local pool or cluster will run fewer workers than asked (the cores)."""
+    from ..execute import capped_workers
+
+    if n is not None and scheduler in (None, "local"):
+        note = capped_workers(n, option)[1]
+        if note:
+            _note(note)
 
 
 @command
@@ -130,12 +141,20 @@ def _pair(text: str, what: str) -> tuple[float, float]:
 
 def _run_tune(args: argparse.Namespace) -> int:
     from ..datasets import save_params
+    from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, one_value
     from ..study import parse_target, tune
 
-    params = _params(args.params)
     targets = [parse_target(t) for t in args.target]
-    if not args.amplitude > 0:
-        raise InputError(f"--amplitude: expected a positive number of mm, got {args.amplitude}")
+    for t in targets:  # a frequency target or a target's frequency must be a plausible one
+        if t.frequency_hz is not None:
+            one_value(t.frequency_hz, f"--target {t.name}", FREQUENCY_HZ)
+        elif t.name == "peak_loss_frequency_Hz":
+            one_value(t.value, f"--target {t.name}", FREQUENCY_HZ)
+    one_value(args.amplitude, "--amplitude", AMPLITUDE_MM)
+    search = _pair(args.search, "--search")
+    for v in search:
+        one_value(v, "--search", FREQUENCY_HZ)
+    params = _params(args.params)
     bounds = {}
     for item in args.bounds or ():
         name, eq, rng = item.partition("=")
@@ -143,7 +162,7 @@ def _run_tune(args: argparse.Namespace) -> int:
             raise InputError(f"--bounds: expected NAME=LO:HI, got {item!r}")
         bounds[name.strip()] = _pair(rng, f"--bounds {name.strip()}")
     result = tune(params, args.free.split(","), targets, amplitude_m=args.amplitude * 1e-3,
-                  bounds=bounds, search_hz=_pair(args.search, "--search"),
+                  bounds=bounds, search_hz=search,
                   tolerance_percent=args.tolerance)  # fmt: skip
     if args.output:
         from ..execute import atomic_path

@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import InputError, LeftOutRow
 from .atomic import atomic_write
 from .table import read_table
+from .text import metadata_value
 from .units import to_si
 
 __all__ = ["SIGNALS", "TimeHistory", "read_timehistory", "write_timehistory"]
@@ -124,7 +125,7 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         col = table.find(name)
         if col is not None:
             required[name] = (col, quantity)
-    values, _lines, left = table.numeric(required)
+    values, lines, left = table.numeric(required)
     if len(values["t"]) < 2:
         raise InputError(
             f"fewer than two usable rows ({len(left)} left out"
@@ -134,8 +135,17 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         )
     t = values["t"]
     order = slice(None) if np.all(t[1:] > t[:-1]) else np.argsort(t, kind="stable")
-    if np.any(np.diff(t[order]) <= 0):
-        raise InputError("column 't [s]': times must be distinct", file=table.path, column="t")
+    same = np.flatnonzero(np.diff(t[order]) <= 0)
+    if same.size:  # a repeated time: two readings of one instant (which is meant?)
+        i = int(same[0])
+        a, b = sorted(int(v) for v in lines[order][i : i + 2])
+        raise InputError(
+            f"lines {a} and {b} hold the same time t = {t[order][i]:.10g} s "
+            f"({same.size} repeated time{'s' if same.size > 1 else ''}): times must be distinct",
+            file=table.path,
+            row=b,
+            column=required["t"][0].text,
+        )
     frequency = table.meta_quantity("frequency", "frequency", required=True, default_unit="Hz")
     amplitude = table.meta_quantity("amplitude", "length", required=True, default_unit="mm")
     if not frequency > 0:
@@ -197,8 +207,8 @@ def write_timehistory(
     data = np.column_stack([np.asarray(v, dtype=float) / to_si(1.0, u, q) for _n, u, q, v in cols])
     with atomic_write(p) as fh:
         fh.write("# hydromount: timehistory\n")
-        for k, v in meta.items():
-            fh.write(f"# {k}: {v}\n")
+        for k, v in meta.items():  # one line each, whatever a name holds (datasets.text)
+            fh.write(f"# {metadata_value(k)}: {metadata_value(v)}\n")
         fh.write(",".join(f"{n} [{u}]" for n, u, _q, _v in cols) + "\n")
         np.savetxt(fh, data, delimiter=",", fmt="%.10g")
     return p
