@@ -31,9 +31,9 @@ from ..datasets.track import TrackData
 from ..errors import InputError, LeftOutRow
 from ..plausibility import check_track
 from ._track_solvers import confidence_intervals, fit_linear, fit_power, model
-from .track_result import TrackFit, summarize
+from .track_result import TrackFit, TrackFits, summarize
 
-__all__ = ["LAWS", "WEIGHTS", "TrackFit", "fit_track", "summarize"]
+__all__ = ["LAWS", "WEIGHTS", "TrackFit", "TrackFits", "fit_track", "summarize"]
 
 LAWS = ("quadratic", "power", "linear-quadratic")
 WEIGHTS = ("none", "relative")
@@ -71,7 +71,7 @@ def fit_track(
     law: str = "quadratic",
     weights: str = "none",
     confidence: float | None = None,
-) -> list[TrackFit]:
+) -> TrackFits:
     """Fit a Δp–q law to each channel and path of the given steady-flow tests.
 
     Parameters
@@ -89,8 +89,9 @@ def fit_track(
 
     Returns
     -------
-    list of TrackFit
-        One per (channel, path), in the order first met.
+    TrackFits
+        A list of TrackFit, one per (channel, path), in the order first met, with
+        ``to_pandas()`` (one row per path), ``summary()`` and ``to_dict()``.
 
     Raises
     ------
@@ -122,7 +123,7 @@ def fit_track(
         raise InputError("no track files given")
     for d in datas:
         check_track(d)  # plausible length, area, density; finite q, Δp (names file and row)
-    return [_fit_one(group, law, weights, confidence) for group in _group(datas).values()]
+    return TrackFits(_fit_one(group, law, weights, confidence) for group in _group(datas).values())
 
 
 def _fit_one(group: list[TrackData], law: str, weights: str, confidence) -> TrackFit:

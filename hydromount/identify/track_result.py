@@ -13,7 +13,7 @@ from ..errors import InputError, LeftOutRow
 from ..params import TrackPath
 from ._track_solvers import model
 
-__all__ = ["TrackFit", "summarize"]
+__all__ = ["TrackFit", "TrackFits", "summarize"]
 
 _FORMULA = {
     "quadratic": "Δp = k q|q|",
@@ -236,6 +236,52 @@ def _interval(confidence: dict | None, key: str) -> str:
 def summarize(fits: Sequence[TrackFit]) -> str:
     """The summaries of several fits, one block per path."""
     return "\n\n".join(f.summary() for f in fits)
+
+
+class TrackFits(list):
+    """What ``fit_track`` returns: a list of TrackFit, one per channel and path, that also
+    shows itself as a table (``to_pandas()``), a text (``summary()``) and the ``--json``
+    list (``to_dict()``)."""
+
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(
+            self,
+            paths=[f.name for f in self],
+            law=self[0].law if self else None,
+            rows_used=[f.rows_used for f in self],
+        )
+
+    def summary(self) -> str:
+        """The summaries of the fits, one block per path."""
+        return summarize(self)
+
+    def to_dict(self) -> list[dict[str, Any]]:
+        """The ``fit track --json`` list."""
+        return [f.to_dict() for f in self]
+
+    def to_pandas(self):
+        """One row per path: ``path``, ``channel``, ``length [cm]``, ``area [cm^2]``,
+        ``k [kPa/lpm^2]``, ``k stderr [kPa/lpm^2]``, ``C_du [-]`` (Eq. 17), ``rms residual
+        [kPa]``, ``rows used``, ``rows left out`` (the fitted readings of one path are
+        ``fits[i].to_pandas()``)."""
+        from .._frames import frame
+
+        return frame(
+            {
+                "path": [f.name for f in self],
+                "channel": [f.channel for f in self],
+                "length [cm]": [f.length_cm for f in self],
+                "area [cm^2]": [f.area_cm2 for f in self],
+                "k [kPa/lpm^2]": [f.k_kPa_per_lpm2 for f in self],
+                "k stderr [kPa/lpm^2]": [f.k_stderr_kPa_per_lpm2 for f in self],
+                "C_du [-]": [f.discharge_coefficient for f in self],
+                "rms residual [kPa]": [f.rms_residual_kPa for f in self],
+                "rows used": [f.rows_used for f in self],
+                "rows left out": [len(f.rows_left_out) for f in self],
+            }
+        )
 
 
 # --------------------------------------------------------------------------- grouping

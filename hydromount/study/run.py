@@ -98,6 +98,17 @@ class StudyResult:
     paths: dict[str, Path]
     where: str
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(self, variants=len(self.runs), rows=len(self.table),
+                          reused=self.reused, seconds=self.seconds,
+                          csv=str(self.paths.get("csv", "")))  # fmt: skip
+
+    def to_pandas(self) -> pd.DataFrame:
+        """The ``results.csv`` table: the varied keys, then the sweep columns and ``status``."""
+        return self.table.copy()
+
     def variant_summary(self) -> list[dict[str, Any]]:
         """Per variant: values, status counts, peak φ_K [deg] and its frequency [Hz] for the
         smallest and the largest amplitude."""

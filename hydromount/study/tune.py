@@ -69,6 +69,26 @@ class TuneResult:
     message: str
     tolerance_percent: float
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(self, free=list(self.free), values=tuple(map(float, self.values)),
+                          met=list(self.met), evaluations=self.evaluations)  # fmt: skip
+
+    def to_pandas(self):
+        """One row per target: ``target``, ``wanted``, ``achieved``, ``unit``,
+        ``error [%]``, ``met``."""
+        from .._frames import frame
+
+        return frame({
+            "target": [t.name for t in self.targets],
+            "wanted": [t.value for t in self.targets],
+            "achieved": list(map(float, self.achieved)),
+            "unit": [t.unit for t in self.targets],
+            "error [%]": list(map(float, self.errors_percent)),
+            "met": list(self.met),
+        })  # fmt: skip
+
     @property
     def errors(self) -> np.ndarray:
         return self.achieved - np.array([t.value for t in self.targets])

@@ -1,11 +1,13 @@
 """The notebook API: top-level verbs, cheap import, fit results into build_params, DataFrames."""
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 from numpy.testing import assert_allclose
 
@@ -14,8 +16,9 @@ from hydromount.errors import InputError
 from hydromount.identify.dynamic.names import free_names, validate_free, with_free
 
 SAMPLES = Path(hydromount.__file__).parent / "datasets" / "data" / "samples"
-VERBS = ("fit_compliance", "fit_track", "fit_rubber", "build_params", "equilibrium", "simulate",
-         "sweep", "compare", "fit_dynamic", "run_report")  # fmt: skip
+VERBS = ("fit_compliance", "fit_track", "fit_rubber", "build_params", "load_params",
+         "equilibrium", "simulate", "sweep", "compare", "fit_dynamic", "run_report", "study",
+         "tune", "export")  # fmt: skip
 
 
 def test_import_is_cheap_and_the_ten_verbs_are_there():
@@ -98,6 +101,18 @@ def test_sets_command_lists_the_builtin_sets(capsys):
     assert [s["name"] for s in sets] == list(BUILTIN_SETS)
     assert main(["sets"]) == 0
     assert capsys.readouterr().out.count("\n") == len(BUILTIN_SETS)
+    # each description is whole sentences, and cites only files that ship with the repository
+    root = Path(__file__).resolve().parents[2]
+    for s in sets:
+        assert s["description"].endswith("."), s
+        assert "DESIGN.md" not in s["description"], s
+        for doc in re.findall(r"docs/[\w-]+\.md", s["description"]):
+            assert (root / doc).exists(), doc
+    descriptions = {s["name"]: s["description"] for s in sets}
+    assert descriptions["kim-singh-1993-N-decoupler"] == (
+        "Kim & Singh (1993), channel code N, plus an illustrative decoupler plate "
+        "(docs/decoupler.md)."
+    )
 
 
 def test_tabulated_rubber_is_freed_by_one_scale_per_table(fits):
@@ -145,3 +160,66 @@ def test_read_kind_reads_only_the_metadata(tmp_path):
         read_kind(f, ("timehistory",))
     with pytest.raises(InputError, match="no such file"):
         read_kind(tmp_path / "nope.csv", ("sweep",))
+
+
+def test_fit_track_returns_a_table_of_its_paths(fits):
+    _up, _lo, tr, _rb = fits
+    from hydromount.identify.track import TrackFits
+
+    assert isinstance(tr, TrackFits)
+    assert isinstance(tr, list)
+    df = tr.to_pandas()
+    assert list(df["path"]) == ["N1", "N2"]
+    # the table holds the fits' own numbers, unrounded (the same floats: no tolerance)
+    assert list(df["k [kPa/lpm^2]"]) == [f.k_kPa_per_lpm2 for f in tr]
+    assert list(df["C_du [-]"]) == [f.discharge_coefficient for f in tr]
+    assert list(df["rows used"]) == [f.rows_used for f in tr]
+    assert tr.to_dict() == [f.to_dict() for f in tr]
+    assert tr.summary().count("channel N") == 2
+    assert repr(tr) == "TrackFits(paths=['N1', 'N2'], law='quadratic', rows_used=[36, 36])"
+
+
+def test_load_params_and_the_registered_subpackages_are_verbs():
+    import hydromount.export  # the subpackage imported first: still the verb
+    import hydromount.study
+
+    assert hydromount.load_params("kim-singh-1993-N").name == "kim-singh-1993-N"
+    assert callable(hydromount.export)
+    assert callable(hydromount.study)
+    assert hydromount.export.stiffness_table is not None  # ... and still the subpackage
+    assert hydromount.study.read_study is not None
+
+
+@pytest.mark.slow
+def test_study_tune_export_verbs_write_what_the_commands_write(tmp_path):
+    spec = tmp_path / "study.toml"
+    spec.write_text(
+        'base = "kim-singh-1993-N"\n[grid]\nfrequency = "5:15:3"\namplitude = "0.5:0.5:1"\n'
+        '[[vary]]\nname = "track.paths.0.length_cm"\nvalues = [14.0, 16.1]\n',
+        encoding="utf-8",
+    )
+    result = hydromount.study(spec, tmp_path / "study")
+    table = result.to_pandas()
+    assert len(table) == 2 * 3  # 2 variants x 3 frequencies x 1 amplitude
+    written = pd.read_csv(tmp_path / "study" / "results.csv", comment="#")
+    assert list(written.columns) == list(table.columns)
+    assert len(repr(result)) <= 300, repr(result)
+
+    tuned = hydromount.tune(
+        "kim-singh-1993-N", "track.paths.0.length_cm", {"peak_loss_frequency_Hz": 12}
+    )
+    frame = tuned.to_pandas()
+    assert list(frame["target"]) == ["peak_loss_frequency_Hz"]
+    # tune's own tolerance (1 % of the target, its default) is what "met" means
+    assert_allclose(frame["achieved"][0], 12.0, rtol=0.01)
+    assert bool(frame["met"][0])
+    assert len(repr(tuned)) <= 300, repr(tuned)
+
+    out = tmp_path / "K.csv"
+    k = hydromount.export("kim-singh-1993-N", out, frequencies_hz=[5, 10], amplitudes_mm=[1.0])
+    back = pd.read_csv(out, comment="#")
+    assert list(back["frequency [Hz]"]) == [5.0, 10.0]
+    # the CSV holds the table's K to the digits it writes (10 significant)
+    assert_allclose(back["K [N/mm]"], np.asarray(k.values["K"]) * 1e-3, rtol=1e-9)
+    with pytest.raises(InputError, match="format"):
+        hydromount.export("kim-singh-1993-N", tmp_path / "x.bin", format="bin")
