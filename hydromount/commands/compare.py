@@ -133,7 +133,7 @@ def _run_report(args: argparse.Namespace) -> int:
         from ..reports.junit import write_junit
 
         data["junit_xml"] = str(write_junit(args.junit, result))
-        text += f"\nJUnit XML: {args.junit}"
+        text += f"\n  {'JUnit XML:':<13s} {args.junit}"
     _emit(args, text, data)
     return EXIT_FAILED if result.any_failed else EXIT_OK
 

@@ -3,14 +3,13 @@
 ``run_report(manifest_path, out_dir, jobs=1)`` runs the cases (in parallel processes when
 ``jobs > 1``, as Dask tasks with ``scheduler=``; results in the manifest's order either way),
 checks each against its thresholds and writes ``DIR/index.html`` (one self-contained file),
-``DIR/scores.csv`` (one row per case, the scores of ``compare --json`` flattened) and
-``DIR/report.pdf`` (the same figures).  A case that errors is reported with its message and the
-other cases still run.
+``DIR/scores.csv`` (one row per case, its key scores; ``DIR/scores-all.csv`` every score of
+``compare --json`` flattened: :mod:`.scorefile`) and ``DIR/report.pdf`` (the same figures).
+A case that errors is reported with its message and the other cases still run.
 """
 
 from __future__ import annotations
 
-import csv
 import math
 import platform
 import time
@@ -21,14 +20,15 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from ..datasets.atomic import atomic_write
 from ..datasets.manifest import Case, Manifest, read_manifest
 from ..datasets.provenance import sha256
 from ..errors import InputError
 from ..execute import run_tasks
 from .cavitation import cavitation_warnings
 from .overview import case_points
-from .render import ERROR, FAIL, PASS, keep_figure, write_html, write_pdf
+from .render import ERROR, FAIL, PASS, keep_figure, summary_columns, write_html, write_pdf
+from .scorefile import write_scores_csv
+from .scoretable import PathNames
 
 __all__ = ["CaseOutcome", "ReportResult", "evaluate_case", "flatten_scores", "run_report"]
 
@@ -153,6 +153,14 @@ class ReportResult:
     html_path: Path
     csv_path: Path
     pdf_path: Path
+    all_scores_path: Path | None = None
+
+    def files(self) -> dict[str, Path]:
+        """Every file the report wrote, by what it is."""
+        out = {"page": self.html_path, "PDF": self.pdf_path, "key scores": self.csv_path}
+        if self.all_scores_path is not None:
+            out["every score"] = self.all_scores_path
+        return out
 
     def __repr__(self) -> str:
         from .._frames import short_repr
@@ -175,6 +183,7 @@ class ReportResult:
             "index_html": str(self.html_path),
             "scores_csv": str(self.csv_path),
             "report_pdf": str(self.pdf_path),
+            "scores_all_csv": str(self.all_scores_path) if self.all_scores_path else None,
             "cases": [
                 {
                     "name": o.name,
@@ -208,7 +217,9 @@ class ReportResult:
             why = "; ".join(o.failures) if o.failures else (o.message or "").splitlines()[0:1]
             why = why if isinstance(why, str) else "".join(why)
             lines.append(f"  {o.state.upper():5s}  {o.name:<{width}}  {why}")
-        lines.append(f"report: {self.html_path}")
+        lines.append("wrote:")
+        for what, path in self.files().items():
+            lines.append(f"  {what + ':':<13s} {path}")
         return "\n".join(lines)
 
 
@@ -234,7 +245,8 @@ def run_report(
     scheduler: Any = None,
     workers: int | None = None,
 ) -> ReportResult:
-    """Run every case of a manifest and write ``index.html``, ``scores.csv``, ``report.pdf``.
+    """Run every case of a manifest; write ``index.html``, ``scores.csv``, ``scores-all.csv``,
+    ``report.pdf``.
 
     Parameters
     ----------
@@ -269,39 +281,18 @@ def run_report(
     # each writer puts its file under a temporary name and renames it when complete
     # (datasets.atomic: Ctrl-C leaves no partial file)
     html_path, csv_path, pdf_path = out / "index.html", out / "scores.csv", out / "report.pdf"
+    all_path = out / "scores-all.csv"
     write_html(html_path, manifest, outcomes, versions)
-    _write_scores_csv(csv_path, outcomes)
+    _write_scores_csv(csv_path, outcomes, manifest)
+    _write_scores_csv(all_path, outcomes, manifest, everything=True)
     write_pdf(pdf_path, manifest, outcomes)
-    return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path)
+    return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path, all_path)
 
 
-def _score_names(outcomes: list[CaseOutcome]) -> list[str]:
-    names: list[str] = []
-    for o in outcomes:
-        for k in o.scores:
-            if k not in names:
-                names.append(k)
-    return names
-
-
-def _cell(value: Any) -> str:
-    """A scores.csv cell: empty for a missing score, true/false, or the float's repr."""
-    if value is None:
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return repr(value)
-
-
-def _write_scores_csv(path: Path, outcomes: list[CaseOutcome]) -> Path:
-    names = _score_names(outcomes)
-    with atomic_write(path, newline="") as fh:
-        w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["case", "state", "kind", "measured", "params", *names, "failures", "message"])
-        for o in outcomes:
-            w.writerow(
-                [o.name, o.state, o.kind or "", o.measured, o.params]
-                + [_cell(o.scores.get(n)) for n in names]
-                + ["; ".join(o.failures), (o.message or "").replace("\n", " ")]
-            )
-    return path
+def _write_scores_csv(
+    path: Path, outcomes: list[CaseOutcome], manifest: Manifest | None = None, everything=False
+) -> Path:
+    """``scores.csv`` (or, ``everything``, ``scores-all.csv``): :mod:`.scorefile`."""
+    names = PathNames(manifest.path) if manifest is not None else None
+    scores = [s for s, _h in summary_columns(manifest, outcomes)] if manifest is not None else []
+    return write_scores_csv(path, outcomes, names, scores, everything)

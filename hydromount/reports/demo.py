@@ -7,7 +7,8 @@
 4. compare it with the shipped synthetic measured time histories and measured spectrum, which
    were made (``scripts/make_sample_data.py``) from a model that is not exactly the fitted one:
    more trapped air, a damped rubber, sensor noise, no DC in F_T;
-5. write the validation report (``index.html``, ``scores.csv``, ``report.pdf``).
+5. write the validation report (``index.html``, ``report.pdf``, ``scores.csv``,
+   ``scores-all.csv``).
 """
 
 from __future__ import annotations
@@ -188,5 +189,9 @@ def run_demo(
     files["manifest"] = write_toml(manifest, out / "manifest.toml")
     report = run_report(files["manifest"], out, jobs=jobs)
     files["report"] = report.html_path
+    files["report PDF"] = report.pdf_path
+    files["key scores"] = report.csv_path
+    if report.all_scores_path is not None:
+        files["every score"] = report.all_scores_path
     seconds["report"] = time.perf_counter() - t0
     return DemoResult(out, report, files, seconds)

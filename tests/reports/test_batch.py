@@ -1,6 +1,8 @@
 """The batch report: a passing, a failing and an erroring case; HTML, CSV, PDF, exit codes."""
 
+import csv
 import json
+from pathlib import Path
 
 import pytest
 from numpy.testing import assert_allclose
@@ -86,9 +88,9 @@ def test_worst_first_and_self_contained(report):
     assert "sha256" in html
 
 
-def test_scores_csv_matches_compare_json(report, manifest, capsys):
+def test_scores_all_csv_matches_compare_json(report, manifest, capsys):
     _code, out = report
-    rows = read_scores(out / "scores.csv")
+    rows = read_scores(out / "scores-all.csv")
     assert main(["compare", str(manifest / "same.csv"), "kim-singh-1993-N", "--json"]) == 0
     expected = flatten_scores(json.loads(capsys.readouterr().out))
     for key, value in expected.items():
@@ -132,3 +134,37 @@ def test_report_flags_cavitation(report, manifest, tmp_path):
     assert main(["report", str(tmp_path / "m.toml"), "-o", str(tmp_path / "o")]) == 0
     html = (tmp_path / "o/index.html").read_text()
     assert "Flags (not failures): predicted cavitation: p1 falls to 3.0" in html
+
+
+def test_scores_csv_key_columns_first_relative_paths_and_rounded(report, manifest):
+    _code, out = report
+    with (out / "scores.csv").open(newline="", encoding="utf-8") as fh:
+        header = next(csv.reader(fh))
+    every = read_scores(out / "scores-all.csv")
+    key = read_scores(out / "scores.csv")
+    # the first columns say what the case is, then the thresholded scores in the manifest's order
+    assert header[:5] == ["case", "state", "kind", "measured", "params"]
+    assert header[5:8] == ["K_error_percent", "phi_error_deg", "F_T_fit_percent"]
+    assert header[-2:] == ["failures", "message"]
+    assert len(header) < 30 < len(next(iter(every.values())))
+    for name, row in key.items():
+        assert not Path(row["measured"]).is_absolute(), row["measured"]
+        assert row["measured"] == every[name]["measured"]
+        for col in header[5:-2]:
+            if row[col] not in ("", "true", "false"):
+                # 5 significant digits of the full-precision value: 5e-5 relative at most
+                assert_allclose(float(row[col]), float(every[name][col]), rtol=5e-5)
+                mantissa = row[col].lstrip("-").split("e")[0].replace(".", "").lstrip("0")
+                assert len(mantissa) <= 5, row[col]
+    assert key["same model"]["measured"] == "same.csv"
+
+
+def test_report_prints_every_file_it_wrote(manifest, tmp_path, capsys):
+    out = tmp_path / "printed"
+    code = main(["report", str(manifest / "manifest.toml"), "-o", str(out),
+                 "--junit", str(out / "junit.xml")])  # fmt: skip
+    assert code == 1
+    text = capsys.readouterr().out
+    for name in ("index.html", "report.pdf", "scores.csv", "scores-all.csv", "junit.xml"):
+        assert str(out / name) in text, name
+        assert (out / name).is_file(), name
