@@ -111,7 +111,9 @@ def _num(v: float | None, fmt: str) -> str:
 def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
     """K and φ_K against frequency, measured (solid, markers) and predicted (dashed), per X.
 
-    The legend sits below the axes: one colour per amplitude, the line style for the side.
+    The legend sits below the axes.  One amplitude: the sides in the colours of the time
+    histories' figure (measured black, predicted red).  Several: one colour per amplitude, the
+    line style for the side.
     """
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
@@ -121,10 +123,13 @@ def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
     mv, pv = res.measured.values, res.predicted.values
     colors = ("k", "tab:red", "tab:blue", "tab:green", "tab:orange", "tab:purple")
     amps = sorted({float(a) for a in mv["amplitude"]})
+    one = len(amps) == 1
     for i, a in enumerate(amps):
         c = colors[i % len(colors)]
         lab = f"X = {a * 1e3:.3g} mm"
         for vals, style, what in ((mv, "-o", "measured"), (pv, "--", "predicted")):
+            if one:
+                c = (_MEAS if what == "measured" else _PRED)["color"]
             sel = np.abs(vals["amplitude"] - a) <= 1e-3 * a
             order = np.argsort(vals["frequency"][sel])
             f = vals["frequency"][sel][order]
@@ -133,8 +138,9 @@ def plot_spectra(res: SpectraResult, path: Any = None) -> Figure:
     ax_k.set_ylabel("K [N/mm]")
     ax_p.set_ylabel("φ_K [deg]")
     ax_p.set_xlabel("frequency [Hz]")
-    handles = [Line2D([], [], color="k", ls="-", marker="o", ms=3, label="measured")]
-    handles.append(Line2D([], [], color="k", ls="--", label="predicted"))
+    side = (_MEAS["color"], _PRED["color"]) if one else ("k", "k")
+    handles = [Line2D([], [], color=side[0], ls="-", marker="o", ms=3, label="measured")]
+    handles.append(Line2D([], [], color=side[1], ls="--", label="predicted"))
     if len(amps) > 1:
         handles += [
             Line2D([], [], color=colors[i % len(colors)], lw=4, label=f"X = {a * 1e3:.3g} mm")

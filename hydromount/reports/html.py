@@ -15,7 +15,7 @@ import io
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
-__all__ = ["Page", "figure_png", "format_value"]
+__all__ = ["Markup", "Page", "figure_png", "format_value"]
 
 #: Pixels per inch of the page's figures: 9 in wide figures become 864 px, 10 pt text 13 px.
 HTML_DPI = 96
@@ -45,8 +45,32 @@ summary { cursor: pointer; color: #345; }
 .case { border-top: 1px solid #bbb; margin-top: 2em; }
 img { max-width: 100%; height: auto; border: 1px solid #ddd; margin: .3em 0; }
 pre { background: #f7f7f7; padding: .6em; overflow-x: auto; font-size: .85em; }
-code { font-size: .92em; }
+code { font-size: .92em; overflow-wrap: anywhere; }
+.verdict { font-size: 1.25em; padding: .6em 1em; border-radius: 4px; margin: .6em 0 .4em 0; }
+.verdict small { display: block; font-size: .72em; font-weight: normal; margin-top: .2em; }
+.badge { display: inline-block; padding: 0 .5em; margin: 0 .25em .15em 0; border-radius: .8em;
+         font-size: .82em; white-space: nowrap; background: #fff1cc; color: #7a5500;
+         border: 1px solid #e5c86e; cursor: help; }
+.margin { display: block; font-size: .82em; font-weight: normal; color: #8a1c1c; }
+ul.flags { margin: .3em 0 1em 0; padding-left: 1.2em; }
+ul.flags li { margin: .15em 0; }
+@media (max-width: 640px) {
+  body { margin: 1em auto; padding: 0 .5em; }
+  table.reflow, table.reflow tbody, table.reflow tr, table.reflow td { display: block; }
+  table.reflow { border: none; width: 100%; }
+  table.reflow thead { display: none; }
+  table.reflow tr { border: 1px solid #ccc; margin: 0 0 .7em 0; }
+  table.reflow td { border: none; border-bottom: 1px solid #eee; text-align: left;
+                    overflow-wrap: anywhere; }
+  table.reflow td::before { content: attr(data-label); display: block; font-size: .8em;
+                            font-weight: bold; color: #555; }
+  table.reflow td:empty { display: none; }
+}
 """
+
+
+class Markup(str):
+    """A table cell's text that is already HTML (the caller built it from escaped pieces)."""
 
 
 def format_value(value: Any) -> str:
@@ -116,8 +140,13 @@ class Page:
         links: Mapping[tuple[int, int], str] | None = None,
         table_class: str | None = None,
     ) -> None:
-        """A table; ``css[row]`` gives per-cell classes, ``links[(row, col)]`` an anchor."""
-        out = [f'<table class="{table_class}"><thead><tr>' if table_class else "<table><thead><tr>"]
+        """A table; ``css[row]`` gives per-cell classes, ``links[(row, col)]`` an anchor.
+
+        Every table reflows on a narrow window (``reflow``: each row becomes a block, each cell
+        labelled with its header); a :class:`Markup` cell is inserted as it is.
+        """
+        classes_attr = " ".join(c for c in ("reflow", table_class) if c)
+        out = [f'<table class="{classes_attr}"><thead><tr>']
         out += [f"<th>{html.escape(h)}</th>" for h in header]
         out.append("</tr></thead><tbody>")
         for i, row in enumerate(rows):
@@ -128,7 +157,9 @@ class Page:
                 if isinstance(cell, (int, float)) and not isinstance(cell, bool):
                     cls.append("num")
                 attr = f' class="{" ".join(cls)}"' if cls else ""
-                text = html.escape(format_value(cell))
+                if j < len(header):
+                    attr += f' data-label="{html.escape(header[j])}"'
+                text = str(cell) if isinstance(cell, Markup) else html.escape(format_value(cell))
                 anchor = (links or {}).get((i, j))
                 if anchor:
                     text = f'<a href="#{html.escape(anchor)}">{text}</a>'

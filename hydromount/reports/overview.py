@@ -24,8 +24,13 @@ _MAX_NAMED = 12
 _PASS_COLOUR = "tab:blue"
 _FAIL_COLOUR = "tab:red"
 _BAND = {"color": "tab:green", "alpha": 0.13, "lw": 0}
+#: A case's own band: hatched over its frequencies (fill_between takes no "lw" with hatch).
+_OWN_BAND = {"facecolor": "none", "edgecolor": "tab:olive", "hatch": "///", "alpha": 0.5}
+#: The lower row: measured filled black, solid; predicted open red, dashed — the colours of
+#: the sides in every case's figure (hydromount.compare.plot).
 _MEASURED = {"color": "k", "mfc": "k"}
 _PREDICTED = {"color": "tab:red", "mfc": "none", "ls": "--"}
+_NEUTRAL = "0.45"
 
 
 def _get(d: Mapping[str, Any], *keys: str) -> float | None:
@@ -89,8 +94,8 @@ def _amplitude_key(a: float | None) -> str:
     return "?" if a is None else f"{a:.3g}"
 
 
-def _band(ax: Axes, thresholds: Mapping[str, Any], score: str) -> bool:
-    """Shade the pass band of a score's default threshold (after the points are drawn)."""
+def _limits(thresholds: Mapping[str, Any], score: str) -> tuple[float, float]:
+    """The pass band (low, high) that the thresholds on one score allow (±inf if open)."""
     inf = float("inf")
     lo, hi = -inf, inf
     for t in thresholds.values():
@@ -102,6 +107,13 @@ def _band(ax: Axes, thresholds: Mapping[str, Any], score: str) -> bool:
             hi = min(hi, t.limit)
         elif t.kind == "min":
             lo = max(lo, t.limit)
+    return lo, hi
+
+
+def _band(ax: Axes, thresholds: Mapping[str, Any], score: str) -> bool:
+    """Shade the pass band of a score's default threshold (after the points are drawn)."""
+    inf = float("inf")
+    lo, hi = _limits(thresholds, score)
     if lo == -inf and hi == inf:
         return False
     finite = [v for v in (lo, hi) if abs(v) < inf]
@@ -111,9 +123,45 @@ def _band(ax: Axes, thresholds: Mapping[str, Any], score: str) -> bool:
     yhi = max(yhi, hi + pad) if hi < inf else yhi
     ax.axhspan(max(lo, ylo), min(hi, yhi), **_BAND)
     for v in finite:
-        ax.axhline(v, color="tab:green", lw=0.8, ls="--")
+        ax.axhline(v, color=_BAND["color"], lw=0.8, ls="--")
     ax.set_ylim(ylo, yhi)
     return True
+
+
+def _own_bands(
+    ax: Axes,
+    outcomes: Sequence[Any],
+    defaults: Mapping[str, Any],
+    case_limits: Mapping[str, Mapping[str, Any]],
+    score: str,
+) -> bool:
+    """Shade, over each case's own frequencies, the band of a case whose limit on ``score``
+    is not the default one (hatched, so that it reads apart from the default band)."""
+    inf = float("inf")
+    default = _limits(defaults, score)
+    f_all = [p["frequency_hz"] for o in outcomes for p in o.points or [] if p.get("frequency_hz")]
+    if not f_all:
+        return False
+    pad = 0.015 * (max(f_all) - min(f_all) or max(f_all))
+    drawn = False
+    ylo, yhi = ax.get_ylim()
+    for o in outcomes:
+        lo, hi = _limits(case_limits.get(o.name, {}), score)
+        if (lo, hi) == default or (lo == -inf and hi == inf):
+            continue
+        fs = [p["frequency_hz"] for p in o.points or [] if p.get("frequency_hz") is not None]
+        if not fs:
+            continue
+        span = [min(fs) - pad, max(fs) + pad]
+        top, bottom = min(hi, 1e300), max(lo, -1e300)
+        ax.fill_between(span, bottom, top, **_OWN_BAND)
+        for v in (lo, hi):
+            if abs(v) < inf:
+                ax.plot(span, [v, v], color=_OWN_BAND["edgecolor"], lw=0.8, ls=":")
+                ylo, yhi = min(ylo, v - 0.1 * abs(v)), max(yhi, v + 0.1 * abs(v))
+        drawn = True
+    ax.set_ylim(ylo, yhi)
+    return drawn
 
 
 def _series(outcomes: Sequence[Any]) -> list[tuple[Any, str, list[dict]]]:
@@ -136,7 +184,10 @@ def _xy(pts: list[dict], key: str) -> tuple[list[float], list[float]]:
 
 
 def plot_overview(
-    outcomes: Sequence[Any], thresholds: Mapping[str, Any], path: Any = None
+    outcomes: Sequence[Any],
+    thresholds: Mapping[str, Any],
+    path: Any = None,
+    case_limits: Mapping[str, Mapping[str, Any]] | None = None,
 ) -> Figure | None:
     """Draw the campaign's overview; None when no case has a frequency to plot.
 
@@ -146,9 +197,12 @@ def plot_overview(
         The cases, each with ``points`` (:func:`case_points`), ``state`` and ``name``.
     thresholds : mapping of Threshold
         The manifest's default thresholds: the band of ``K_error_percent`` and ``phi_error_deg``
-        is shaded (a case's own thresholds may differ: its table says so).
+        is shaded over the whole axis.
     path : str, path-like or file-like, optional
         Where to save the figure.
+    case_limits : mapping of str to mapping of Threshold, optional
+        Each case's thresholds by case name (defaults merged with its own): a case whose band
+        differs from the default gets its own, hatched, over its frequencies.
 
     Returns
     -------
@@ -211,12 +265,13 @@ def plot_overview(
                     # 0 has a dash pattern of zeros, which matplotlib 3.9 refuses to draw)
                     style = side if len(pts) > 1 else {**side, "ls": "none"}
                     ax.plot(f, y, marker=marker[amp], ms=5, lw=1.0, **style)
-    bands = []
+    bands, own = [], []
     for ax, score, label in (
         (axes[0, 0], "K_error_percent", "K error [%]"),
         (axes[0, 1], "phi_error_deg", "φ_K error [deg]"),
     ):
         ax.axhline(0.0, color="0.6", lw=0.6)
+        own.append(_own_bands(ax, outcomes, thresholds, case_limits or {}, score))
         bands.append(_band(ax, thresholds, score))
         ax.set_ylabel(label)
         ax.set_xlabel("frequency [Hz]")
@@ -229,15 +284,28 @@ def plot_overview(
             ax.grid(True, lw=0.3, alpha=0.6)
             ax.set_title("measured (black, filled) and predicted (red, open)", fontsize=9)
     handles: list[Any] = [
-        Line2D([], [], marker=marker[a], color="0.3", mfc="white", lw=0, label=f"X = {a} mm")
+        Line2D([], [], marker=marker[a], color=_NEUTRAL, mfc="0.85", lw=0, label=f"X = {a} mm")
         for a in amps
     ]
-    handles.append(Line2D([], [], marker="o", color=_PASS_COLOUR, mfc="white", lw=0, label="pass"))
-    handles.append(Line2D([], [], marker="o", color=_FAIL_COLOUR, lw=0, label="fail or error"))
+    handles.append(
+        Line2D([], [], marker="o", color=_PASS_COLOUR, mfc="white", lw=0, label="pass (open)")
+    )
+    handles.append(
+        Line2D([], [], marker="o", color=_FAIL_COLOUR, lw=0, label="fail or error (filled)")
+    )
+    if rows == 2:
+        handles.append(Line2D([], [], marker="o", lw=1.0, label="measured", **_MEASURED))
+        handles.append(Line2D([], [], marker="o", lw=1.0, label="predicted", **_PREDICTED))
     if any(bands):
-        handles.append(Patch(facecolor="tab:green", alpha=0.3, label="default threshold band"))
+        handles.append(Patch(facecolor="tab:green", alpha=0.3, label="default limit band"))
+    if any(own):
+        handles.append(Patch(label="a case's own limit band", **_OWN_BAND))
     fig.legend(
-        handles=handles, loc="outside lower center", ncols=min(len(handles), 6), frameon=False
+        handles=handles,
+        loc="outside lower center",
+        ncols=min(len(handles), 5),
+        frameon=False,
+        fontsize=8,
     )
     n_fail = sum(o.state != "pass" for o in outcomes)
     fig.suptitle(f"Overview: {len(outcomes)} cases, {n_fail} not passed — errors against frequency")

@@ -18,7 +18,7 @@ from .. import __version__
 from ..datasets.provenance import now_iso, sha256
 from .html import format_value
 from .render import ERROR, case_thresholds, summary_columns, written
-from .scoretable import PathNames, flags, key_rows, score_label, short_hash, threshold_text
+from .scoretable import PathNames, flag_badges, key_rows, score_label, short_hash, threshold_text
 
 if TYPE_CHECKING:
     from ..datasets.manifest import Manifest
@@ -68,7 +68,7 @@ def _summary_rows(manifest: Manifest, outcomes: list, names: PathNames) -> tuple
     rows, colours = [], []
     for o in outcomes:
         why = "; ".join(o.failures) if o.failures else names.text((o.message or "").split("\n")[0])
-        note = ", ".join(flags(o))
+        note = ", ".join(b for b, _full in flag_badges(o))
         cells = [_clip(o.name, 28), o.state.upper()]
         cells += [format_value(o.scores.get(s)) for s, _h in columns]
         cells.append(_clip("; ".join(x for x in (why, note) if x), 46))
@@ -152,7 +152,9 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
 def _overview_page(pdf: Any, manifest: Manifest, outcomes: list, page: int) -> int:
     from .overview import plot_overview
 
-    fig = plot_overview(outcomes, manifest.thresholds)
+    fig = plot_overview(
+        outcomes, manifest.thresholds, case_limits={c.name: c.thresholds for c in manifest.cases}
+    )
     if fig is None:
         return page
     w, h = fig.get_size_inches()
@@ -174,7 +176,7 @@ def _legend_below(fig: Any, y: float) -> None:
             labels,
             loc="upper center",
             bbox_to_anchor=(0.5, y),
-            ncols=min(len(labels), 6),
+            ncols=min(len(labels), 5),
             frameon=False,
             fontsize=9,
         )
@@ -214,7 +216,8 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
     )
     fig.text(0.07, y, textwrap.fill(files, 110), fontsize=8, va="top", color="0.3")
     y -= 0.035
-    rows = key_rows(o.scores, case_thresholds(manifest, o), o.state == ERROR) if o.scores else []
+    ts = case_thresholds(manifest, o)
+    rows = key_rows(o.scores, ts, o.state == ERROR, o.points) if o.scores else []
     if rows:
         cells = [
             [
@@ -224,7 +227,7 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
                 r.score,
                 format_value(r.value),
                 r.threshold or "—",
-                r.verdict or "—",
+                (r.verdict + (f" ({r.margin})" if r.margin else "")) or "—",
             ]
             for r in rows
         ]

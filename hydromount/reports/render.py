@@ -22,8 +22,17 @@ from .. import __version__
 from ..datasets.atomic import atomic_path
 from ..datasets.manifest import Manifest
 from ..datasets.provenance import now_iso, sha256
-from .html import Page, figure_png, format_value
-from .scoretable import PathNames, flags, key_rows, score_label, short_hash, threshold_text
+from .html import Markup, Page, figure_png, format_value
+from .scoretable import (
+    PathNames,
+    flag_badges,
+    flags,
+    key_rows,
+    margin_text,
+    score_label,
+    short_hash,
+    threshold_text,
+)
 
 __all__ = ["keep_figure", "summary_columns", "write_html", "write_pdf", "written"]
 
@@ -99,19 +108,51 @@ def _summary(page: Page, manifest: Manifest, outcomes: list, names: PathNames) -
             cls = None
             if t is not None and o.state != ERROR:
                 cls = FAIL if t.check(value) else PASS
+                margin = margin_text(t, value)
                 default = manifest.thresholds.get(t.key)
                 if default is None or default.limit != t.limit:  # the case's own limit
                     value = f"{format_value(value)} ({threshold_text(t)})"
+                if margin:  # how close to the limit the failure is
+                    value = Markup(
+                        html.escape(format_value(value))
+                        + f'<span class="margin">{html.escape(margin)}</span>'
+                    )
             cells.append(value)
             classes.append(cls)
         cells.append(_why(o, names))
         if any_flags:  # a column only when some case raises a flag (docs: scoretable.flags)
-            cells.append(", ".join(flags(o)))
+            cells.append(_badges(o))
         rows.append(cells)
         css[i] = classes
         links[(i, 0)] = _anchor(i)
     header = ["case", "kind", "state", *(h for _s, h in columns), "why"]
     page.table(header + (["flags"] if any_flags else []), rows, css, links)
+
+
+def _badges(o: Any) -> Markup:
+    """A case's flags as short badges, each with its full text on hover."""
+    return Markup(
+        "".join(
+            f'<span class="badge" title="{html.escape(full)}">{html.escape(badge)}</span>'
+            for badge, full in flag_badges(o)
+        )
+    )
+
+
+def verdict_banner(outcomes: list) -> tuple[str, str]:
+    """(state, text) of the campaign's verdict: ``error`` if a case could not run, ``fail`` if
+    one failed, else ``pass``; the text names the cases that did not pass."""
+    counts = {s: sum(o.state == s for o in outcomes) for s in (PASS, FAIL, ERROR)}
+    n = len(outcomes)
+    bad = [o.name for o in outcomes if o.state != PASS]
+    if not bad:
+        return PASS, f"PASS — all {n} cases passed their thresholds"
+    state = ERROR if counts[ERROR] else FAIL
+    parts = [f"{counts[FAIL]} failed"] if counts[FAIL] else []
+    parts += [f"{counts[ERROR]} could not run"] if counts[ERROR] else []
+    head = f"{state.upper()} — {len(bad)} of {n} cases did not pass ({', '.join(parts)})"
+    shown = ", ".join(bad[:6]) + (f" and {len(bad) - 6} more" if len(bad) > 6 else "")
+    return state, f"{head}: {shown}"
 
 
 def _inputs(o: Any, names: PathNames) -> list[list[str]]:
@@ -145,22 +186,30 @@ def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNam
             page.close_details()
     if o.failures:
         page.paragraph("Failed thresholds: " + "; ".join(o.failures), css="fail")
-    notes = flags(o)
-    if notes:
-        page.paragraph("Flags (not failures): " + "; ".join(notes), css="error")
+    badges = flag_badges(o)
+    if badges:
+        page.raw(
+            '<p class="note">Flags (not failures):</p><ul class="flags">'
+            + "".join(
+                f'<li><span class="badge">{html.escape(b)}</span> {html.escape(full)}</li>'
+                for b, full in badges
+            )
+            + "</ul>"
+        )
     for alt, png in o.figures:
         page.image(png, alt)
     ts = case_thresholds(manifest, o)
-    rows = key_rows(o.scores, ts, o.state == ERROR) if o.scores else []
+    rows = key_rows(o.scores, ts, o.state == ERROR, o.points) if o.scores else []
     if rows:
         page.table(
             ["quantity", "measured", "predicted", "score", "value", "threshold", "result"],
             [
-                [r.quantity, r.measured, r.predicted, r.score, r.value, r.threshold, r.verdict]
+                [r.quantity, r.measured, r.predicted, r.score, r.value, r.threshold,
+                 _result(r.verdict, r.margin)]
                 for r in rows
             ],
             {j: [None] * 6 + [r.verdict or None] for j, r in enumerate(rows)},
-        )
+        )  # fmt: skip
     if o.scores:
         page.open_details(f"All {len(o.scores)} scores of this case")
         page.table(["score", "value", "unit"], [[k, v, _unit(k)] for k, v in o.scores.items()])
@@ -168,6 +217,12 @@ def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNam
             page.preformatted(names.text(o.summary))
         page.close_details()
     page.raw("</section>")
+
+
+def _result(verdict: str, margin: str | None) -> Any:
+    if not margin:
+        return verdict
+    return Markup(f'{html.escape(verdict)}<span class="margin">{html.escape(margin)}</span>')
 
 
 def _unit(name: str) -> str:
@@ -202,6 +257,13 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
     names = PathNames(manifest.path)
     page = Page(manifest.title)
     counts = {s: sum(o.state == s for o in outcomes) for s in (PASS, FAIL, ERROR)}
+    state, verdict = verdict_banner(outcomes)
+    head, _, rest = verdict.partition(": ")
+    page.raw(
+        f'<div class="verdict {state}" role="status">{html.escape(head)}'
+        + (f"<small>{html.escape(rest)}</small>" if rest else "")
+        + "</div>"
+    )
     page.paragraph(
         f"{len(outcomes)} cases: {counts[PASS]} passed, {counts[FAIL]} failed, "
         f"{counts[ERROR]} could not run. Written {now_iso()} from "
@@ -220,7 +282,9 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
             + ". A limit shown in a cell is the case's own.",
             css="note",
         )
-    fig = plot_overview(outcomes, manifest.thresholds)
+    fig = plot_overview(
+        outcomes, manifest.thresholds, case_limits={c.name: c.thresholds for c in manifest.cases}
+    )
     if fig is not None:
         page.image(figure_png(fig), "overview: K and phi_K errors against frequency")
     for i, o in enumerate(outcomes):

@@ -133,7 +133,10 @@ def test_report_flags_cavitation(report, manifest, tmp_path):
     )
     assert main(["report", str(tmp_path / "m.toml"), "-o", str(tmp_path / "o")]) == 0
     html = (tmp_path / "o/index.html").read_text()
-    assert "Flags (not failures): predicted cavitation: p1 falls to 3.0" in html
+    # the summary shows a short badge with the whole sentence on hover; the case's section
+    # gives the sentence in full beside the same badge
+    assert '<span class="badge" title="predicted cavitation: p1 falls to 3.0' in html
+    assert '<span class="badge">cavitation</span> predicted cavitation: p1 falls to 3.0' in html
 
 
 def test_scores_csv_key_columns_first_relative_paths_and_rounded(report, manifest):

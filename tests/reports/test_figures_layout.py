@@ -166,3 +166,54 @@ def test_spectra_figure_legend_is_outside_the_axes():
     assert labels == ["measured", "predicted", "X = 0.5 mm", "X = 1 mm"]
     for ax in fig.axes:
         assert not _overlaps(legend.get_window_extent(), ax.get_window_extent())
+
+
+def test_overview_shades_a_cases_own_band_over_its_frequencies(outcomes):
+    defaults = parse_thresholds({"max_abs_K_error_percent": 5.0}, "m.toml", "thresholds")
+    own = parse_thresholds({"max_abs_K_error_percent": 10.0}, "m.toml", "thresholds")
+    limits = {o.name: dict(defaults) for o in outcomes}
+    limits["s"] = own  # the spectrum (2-10 Hz) has its own, wider, limit
+    fig = plot_overview(outcomes, defaults, case_limits=limits)
+    ax_k = fig.axes[0]
+    hatched = [c for c in ax_k.collections if c.get_hatch()]
+    (band,) = hatched  # one case differs from the default: one own band
+    xs, ys = band.get_paths()[0].vertices.T
+    pad = 0.015 * (15.0 - 2.0)  # the band reaches a little past the case's first/last point
+    assert xs.min() == pytest.approx(2.0 - pad)
+    assert xs.max() == pytest.approx(10.0 + pad)
+    assert ys.min() == pytest.approx(-10.0)
+    assert ys.max() == pytest.approx(10.0)
+    assert ax_k.get_ylim()[0] < -10.0 < 10.0 < ax_k.get_ylim()[1]  # in view
+    labels = [t.get_text() for t in fig.legends[0].texts]
+    assert "a case's own limit band" in labels
+    assert "default limit band" in labels
+    # without a case of its own limit, no hatched band and no legend entry
+    plain = plot_overview(outcomes, defaults, case_limits={o.name: defaults for o in outcomes})
+    assert not [c for c in plain.axes[0].collections if c.get_hatch()]
+
+
+def test_overview_legend_markers_are_filled_as_the_plot_draws_them(outcomes):
+    fig = plot_overview(outcomes, {})
+    legend = fig.legends[0]
+    handles = {t.get_text(): h for t, h in zip(legend.texts, legend.legend_handles, strict=True)}
+    # passed cases are drawn open, failed ones filled, measured filled and predicted open
+    assert handles["pass (open)"].get_markerfacecolor() in ("white", "w")
+    assert handles["fail or error (filled)"].get_markerfacecolor() not in ("white", "none")
+    assert handles["measured"].get_markerfacecolor() not in ("white", "none")
+    assert handles["predicted"].get_markerfacecolor() == "none"
+    ax_k_meas = fig.axes[2]
+    title = ax_k_meas.get_title()
+    assert "black, filled" in title
+    assert "red, open" in title
+
+
+def test_spectra_figure_of_one_amplitude_has_two_colours():
+    from hydromount.compare import compare_spectra
+    from hydromount.datasets.sweepfile import SweepData
+
+    f = np.array([2.0, 10.0, 20.0])
+    data = {"frequency": f, "amplitude": np.full(3, 1e-3), "K": 3e5 + 1e4 * f}
+    data["phi_K"] = np.radians(10.0 + f)
+    fig = compare_spectra(SweepData(data, path="m.csv"), SweepData(data, path="p.csv")).plot()
+    colours = {matplotlib.colors.to_hex(ln.get_color()) for ln in fig.axes[0].get_lines()}
+    assert colours == {"#000000", matplotlib.colors.to_hex("tab:red")}

@@ -223,3 +223,59 @@ def test_junit_bad_path_is_input_error(report, tmp_path, capsys):
     )
     assert code == 2
     assert "JUnit" in capsys.readouterr().err
+
+
+def test_verdict_banner_names_the_cases_that_did_not_pass(report):
+    html = (report["out"] / "index.html").read_text(encoding="utf-8")
+    # an error outranks a failure: the campaign's verdict is the worst state of its cases
+    start = html.index('<div class="verdict error"')
+    banner = html[start : html.index("</div>", start)]
+    assert "ERROR — 3 of 4 cases did not pass (2 failed, 1 could not run)" in banner
+    for name in ("missing file", "more air", "tight K"):
+        assert name in banner
+    assert "same model" not in banner
+    assert start < html.index("<table")  # above everything else
+
+
+def test_a_failed_score_says_how_far_it_is_from_its_limit(report):
+    from hydromount.reports.scoretable import margin_text
+
+    rows = read_scores(report["out"] / "scores-all.csv")
+    fit = float(rows["more air"]["F_T_fit_percent"])
+    assert fit < 95.0
+    html = (report["out"] / "index.html").read_text(encoding="utf-8")
+    # the gap is the limit minus the value, in the score's unit, and as a share of the limit
+    gap = 95.0 - fit
+    text = f"{gap:.2g} short of ≥ 95 ({100 * gap / 95:.2g} % of the limit)"
+    assert f'<span class="margin">{text}</span>' in html
+    assert margin_text(_threshold("min_F_T_fit_percent", 95.0), 95.0) is None  # passes: none
+
+
+def _threshold(key, limit):
+    from hydromount.datasets.manifest import parse_thresholds
+
+    return parse_thresholds({key: limit}, "m.toml", "thresholds")[key]
+
+
+def test_key_rows_show_measured_and_predicted_for_every_fit(report):
+    html = (report["out"] / "index.html").read_text(encoding="utf-8")
+    rows = read_scores(report["out"] / "scores-all.csv")
+    same = rows["same model"]
+    # F̂_T1 = K X of each side (N/mm x mm = N), shown to 4 significant digits
+    f1 = float(same["measured_K_N_per_mm"]) * float(same["measured_amplitude_mm"])
+    section = html[html.index("same model — PASS") :]
+    section = section[: section.index("</section>")]
+    for quantity, value in (("F_T: F̂_T1 [N]", f1), ("p1: min [kPa]", same["measured_p1_min_kPa"])):
+        cells = f'<td data-label="quantity">{quantity}</td><td class="num" data-label="measured">'
+        assert cells + f"{float(value):.4g}</td>" in section, quantity
+
+
+def test_tables_reflow_on_a_narrow_window(report):
+    html = (report["out"] / "index.html").read_text(encoding="utf-8")
+    assert "@media (max-width: 640px)" in html
+    assert "table.reflow td::before { content: attr(data-label);" in html
+    # every data table reflows and every cell carries its header as a label
+    assert html.count("<table") == html.count('<table class="reflow') + html.count(
+        '<table class="meta"'
+    )
+    assert '<td data-label="case">' in html
