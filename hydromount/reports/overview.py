@@ -21,6 +21,7 @@ __all__ = ["case_points", "plot_overview"]
 
 _MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
 _MAX_NAMED = 12
+_NAME_CHARS = 24  # a failed case's name beside its marker, cut to this (the table has it all)
 _PASS_COLOUR = "tab:blue"
 _FAIL_COLOUR = "tab:red"
 _BAND = {"color": "tab:green", "alpha": 0.13, "lw": 0}
@@ -244,14 +245,15 @@ def plot_overview(
             f, y = _xy(pts, key)
             ax.plot(f, y, **style)
             if name_them and failed and len(pts) == 1 and y and o.name not in labelled:
+                label = o.name if len(o.name) <= _NAME_CHARS else o.name[: _NAME_CHARS - 1] + "…"
                 ax.annotate(
-                    o.name,
+                    label,
                     (f[0], y[0]),
                     xytext=(4, 4),
                     textcoords="offset points",
                     fontsize=7,
                     color=_FAIL_COLOUR,
-                )
+                ).set_in_layout(False)  # a name near the edge must not shrink the axes
         if failed:
             labelled.add(o.name)
         if rows == 2:

@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, Any
 from .. import __version__
 from ..datasets.provenance import now_iso, sha256
 from .html import format_value
-from .render import ERROR, case_thresholds, summary_columns, written
+from .pdftable import ROW, draw_table, row_heights, wrap_cells
+from .render import ERROR, case_thresholds, summary_columns, verdict_banner, written
 from .scoretable import PathNames, flag_badges, key_rows, score_label, short_hash, threshold_text
 
 if TYPE_CHECKING:
@@ -26,8 +27,9 @@ if TYPE_CHECKING:
 __all__ = ["write_pdf"]
 
 _A4 = (8.27, 11.69)  # [in]
-_ROW = 0.021  # a table row's height [fraction of the page]: 9 pt text with room
+_ROW = ROW
 _STATE_COLOURS = {"pass": "#e3f5e1", "fail": "#fde2e1", "error": "#fff1cc"}
+_TEXT_COLOURS = {"pass": "#155724", "fail": "#8a1c1c", "error": "#7a5500"}
 _FIRST_PAGE_ROWS = 24
 _NEXT_PAGE_ROWS = 40
 _FONTTYPE = 42  # TrueType: a reader can search and copy the text
@@ -39,27 +41,12 @@ def _clip(text: str, n: int) -> str:
 
 def _table(fig: Any, top: float, header: list[str], rows: list[list[str]], colours=None) -> float:
     """Draw a table whose top edge is at ``top`` (figure fraction); returns its bottom edge."""
-    height = _ROW * (len(rows) + 1)
-    ax = fig.add_axes((0.07, top - height, 0.86, height))
-    ax.axis("off")
-    widths = [max(len(str(c)) for c in col) + 2 for col in zip(header, *rows, strict=True)]
-    total = sum(widths)
-    table = ax.table(
-        cellText=rows or [[""] * len(header)],
-        colLabels=header,
-        cellColours=colours,
-        colWidths=[w / total for w in widths],
-        bbox=(0, 0, 1, 1),
-        cellLoc="left",
-    )
-    table.auto_set_font_size(False)
-    table.set_fontsize(8)
-    for (r, _c), cell in table.get_celld().items():
-        cell.set_edgecolor("#bbbbbb")
-        if r == 0:
-            cell.set_facecolor("#eeeeee")
-            cell.get_text().set_fontweight("bold")
-    return top - height
+    return draw_table(fig, top, header, rows, colours)
+
+
+#: Characters per line of the summary's case and why columns, and of a key row's cells.
+_CASE_CHARS, _WHY_CHARS = 24, 40
+_KEY_CHARS = (22, None, None, 22, None, None, 26)
 
 
 def _summary_rows(manifest: Manifest, outcomes: list, names: PathNames) -> tuple[list, list, list]:
@@ -69,12 +56,70 @@ def _summary_rows(manifest: Manifest, outcomes: list, names: PathNames) -> tuple
     for o in outcomes:
         why = "; ".join(o.failures) if o.failures else names.text((o.message or "").split("\n")[0])
         note = ", ".join(b for b, _full in flag_badges(o))
-        cells = [_clip(o.name, 28), o.state.upper()]
+        cells = [o.name, o.state.upper()]
         cells += [format_value(o.scores.get(s)) for s, _h in columns]
-        cells.append(_clip("; ".join(x for x in (why, note) if x), 46))
+        cells.append("; ".join(x for x in (why, note) if x))
         rows.append(cells)
         colours.append(["white", _STATE_COLOURS[o.state]] + ["white"] * (len(cells) - 2))
-    return header, rows, colours
+    widths = [_CASE_CHARS, None] + [None] * len(columns) + [_WHY_CHARS]
+    return header, wrap_cells(rows, widths), colours
+
+
+def _fit_rows(header: list, rows: list, room: float) -> int:
+    """How many of the rows fit in ``room`` [fraction of the page] under the header (≥ 1)."""
+    heights = row_heights(header, rows)
+    used, n = heights[0], 0
+    for h in heights[1:]:
+        if used + h > room:
+            break
+        used, n = used + h, n + 1
+    return max(n, 1)
+
+
+def _verdict(fig: Any, y: float, outcomes: list) -> float:
+    """The campaign's verdict in a coloured box at ``y`` (its top); returns its bottom."""
+    from matplotlib.patches import Rectangle
+
+    state, text = verdict_banner(outcomes)
+    lines = textwrap.wrap(text, 90)
+    height = 0.018 * len(lines) + 0.016
+    fig.patches.append(
+        Rectangle((0.07, y - height), 0.86, height, transform=fig.transFigure,
+                  facecolor=_STATE_COLOURS[state], edgecolor=_TEXT_COLOURS[state], lw=0.8)
+    )  # fmt: skip
+    fig.text(0.085, y - 0.008, "\n".join(lines), fontsize=11, fontweight="bold", va="top",
+             color=_TEXT_COLOURS[state], linespacing=1.3)  # fmt: skip
+    return y - height
+
+
+def _notes(fig: Any, y: float, outcomes: list, names: PathNames, bottom: float) -> float:
+    """The failures, errors and flags of the cases in full, as far as the page has room."""
+    items = []
+    for o in outcomes:
+        why = list(o.failures)
+        if o.state == ERROR and o.message:
+            why.append(names.text(o.message.split("\n")[0]))
+        why += [f"flag: {full}" for _b, full in flag_badges(o)]
+        if why:
+            items.append((o, why))
+    if not items or y - 0.03 - 0.0135 * (len(items[0][1]) + 1) < bottom:
+        return y  # no room even for the first case: the case pages say it all
+    fig.text(0.07, y, "Failures and flags in full", fontsize=11, fontweight="bold", va="top")
+    y -= 0.03
+    for o, why in items:
+        lines = [f"{o.name} — {o.state.upper()}"] + [
+            "\n".join(textwrap.wrap(w, 100, initial_indent="  ", subsequent_indent="    "))
+            for w in why
+        ]
+        text = "\n".join(lines)
+        n = text.count("\n") + 1
+        if y - 0.0135 * n < bottom:
+            fig.text(0.07, y, "… continued on the case pages", fontsize=8, va="top", color="0.4")
+            return y - 0.02
+        fig.text(0.07, y, text, fontsize=8, va="top", linespacing=1.35,
+                 color=_TEXT_COLOURS.get(o.state, "black"))  # fmt: skip
+        y -= 0.0135 * n + 0.008
+    return y
 
 
 def _footer(fig: Any, manifest: Manifest, page: int) -> None:
@@ -108,7 +153,7 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
     for line in meta:
         fig.text(0.07, y, line, fontsize=10, va="top")
         y -= 0.02
-    y -= 0.015
+    y = _verdict(fig, y - 0.005, outcomes) - 0.025
     fig.text(
         0.07,
         y,
@@ -117,7 +162,7 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
         fontweight="bold",
         va="top",
     )
-    y -= 0.012
+    y -= 0.024
     rows = [[score_label(t.score), threshold_text(t), t.key] for t in manifest.thresholds.values()]
     for c in manifest.cases:
         for k in sorted(c.own_thresholds):
@@ -129,10 +174,12 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
         fig.text(0.07, y - 0.01, "none: every case passes when it runs", fontsize=9, va="top")
         y -= 0.04
     fig.text(0.07, y, "Summary (worst first)", fontsize=11, fontweight="bold", va="top")
-    y -= 0.012
+    y -= 0.024
     header, srows, colours = _summary_rows(manifest, outcomes, names)
-    room = min(_FIRST_PAGE_ROWS, max(int((y - 0.06) / _ROW) - 1, 1))
-    _table(fig, y, header, srows[:room], colours[:room])
+    room = min(_FIRST_PAGE_ROWS, _fit_rows(header, srows, y - 0.06))
+    y = _table(fig, y, header, srows[:room], colours[:room]) - 0.03
+    if room == len(srows):  # the whole summary fits: the reasons in full below it
+        _notes(fig, y, outcomes, names, bottom=0.06)
     page = 1
     _footer(fig, manifest, page)
     pdf.savefig(fig)
@@ -141,9 +188,11 @@ def _cover(pdf: Any, manifest: Manifest, outcomes: list, names: PathNames) -> in
         page += 1
         fig = Figure(figsize=_A4)
         fig.text(0.07, 0.95, "Summary (continued)", fontsize=11, fontweight="bold", va="top")
-        n = _NEXT_PAGE_ROWS
-        _table(fig, 0.93, header, rest[:n], rest_colours[:n])
+        n = min(_NEXT_PAGE_ROWS, _fit_rows(header, rest, 0.93 - 0.06))
+        y = _table(fig, 0.93, header, rest[:n], rest_colours[:n]) - 0.03
         rest, rest_colours = rest[n:], rest_colours[n:]
+        if not rest:
+            _notes(fig, y, outcomes, names, bottom=0.06)
         _footer(fig, manifest, page)
         pdf.savefig(fig)
     return page
@@ -192,7 +241,8 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
         fig.get_layout_engine().set(rect=(0.03, top + 0.03, 0.94, 0.97 - top - 0.03))
         _legend_below(fig, top + 0.03)
         title = fig._suptitle.get_text() if fig._suptitle is not None else ""
-        fig.suptitle(f"{o.name} — {o.state.upper()}\n{title}".strip(), fontsize=11)
+        head = textwrap.fill(f"{o.name} — {o.state.upper()}", 90)
+        fig.suptitle(f"{head}\n{title}".strip(), fontsize=11)
     else:
         fig.text(0.07, 0.95, o.name, fontsize=14, fontweight="bold", va="top")
     y = top - 0.01
@@ -236,7 +286,7 @@ def _case_page(pdf: Any, manifest: Manifest, o: Any, names: PathNames, page: int
             fig,
             y,
             ["quantity", "measured", "predicted", "score", "value", "threshold", "result"],
-            cells,
+            wrap_cells(cells, _KEY_CHARS),
             colours,
         )
     _footer(fig, manifest, page + 1)

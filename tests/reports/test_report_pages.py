@@ -279,3 +279,39 @@ def test_tables_reflow_on_a_narrow_window(report):
         '<table class="meta"'
     )
     assert '<td data-label="case">' in html
+
+
+def test_pdf_cover_keeps_long_names_and_reasons_whole(tmp_path):
+    """Case names and reasons wrap in their cells instead of being cut, and the cover's room
+    below the summary holds the failures and flags in full."""
+    from pypdf import PdfReader
+
+    from hydromount.datasets.manifest import read_manifest
+    from hydromount.reports.batch import CaseOutcome
+    from hydromount.reports.pdf import write_pdf
+
+    long = [f"Specimen {i} of the production batch from line B, after 100 h of cycling at 15 Hz"
+            for i in (1, 2)]  # fmt: skip
+    cases = "".join(
+        f'[[cases]]\nname = "{n}"\nmeasured = "m{i}.csv"\nparams = "kim-singh-1993-N"\n'
+        for i, n in enumerate(long)
+    )
+    (tmp_path / "m.toml").write_text(f'title = "Long names"\n{cases}', encoding="utf-8")
+    manifest = read_manifest(tmp_path / "m.toml")
+    why = "F_T_fit_percent = 83.32 < 90 on the rig's third repeat, after the fluid was changed"
+    flag = "predicted cavitation: p1 falls to 0.424 kPa, at or below the vapour pressure 7.4 kPa"
+    outcomes = [
+        CaseOutcome(long[0], "fail", "m0.csv", "kim-singh-1993-N", "timehistory",
+                    {"F_T_fit_percent": 83.32}, [why], warnings=[flag]),
+        CaseOutcome(long[1], "pass", "m1.csv", "kim-singh-1993-N", "timehistory",
+                    {"F_T_fit_percent": 97.0}),
+    ]  # fmt: skip
+    write_pdf(tmp_path / "r.pdf", manifest, outcomes)
+    text = " ".join(PdfReader(tmp_path / "r.pdf").pages[0].extract_text().split())
+    for name in long:
+        assert name in text, name
+    assert "…" not in text
+    assert "FAIL — 1 of 2 cases did not pass (1 failed)" in text
+    assert "Failures and flags in full" in text
+    assert why in text
+    assert f"flag: {flag}" in text
