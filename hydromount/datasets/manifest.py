@@ -13,6 +13,7 @@ Example::
     name = "N, 15 Hz, 0.5 mm"
     measured = "measured/N_15Hz_0.5mm.csv"   # a timehistory or a sweep CSV
     params = "mount.toml"                    # a parameter file or a built-in name
+    specimen = "S3"                          # optional: cases of one specimen are grouped
     [cases.thresholds]                       # optional, overrides the defaults
     max_abs_K_error_percent = 5.0
 
@@ -99,6 +100,7 @@ class Case:
     params: str
     thresholds: dict[str, Threshold] = field(default_factory=dict)
     own_thresholds: frozenset[str] = frozenset()
+    specimen: str | None = None  # which specimen of the part was on the rig
 
     def applicable(self, scores: dict) -> tuple[list[Threshold], list[str]]:
         """The thresholds that apply to these scores, and the case's own that name none.
@@ -153,9 +155,9 @@ def read_manifest(path: str | Path) -> Manifest:
         if not isinstance(c, Mapping):
             raise InputError("expected a table", file=file, key=key)
         for k in c:
-            if k not in ("name", "measured", "params", "thresholds"):
+            if k not in ("name", "measured", "params", "thresholds", "specimen"):
                 raise InputError(
-                    "unknown key; expected name, measured, params, thresholds",
+                    "unknown key; expected name, measured, params, thresholds, specimen",
                     file=file,
                     key=f"{key}.{k}",
                 )
@@ -173,5 +175,9 @@ def read_manifest(path: str | Path) -> Manifest:
             raise InputError(f"case name '{name}' is used twice", file=file, key=f"{key}.name")
         seen.add(name)
         own = parse_thresholds(c.get("thresholds", {}), file, f"{key}.thresholds")
-        cases.append(Case(name, measured, params, {**defaults, **own}, frozenset(own)))
+        specimen = c.get("specimen")
+        if specimen is not None and (not isinstance(specimen, str) or not specimen.strip()):
+            raise InputError("expected a non-empty string", file=file, key=f"{key}.specimen")
+        specimen = specimen.strip() if specimen else None
+        cases.append(Case(name, measured, params, {**defaults, **own}, frozenset(own), specimen))
     return Manifest(title.strip(), tuple(cases), defaults, p)

@@ -71,6 +71,7 @@ class CaseOutcome:
     params_info: dict[str, Any] = field(default_factory=dict)
     badness: float = 0.0
     warnings: list[str] = field(default_factory=list)  # e.g. cavitation (not a failure)
+    specimen: str | None = None  # the manifest's specimen of the case (grouped in the report)
 
 
 def _params_info(params: Any) -> dict[str, Any]:
@@ -109,7 +110,7 @@ def evaluate_case(case: Case) -> CaseOutcome:
     matplotlib.use("Agg")
     from ..datasets import load_params
 
-    out = CaseOutcome(case.name, ERROR, str(case.measured), case.params)
+    out = CaseOutcome(case.name, ERROR, str(case.measured), case.params, specimen=case.specimen)
     start = time.perf_counter()
     try:
         if case.measured.exists():

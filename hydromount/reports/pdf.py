@@ -2,7 +2,8 @@
 
 The cover carries the title, the date, the hydromount version, the manifest (with its hash), the
 default thresholds and the summary table with each case's state; the summary runs on to more
-pages when there are many cases.  Then the overview figure, then one page per case, worst first:
+pages when there are many cases.  Then the overview figure, the specimens' figure when cases
+name their specimen, then one page per case, worst first:
 its figure drawn as vectors (the worker's figure, pickled) over its key scores.  Text is embedded
 as TrueType (``pdf.fonttype`` 42) so a PDF reader can search and copy it.
 """
@@ -204,6 +205,17 @@ def _overview_page(pdf: Any, manifest: Manifest, outcomes: list, page: int) -> i
     fig = plot_overview(
         outcomes, manifest.thresholds, case_limits={c.name: c.thresholds for c in manifest.cases}
     )
+    return _figure_page(pdf, manifest, fig, page)
+
+
+def _specimens_page(pdf: Any, manifest: Manifest, outcomes: list, page: int) -> int:
+    from .specimens import plot_specimens
+
+    return _figure_page(pdf, manifest, plot_specimens(outcomes), page)
+
+
+def _figure_page(pdf: Any, manifest: Manifest, fig: Any, page: int) -> int:
+    """A figure of the report's own (overview, specimens) on a page of its own, if there is one."""
     if fig is None:
         return page
     w, h = fig.get_size_inches()
@@ -317,6 +329,7 @@ def write_pdf(path: Path, manifest: Manifest, outcomes: list) -> Path:
     ):
         page = _cover(pdf, manifest, outcomes, names)
         page = _overview_page(pdf, manifest, outcomes, page)
+        page = _specimens_page(pdf, manifest, outcomes, page)
         for o in outcomes:
             page = _case_page(pdf, manifest, o, names, page)
         info = pdf.infodict()

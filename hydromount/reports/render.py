@@ -175,7 +175,13 @@ def _case_section(page: Page, manifest: Manifest, i: int, o: Any, names: PathNam
             f'<td class="muted">sha256 {html.escape(h)}</td></tr>'
             for r, f, h in inputs
         )
-        + f"<tr><td>kind</td><td>{html.escape(o.kind or '—')}</td><td></td></tr></tbody></table>"
+        + f"<tr><td>kind</td><td>{html.escape(o.kind or '—')}</td><td></td></tr>"
+        + (
+            f"<tr><td>specimen</td><td>{html.escape(o.specimen)}</td><td></td></tr>"
+            if getattr(o, "specimen", None)
+            else ""
+        )
+        + "</tbody></table>"
     )
     if o.message:
         first, _, rest = names.text(o.message).partition("\n")
@@ -228,6 +234,41 @@ def _result(verdict: str, margin: str | None) -> Any:
 def _unit(name: str) -> str:
     label = score_label(name)
     return label[label.rindex("[") + 1 : -1]
+
+
+def _specimens(page: Page, outcomes: list) -> None:
+    """The specimens' section: their cases and states, the spread at each shared test point,
+    and the figure (:mod:`.specimens`); nothing when no case names a specimen."""
+    from .specimens import plot_specimens, specimen_groups, spread_rows
+
+    groups = specimen_groups(outcomes)
+    if not groups:
+        return
+    page.heading("Specimens", anchor="specimens")
+    page.table(
+        ["specimen", "cases", "passed", "failed", "could not run"],
+        [
+            [s, len(cs), *(sum(o.state == st for o in cs) for st in (PASS, FAIL, ERROR))]
+            for s, cs in groups.items()
+        ],
+    )
+    rows = spread_rows(outcomes)
+    if rows:
+        page.paragraph(
+            "Spread of the specimens at each test point two or more of them were measured at "
+            "(measured values; the model's prediction beside them).",
+            css="note",
+        )
+        page.table(
+            ["f [Hz]", "X [mm]", "specimens", "K min [N/mm]", "K max [N/mm]", "K spread [%]",
+             "K model [N/mm]", "φ_K min [deg]", "φ_K max [deg]", "φ_K spread [deg]",
+             "φ_K model [deg]"],
+            [[r.frequency_hz, r.amplitude_mm, r.specimens, r.K_min, r.K_max, r.K_spread_percent,
+              r.K_model, r.phi_min, r.phi_max, r.phi_spread_deg, r.phi_model] for r in rows],
+        )  # fmt: skip
+    fig = plot_specimens(outcomes)
+    if fig is not None:
+        page.image(figure_png(fig), "specimens: measured K and phi_K against frequency")
 
 
 def _parameter_sets(page: Page, outcomes: list, names: PathNames) -> None:
@@ -287,6 +328,7 @@ def write_html(path: Path, manifest: Manifest, outcomes: list, versions: dict) -
     )
     if fig is not None:
         page.image(figure_png(fig), "overview: K and phi_K errors against frequency")
+    _specimens(page, outcomes)
     for i, o in enumerate(outcomes):
         _case_section(page, manifest, i, o, names)
     page.heading("Parameter sets used")

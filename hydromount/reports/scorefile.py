@@ -1,7 +1,8 @@
 """The report's score tables: ``scores.csv`` (the key scores, readable) and ``scores-all.csv``.
 
 ``scores.csv`` is what a reviewer opens in a spreadsheet: one row per case, worst first — case,
-state, kind, the measured and parameter files relative to the manifest's folder, then the
+state, kind, the measured and parameter files relative to the manifest's folder (and the
+specimen, when the manifest names any), then the
 thresholded scores in the manifest's order, then the other key scores (K, φ_K, loop area, the
 F_T and p1 fits, the measured and predicted K and φ_K, the test point), each to 5 significant
 digits, then the failed thresholds and the message.  ``scores-all.csv`` has the same first
@@ -101,12 +102,15 @@ def write_scores_csv(
     scores = _all_names(outcomes) if everything else key_score_names(outcomes, thresholded)
     digits = None if everything else DIGITS
     show = names.name if names is not None else str
+    specimen = any(getattr(o, "specimen", None) for o in outcomes)  # a column when named
     with atomic_write(path, newline="") as fh:
         w = csv.writer(fh, lineterminator="\n")
-        w.writerow(["case", "state", "kind", "measured", "params", *scores, "failures", "message"])
+        w.writerow(["case", "state", "kind", "measured", "params"] + ["specimen"] * specimen
+                   + [*scores, "failures", "message"])  # fmt: skip
         for o in outcomes:
             w.writerow(
                 [o.name, o.state, o.kind or "", show(o.measured), show(o.params)]
+                + [getattr(o, "specimen", None) or ""] * specimen
                 + [_cell(o.scores.get(n), digits) for n in scores]
                 + ["; ".join(o.failures), (o.message or "").replace("\n", " ")]
             )
