@@ -193,7 +193,7 @@ def export(
     params : path, str or MountParams
         A parameter file, a built-in name or a parameter set.
     path : path
-        The file to write (``.csv`` for the table, ``.fmu`` for the FMU).
+        The file to write (``.csv`` or ``.xlsx`` for the table, ``.fmu`` for the FMU).
     format : {"table", "fmu"}
         What to write, as ``--format``.
     frequencies_hz, amplitudes_mm : sequence of float, optional
@@ -225,5 +225,7 @@ def export(
     amps = np.array([0.1, 0.5, 1.0]) if amplitudes_mm is None else amplitudes_mm
     amps_m = np.atleast_1d(np.asarray(amps, dtype=float)) * 1e-3
     table = stiffness_table(mount, np.atleast_1d(freqs), amps_m, source=source)
-    table.to_csv(path)
+    from .datasets.workbook import write_in_format
+
+    write_in_format(path, None, table.to_csv)  # a .xlsx path: a workbook of the same table
     return table

@@ -103,6 +103,11 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
         help="run the cases as Dask tasks: 'local' (a LocalCluster of --jobs workers, or all "
              "cores) or a scheduler address tcp://HOST:8786 (docs/study.md)",
     )  # fmt: skip
+    p.add_argument(
+        "--format", choices=("csv", "xlsx"), default="csv",
+        help="xlsx: also write the score tables as workbooks, DIR/scores.xlsx and "
+             "DIR/scores-all.xlsx (the CSVs are always written)",
+    )  # fmt: skip
     p.set_defaults(handler=_run_report)
 
 
@@ -127,13 +132,14 @@ def _run_report(args: argparse.Namespace) -> int:
     workers = _check_scheduler(args)
     with _progress_bar(len(manifest.cases), "cases") as bar:
         result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
-                            scheduler=args.scheduler, workers=workers)  # fmt: skip
+                            scheduler=args.scheduler, workers=workers,
+                            xlsx=args.format == "xlsx")  # fmt: skip
     data, text = result.to_dict(), result.summary()
     if args.junit:
         from ..reports.junit import write_junit
 
         data["junit_xml"] = str(write_junit(args.junit, result))
-        text += f"\n  {'JUnit XML:':<13s} {args.junit}"
+        text += f"\n  {'JUnit XML:':<19s} {args.junit}"
     _emit(args, text, data)
     return EXIT_FAILED if result.any_failed else EXIT_OK
 

@@ -37,7 +37,10 @@ def _add_export(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("params", metavar="PARAMS", help="parameter file or built-in set name")
     p.add_argument("--format", required=True, choices=("table", "fmu"), help="what to write")
-    p.add_argument("-o", "--output", required=True, metavar="FILE", help="FILE.csv or FILE.fmu")
+    p.add_argument(
+        "-o", "--output", required=True, metavar="FILE",
+        help="FILE.csv (or FILE.xlsx, a workbook of the same table) or FILE.fmu",
+    )  # fmt: skip
     p.add_argument(
         "--frequency", metavar="LO:HI:N",
         help=f"table frequencies [Hz] (default {DEFAULT_FREQUENCY}; table only)",
@@ -59,7 +62,9 @@ def _run_export(args: argparse.Namespace) -> int:
     amps = [a * 1e-3 for a in _range(args.amplitude or DEFAULT_AMPLITUDE, "--amplitude")]
     progress = sys.stderr.isatty() and not args.json
     table = stiffness_table(params, freqs, amps, source=args.params, progress=progress)
-    out = table.to_csv(args.output)
+    from ..datasets.workbook import write_in_format
+
+    out = write_in_format(args.output, None, table.to_csv)  # FILE.xlsx: a workbook
     _note(f"wrote {out}")
     data = {"format": "table", "output": str(out), **table.to_dict()}
     _emit(args, table.summary(), data)

@@ -157,7 +157,14 @@ def _add_sweep(sub):
         "-o",
         "--output",
         metavar="SWEEP.csv",
-        help="write the sweep CSV (several sets: one file each, NAME appended)",
+        help="write the sweep CSV, or a workbook for SWEEP.xlsx (several sets: one file each, "
+        "NAME appended)",
+    )
+    p.add_argument(
+        "--format",
+        choices=("csv", "xlsx"),
+        help="what -o writes: csv, or xlsx (a workbook with the same columns, metadata in its "
+        "'metadata' sheet); default from -o's suffix",
     )
     p.add_argument("--plot", metavar="FILE.png", help="draw K(f) and phi_K(f)")
     p.add_argument(
@@ -181,8 +188,13 @@ def _run_sweep(args) -> int:
     from pathlib import Path
 
     from ..datasets.paramfile import PAPER_SETS
+    from ..datasets.workbook import write_in_format
     from ..simulate import plot_sweeps, sweep
 
+    if args.output:  # a bad -o/--format pair is refused before the map runs
+        from ..datasets.workbook import check_format
+
+        check_format(args.output, args.format)
     freqs = _range(args.frequency, "--frequency")
     amps = [a * 1e-3 for a in _range(args.amplitude, "--amplitude")]
     sources = list(args.params)
@@ -207,7 +219,7 @@ def _run_sweep(args) -> int:
             else:
                 stem = r.params_name or Path(src).stem
                 target = out.with_name(f"{out.stem}-{stem}{out.suffix or '.csv'}")
-            paths.append(str(r.to_csv(target)))
+            paths.append(str(write_in_format(target, args.format, r.to_csv)))
             _note(f"wrote {paths[-1]}")
         data["outputs"] = paths
     if args.plot:
@@ -253,7 +265,9 @@ def _run_sweep_uncertainty(args, sets, freqs, amps) -> int:
     )  # fmt: skip
     data = {"sweeps": [band.nominal.to_dict()], "uncertainty": band.to_dict()}
     if args.output:
-        data["outputs"] = [str(band.to_csv(args.output))]
+        from ..datasets.workbook import write_in_format
+
+        data["outputs"] = [str(write_in_format(args.output, args.format, band.to_csv))]
         _note(f"wrote {data['outputs'][0]}")
     if args.plot:
         data["plot"] = str(band.plot(args.plot))

@@ -155,12 +155,15 @@ class ReportResult:
     csv_path: Path
     pdf_path: Path
     all_scores_path: Path | None = None
+    workbooks: tuple[Path, ...] = ()  # scores.xlsx, scores-all.xlsx when asked for
 
     def files(self) -> dict[str, Path]:
         """Every file the report wrote, by what it is."""
         out = {"page": self.html_path, "PDF": self.pdf_path, "key scores": self.csv_path}
         if self.all_scores_path is not None:
             out["every score"] = self.all_scores_path
+        for what, path in zip(("key scores", "every score"), self.workbooks, strict=False):
+            out[f"{what}, xlsx"] = path
         return out
 
     def __repr__(self) -> str:
@@ -185,6 +188,7 @@ class ReportResult:
             "scores_csv": str(self.csv_path),
             "report_pdf": str(self.pdf_path),
             "scores_all_csv": str(self.all_scores_path) if self.all_scores_path else None,
+            "workbooks": [str(p) for p in self.workbooks],
             "cases": [
                 {
                     "name": o.name,
@@ -220,7 +224,7 @@ class ReportResult:
             lines.append(f"  {o.state.upper():5s}  {o.name:<{width}}  {why}")
         lines.append("wrote:")
         for what, path in self.files().items():
-            lines.append(f"  {what + ':':<13s} {path}")
+            lines.append(f"  {what + ':':<19s} {path}")
         return "\n".join(lines)
 
 
@@ -245,6 +249,7 @@ def run_report(
     progress: Callable[[int], Any] | None = None,
     scheduler: Any = None,
     workers: int | None = None,
+    xlsx: bool = False,
 ) -> ReportResult:
     """Run every case of a manifest; write ``index.html``, ``scores.csv``, ``scores-all.csv``,
     ``report.pdf``.
@@ -263,6 +268,8 @@ def run_report(
         Run the cases as Dask tasks: ``"local"`` (a LocalCluster of ``workers``), a scheduler
         address or a ``distributed.Client`` (:func:`hydromount.execute.run_tasks`).  The
         report is the same whichever runs it: the cases are ordered worst first by name.
+    xlsx : bool, optional
+        Also write the score tables as workbooks, ``scores.xlsx`` and ``scores-all.xlsx``.
 
     Raises
     ------
@@ -287,7 +294,14 @@ def run_report(
     _write_scores_csv(csv_path, outcomes, manifest)
     _write_scores_csv(all_path, outcomes, manifest, everything=True)
     write_pdf(pdf_path, manifest, outcomes)
-    return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path, all_path)
+    books: tuple[Path, ...] = ()
+    if xlsx:
+        from ..datasets.workbook import csv_to_xlsx
+
+        books = tuple(
+            csv_to_xlsx(p, p.with_suffix(".xlsx"), "scores") for p in (csv_path, all_path)
+        )
+    return ReportResult(manifest, outcomes, html_path, csv_path, pdf_path, all_path, books)
 
 
 def _write_scores_csv(

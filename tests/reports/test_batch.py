@@ -171,3 +171,23 @@ def test_report_prints_every_file_it_wrote(manifest, tmp_path, capsys):
     for name in ("index.html", "report.pdf", "scores.csv", "scores-all.csv", "junit.xml"):
         assert str(out / name) in text, name
         assert (out / name).is_file(), name
+
+
+def test_report_writes_the_score_tables_as_workbooks(manifest, tmp_path, capsys):
+    import pandas as pd
+
+    out = tmp_path / "books"
+    assert main(["report", str(manifest / "manifest.toml"), "-o", str(out),
+                 "--format", "xlsx"]) == 1  # fmt: skip
+    text = capsys.readouterr().out
+    for name in ("scores", "scores-all"):
+        assert str(out / f"{name}.xlsx") in text
+    # scores.csv (5 significant digits): the workbook holds exactly the CSV's numbers
+    book = pd.read_excel(out / "scores.xlsx")
+    pd.testing.assert_frame_equal(book, pd.read_csv(out / "scores.csv"), check_exact=True)
+    # scores-all.csv (every digit): a workbook keeps 16 significant digits (openpyxl writes
+    # "%.16g"; Excel itself keeps 15), so its numbers are the CSV's to 1e-15 relative
+    book = pd.read_excel(out / "scores-all.xlsx")
+    pd.testing.assert_frame_equal(
+        book, pd.read_csv(out / "scores-all.csv"), check_exact=False, rtol=1e-15, atol=0
+    )
