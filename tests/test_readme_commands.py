@@ -90,3 +90,9 @@ def test_every_readme_command_runs(tmp_path, monkeypatch, capsys):
         if missing:
             failed.append(f"{line}\n  wrote no {', '.join(missing)}")
     assert not failed, "\n".join(failed)
+    # a built or fitted file names itself after its path when nothing else names it, so its
+    # sweeps and plots say which file they are (not the base set's name)
+    from hydromount.datasets import load_params
+
+    assert load_params("mount.toml").name == "mount"
+    assert load_params("fitted.toml").name == "fitted"

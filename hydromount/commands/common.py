@@ -61,3 +61,14 @@ def _params(source: str):
     from ..datasets import load_params
 
     return load_params(source)
+
+
+def named_after_file(params: Any, path: str, base: Any = None) -> Any:
+    """The set named after the file it is written to (``fitted.toml`` → ``fitted``) when nothing
+    else names it: no name, or still the name of the set it was made from (``base``)."""
+    import dataclasses
+    from pathlib import Path
+
+    if params.name is not None and (base is None or params.name != base.name):
+        return params
+    return dataclasses.replace(params, name=Path(path).stem)

@@ -15,6 +15,7 @@ from .common import (
     _params,
     command,
     fit_command,
+    named_after_file,
 )
 
 # --------------------------------------------------------------------------- identify: fit, build
@@ -257,7 +258,7 @@ def _run_build(args: argparse.Namespace) -> int:
         piston_area_m2=args.piston_area,
         name=args.name,
     )
-    out = save_params(params, args.output)
+    out = save_params(named_after_file(params, args.output), args.output)
     defaults = params.provenance.get("defaults", {})
     lines = [
         f"wrote {out} (schema hydromount/1)",
@@ -341,15 +342,17 @@ def _run_fit_dynamic(args: argparse.Namespace) -> int:
         print(f"\r  evaluation {n}, weighted cost {cost:.6g}   ", end="", file=sys.stderr)
 
     tty = sys.stderr.isatty() and not args.json
+    base = _params(args.params)
     fit = fit_dynamic(
-        _params(args.params), args.measured, args.free.split(","), parse_bounds(args.bounds),
+        base, args.measured, args.free.split(","), parse_bounds(args.bounds),
         parse_noise(args.noise), args.confidence, progress if tty else None,
     )  # fmt: skip
     if tty:
         print(file=sys.stderr)
     data = fit.to_dict()
     if args.output:
-        data["output"] = str(save_params(fit.to_params(), args.output))
+        fitted = named_after_file(fit.to_params(), args.output, base)  # not the base's name
+        data["output"] = str(save_params(fitted, args.output))
         _note(f"wrote {data['output']}")
     if args.plot:
         data["plot"] = str(fit.plot(args.plot))

@@ -147,9 +147,10 @@ def _run_tune(args: argparse.Namespace) -> int:
                   tolerance_percent=args.tolerance)  # fmt: skip
     if args.output:
         from ..execute import atomic_path
+        from .common import named_after_file
 
         with atomic_path(args.output) as tmp:
-            save_params(result.tuned_params(), tmp)
+            save_params(named_after_file(result.tuned_params(), args.output, params), tmp)
         _note(f"tuned parameter file written to {args.output}")
     _emit(args, result.summary(), result.to_dict())
     return EXIT_OK if all(result.met) else EXIT_FAILED
