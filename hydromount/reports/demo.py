@@ -38,6 +38,9 @@ DEMO_THRESHOLDS = {
     "max_abs_phi_error_deg": 2.0,
     "min_F_T_fit_percent": 90.0,
 }
+#: The measured spectrum's own limits: its worst point over 1-50 Hz is held to 10 % in K (as
+#: in the manifest example of docs/formats.md), which the report's overview shades for it.
+DEMO_SPECTRUM_THRESHOLDS = {"max_abs_K_error_percent": 10.0}
 
 
 def sample_files() -> Path:
@@ -181,6 +184,9 @@ def run_demo(
         {"name": p.stem, "measured": str(p.relative_to(out)), "params": "mount.toml"}
         for p in sorted((data / "measured").glob("*.csv"))
     ]
+    for case in cases:
+        if "spectrum" in case["name"]:
+            case["thresholds"] = DEMO_SPECTRUM_THRESHOLDS
     manifest = {
         "title": "hydromount demo: fitted mount against synthetic rig measurements",
         "thresholds": DEMO_THRESHOLDS,

@@ -43,3 +43,15 @@ def test_demo_fits_the_shipped_truth(demo):
     k = {t.name: t.k_kPa_per_lpm2 for t in p.track}
     assert abs(k["N1"] - 0.529) < 4 * 0.0066 * 0.529
     assert abs(k["N2"] - 0.958) < 4 * 0.0066 * 0.958
+
+
+def test_demo_page_shows_the_verdict_badges_and_the_spectrums_own_band(demo):
+    """What the issue asks the demo's page to show: the verdict banner, the flags as badges
+    and the overview band of the case whose limit is its own (the spectrum's 10 % in K)."""
+    _code, out = demo
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert '<div class="verdict ' in html
+    assert '<span class="badge" title="predicted cavitation' in html
+    assert "(|·| ≤ 10)" in html  # the spectrum's own limit, in its cell
+    manifest = (out / "manifest.toml").read_text(encoding="utf-8")
+    assert "max_abs_K_error_percent = 10.0" in manifest
