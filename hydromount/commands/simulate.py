@@ -227,7 +227,7 @@ def _run_sweep(args) -> int:
         data["plot"] = str(plot_sweeps(results, args.plot, labels=labels))
         _note(f"wrote {data['plot']}")
     _emit(args, "\n".join(r.summary() for r in results), data)
-    for r in results:  # the counts of each status, on stderr (DESIGN.md)
+    for r in results:  # the counts of each status, on stderr (docs/cli.md)
         counts = r.status_counts()
         _note(
             f"sweep of {r.params_name or 'mount'}: "

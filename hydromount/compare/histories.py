@@ -125,7 +125,7 @@ class CompareResult:
         return frame(cols)
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``compare --json`` object: DESIGN.md's keys first, then the others.
+        """The ``compare --json`` object: the keys of docs/cli.md first, then the others.
 
         ``F_T`` and ``p1`` (``{nrmse, fit_percent}``, p1 None unless both records have it),
         ``K_error_percent``, ``phi_error_deg``, ``loop_area_error_percent``,

@@ -189,7 +189,7 @@ class ComplianceFit:
         )
 
     def to_dict(self) -> dict:
-        """The ``fit compliance --json`` object (DESIGN.md keys first, then more)."""
+        """The ``fit compliance --json`` object (the keys of docs/cli.md first, then more)."""
         d: dict[str, Any] = {
             "chamber": self.chamber,
             "exponents": list(self.exponents),

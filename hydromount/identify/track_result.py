@@ -132,7 +132,7 @@ class TrackFit:
         return frame({"q [lpm]": self.q_lpm, "dp [kPa]": self.dp_kPa})
 
     def to_dict(self) -> dict[str, Any]:
-        """The ``fit track --json`` entry (keys of DESIGN.md first, then more)."""
+        """The ``fit track --json`` entry (the keys of docs/cli.md first, then more)."""
         d: dict[str, Any] = {
             "channel": self.channel,
             "path": self.path,

@@ -34,7 +34,7 @@ from .spec import StudySpec, Variant
 
 __all__ = ["StudyResult", "VariantRun", "run_study", "run_variant"]
 
-#: The sweep columns of a study's tables, as written (``K [N/mm]``), in DESIGN.md's order.
+#: The sweep columns of a study's tables, as written (``K [N/mm]``), in the sweep CSV's order.
 SWEEP_HEADERS = tuple(f"{name} [{unit}]" for name, unit, _q, _s in SWEEP_COLUMNS)
 
 

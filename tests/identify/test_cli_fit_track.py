@@ -10,7 +10,7 @@ from hydromount.datasets.synthetic.rubber import write_rubber_csv
 from hydromount.datasets.synthetic.track import track_readings, write_track_csv
 from hydromount.params import TrackPath
 
-JSON_KEYS = {  # DESIGN.md, `fit track --json`
+JSON_KEYS = {  # docs/cli.md, `fit track --json`
     "channel",
     "path",
     "length_cm",

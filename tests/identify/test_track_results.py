@@ -180,7 +180,7 @@ def test_rows_left_out_by_reader_and_fit_are_named_by_file_and_sorted(tmp_path):
         {"row": 9, "reason": "a.csv: q = 0 carries no weight in a relative fit"},
     ]
     assert fit.rows_used == 4
-    # the rows are plain ints: the JSON output (DESIGN.md) takes them as they are
+    # the rows are plain ints: the JSON output (docs/cli.md) takes them as they are
     assert all(type(r.row) is int for r in fit.rows_left_out)
     assert json.loads(json.dumps(fit.to_dict()))["rows_left_out"][0] == {
         "row": 7,
@@ -427,7 +427,7 @@ def test_summarize_joins_the_paths_with_a_blank_line():
 
 
 def test_to_dict_holds_the_design_keys_and_the_rest():
-    """DESIGN.md's `fit track --json` keys, then name, law, weights, coefficients, errors,
+    """docs/cli.md's `fit track --json` keys, then name, law, weights, coefficients, errors,
     density, ranges, rms residual and files, each the attribute it names."""
     fit = _chosen()
     d = fit.to_dict()

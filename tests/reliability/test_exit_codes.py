@@ -1,4 +1,4 @@
-"""The exit-code contract (DESIGN.md "Command line, second step") and whole-or-nothing outputs.
+"""The exit-code contract (docs/cli.md, "Exit codes") and whole-or-nothing outputs.
 
 0 success, 1 a validation failed, 2 bad input, 3 an internal error (one line; ``--traceback``
 shows it), 130 interrupted; every output file is written under a temporary name and renamed
