@@ -8,8 +8,13 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 from ..errors import InputError
 from .common import _note
+
+#: Where the warning sends a reader: what cavitation means for the model and what to do.
+_SEE = "see docs/gas-release.md"
 
 
 def add_vapour_pressure_option(p: argparse.ArgumentParser) -> None:
@@ -40,7 +45,7 @@ def note_steady(args, params, ss, data: dict) -> None:
     flag = bool(cavitates(ss.p1_min_pa, p_v))
     data["cavitation"] = {"cavitates": flag, "vapour_pressure_kPa": p_v / 1e3}
     if flag:
-        _note("warning: " + cavitation_message(ss.p1_min_pa, p_v))
+        _note("warning: " + cavitation_message(ss.p1_min_pa, p_v) + f"; {_SEE}")
 
 
 def note_sweeps(args, results) -> None:
@@ -50,9 +55,11 @@ def note_sweeps(args, results) -> None:
         if override is not None:
             r.vapour_pressure_pa = override
         count = int(r.cavitation.sum())
-        if count:
+        if count:  # one line for the map; the points are in the CSV's column
+            low = float(np.nanmin(r.p1_min))
             _note(
                 f"warning: {r.params_name or 'sweep'}: cavitation at {count} of "
-                f"{r.cavitation.size} points (p1 ≤ {r.vapour_pressure_pa / 1e3:g} kPa; column "
-                "'cavitation' of the sweep CSV)"
+                f"{r.cavitation.size} points (p1 ≤ {r.vapour_pressure_pa / 1e3:g} kPa): p1 "
+                f"reaches {low / 1e3:.3g} kPa; per point in column 'cavitation' of the sweep "
+                f"CSV; {_SEE}"
             )
