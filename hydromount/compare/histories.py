@@ -102,13 +102,19 @@ class CompareResult:
     scores: dict[str, Any] = field(default_factory=dict)
 
     def __repr__(self) -> str:
+        from pathlib import PurePath
+
         from .._frames import short_repr
 
+        keys = ("K_error_percent", "phi_error_deg", "loop_area_error_percent")
+        fits = {f"{s}_fit_percent": self.scores[s]["fit_percent"] for s in ("F_T", "p1")
+                if isinstance(self.scores.get(s), dict)}  # fmt: skip
         return short_repr(
             self,
-            measured=self.measured.label,
+            measured=PurePath(str(self.measured.label)).name,  # the file, not its folders
             params=self.params_name,
-            **{k: v for k, v in self.scores.items() if isinstance(v, float)},
+            **{k: self.scores[k] for k in keys if isinstance(self.scores.get(k), float)},
+            **{k: v for k, v in fits.items() if isinstance(v, float)},
         )
 
     def to_pandas(self):

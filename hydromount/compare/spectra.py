@@ -62,7 +62,9 @@ class SpectraResult:
     def __repr__(self) -> str:
         from .._frames import short_repr
 
-        return short_repr(self, points=len(self.points), left_out=len(self.left_out))
+        keys = ("K_error_percent", "phi_error_deg")  # the worst points' errors
+        d = {k: v for k, v in self.to_dict().items() if k in keys} if self.points else {}
+        return short_repr(self, points=len(self.points), left_out=len(self.left_out), **d)
 
     def to_pandas(self):
         """One row per compared point (``frequency [Hz]``, ``amplitude [mm]``, errors ...)."""

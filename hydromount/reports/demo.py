@@ -57,6 +57,12 @@ class DemoResult:
     files: dict[str, Path] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
 
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(self, folder=str(self.folder), counts=self.report.counts(),
+                          seconds=sum(self.seconds.values()))  # fmt: skip
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "folder": str(self.folder),

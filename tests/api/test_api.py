@@ -223,3 +223,17 @@ def test_study_tune_export_verbs_write_what_the_commands_write(tmp_path):
     assert_allclose(back["K [N/mm]"], np.asarray(k.values["K"]) * 1e-3, rtol=1e-9)
     with pytest.raises(InputError, match="format"):
         hydromount.export("kim-singh-1993-N", tmp_path / "x.bin", format="bin")
+
+
+def test_compare_results_have_short_reprs():
+    """A repr is a line to read in a notebook: at most 300 characters, the file's name (not
+    its folders) and the key scores."""
+    record = hydromount.compare(SAMPLES / "measured" / "N_15Hz_0.5mm.csv", "kim-singh-1993-N")
+    spectrum = hydromount.compare(SAMPLES / "measured" / "N_spectrum_1mm.csv", "kim-singh-1993-N")
+    for obj in (record, spectrum):
+        text = repr(obj)
+        assert len(text) <= 300, text
+        assert str(SAMPLES) not in text, text
+    assert repr(record).startswith("CompareResult(measured='N_15Hz_0.5mm.csv'")
+    assert "F_T_fit_percent=" in repr(record)
+    assert "K_error_percent=" in repr(spectrum)

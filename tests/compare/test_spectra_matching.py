@@ -239,7 +239,8 @@ def test_repr_and_the_frame_of_one_point_and_of_none():
 
     meas = _sweep([5.0, 10.0], 1e-3, 3e5, 20.0, "m.csv")
     res = compare_spectra(meas, _sweep([5.0], 1e-3, 3.3e5, 20.0, "p.csv"))
-    assert repr(res) == "SpectraResult(points=1, left_out=1)"
+    # K 3.3e5 against 3e5 N/m: +10 % exactly (to the 6 digits a repr shows), phi_K the same
+    assert repr(res) == "SpectraResult(points=1, left_out=1, K_error_percent=10, phi_error_deg=0)"
     df = res.to_pandas()
     assert len(df) == 1
     assert_allclose(df["K_error [%]"], [10.0], rtol=1e-12)
