@@ -245,6 +245,7 @@ def test_repr_and_the_frame_of_one_point_and_of_none():
     assert len(df) == 1
     assert_allclose(df["K_error [%]"], [10.0], rtol=1e-12)
     assert "interpolated" in df.columns
+    assert repr(SpectraResult(meas, meas)) == "SpectraResult(points=0, left_out=0)"
     empty = SpectraResult(meas, meas).to_pandas()
     assert len(empty) == 0
     assert len(empty.columns) == 0
