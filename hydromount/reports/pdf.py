@@ -220,8 +220,8 @@ def _figure_page(pdf: Any, manifest: Manifest, fig: Any, page: int) -> int:
         return page
     w, h = fig.get_size_inches()
     fig.set_size_inches(_A4[0], _A4[0] * h / w + 1.0)
-    fig.get_layout_engine().set(rect=(0.03, 0.1, 0.94, 0.88))
-    _legend_below(fig, 0.1)
+    fig.get_layout_engine().set(rect=(0.03, 0.15, 0.94, 0.83))  # the legend's rows below
+    _legend_below(fig, 0.15)
     _footer(fig, manifest, page + 1)
     pdf.savefig(fig)
     return page + 1
