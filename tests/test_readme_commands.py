@@ -96,3 +96,4 @@ def test_every_readme_command_runs(tmp_path, monkeypatch, capsys):
 
     assert load_params("mount.toml").name == "mount"
     assert load_params("fitted.toml").name == "fitted"
+    assert "# params: mount\n" in Path("predicted.csv").read_text(encoding="utf-8")
