@@ -88,3 +88,14 @@ def _distinct_files(paths: list[str]) -> list[str]:
                 )
             seen[key] = path
     return list(paths)
+
+
+def named_after_file(params: Any, path: str, base: Any = None) -> Any:
+    """The set named after the file it is written to (``fitted.toml`` → ``fitted``) when nothing
+    else names it: no name, or still the name of the set it was made from (``base``)."""
+    import dataclasses
+    from pathlib import Path
+
+    if params.name is not None and (base is None or params.name != base.name):
+        return params
+    return dataclasses.replace(params, name=Path(path).stem)

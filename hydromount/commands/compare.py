@@ -124,6 +124,11 @@ def _add_report(sub: argparse._SubParsersAction) -> None:
         help="let cases read files outside the manifest's folder (default: a measured or params "
         "path that leaves it, by '..', an absolute path or a symbolic link, is an error)",
     )
+    p.add_argument(
+        "--format", choices=("csv", "xlsx"), default="csv",
+        help="xlsx: also write the score tables as workbooks, DIR/scores.xlsx and "
+             "DIR/scores-all.xlsx (the CSVs are always written)",
+    )  # fmt: skip
     p.set_defaults(handler=_run_report)
 
 
@@ -149,13 +154,14 @@ def _run_report(args: argparse.Namespace) -> int:
     with _progress_bar(len(manifest.cases), "cases") as bar:
         result = run_report(args.manifest, args.output, jobs=args.jobs, progress=bar.update,
                             scheduler=args.scheduler, workers=workers,
-                            allow_outside=args.allow_outside)  # fmt: skip
+                            allow_outside=args.allow_outside,
+                            xlsx=args.format == "xlsx")  # fmt: skip
     data, text = result.to_dict(), result.summary()
     if args.junit:
         from ..reports.junit import write_junit
 
         data["junit_xml"] = str(write_junit(args.junit, result))
-        text += f"\nJUnit XML: {args.junit}"
+        text += f"\n  {'JUnit XML:':<19s} {args.junit}"
     _emit(args, text, data)
     return EXIT_FAILED if result.any_failed else EXIT_OK
 

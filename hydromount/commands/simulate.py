@@ -134,7 +134,14 @@ def _add_sweep(sub):
         "-o",
         "--output",
         metavar="SWEEP.csv",
-        help="write the sweep CSV (several sets: one file each, NAME appended)",
+        help="write the sweep CSV, or a workbook for SWEEP.xlsx (several sets: one file each, "
+        "NAME appended)",
+    )
+    p.add_argument(
+        "--format",
+        choices=("csv", "xlsx"),
+        help="what -o writes: csv, or xlsx (a workbook with the same columns, metadata in its "
+        "'metadata' sheet); default from -o's suffix",
     )
     p.add_argument("--plot", metavar="FILE.png", help="draw K(f) and phi_K(f)")
     p.add_argument(
@@ -158,8 +165,13 @@ def _run_sweep(args) -> int:
     from pathlib import Path
 
     from ..datasets.paramfile import PAPER_SETS
+    from ..datasets.workbook import write_in_format
     from ..simulate import plot_sweeps, sweep
 
+    if args.output:  # a bad -o/--format pair is refused before the map runs
+        from ..datasets.workbook import check_format
+
+        check_format(args.output, args.format)
     freqs, amps = _map(args.frequency, args.amplitude)
     sources = list(args.params)
     if args.compare_codes:
@@ -178,7 +190,7 @@ def _run_sweep(args) -> int:
         paths = []
         for r, target in zip(results, _sweep_targets(Path(args.output), sources, results),
                              strict=True):  # fmt: skip
-            paths.append(str(r.to_csv(target)))
+            paths.append(str(write_in_format(target, args.format, r.to_csv)))
             _note(f"wrote {paths[-1]}")
         data["outputs"] = paths
     if args.plot:
@@ -188,7 +200,7 @@ def _run_sweep(args) -> int:
     _emit(args, "\n".join(r.summary() for r in results), data)
     from ..datasets.text import escape_control
 
-    for r in results:  # the counts of each status, on stderr (DESIGN.md)
+    for r in results:  # the counts of each status, on stderr (docs/cli.md)
         counts = r.status_counts()
         _note(
             f"sweep of {escape_control(r.params_name or 'mount')}: "
@@ -265,7 +277,9 @@ def _run_sweep_uncertainty(args, sets, freqs, amps) -> int:
     )  # fmt: skip
     data = {"sweeps": [band.nominal.to_dict()], "uncertainty": band.to_dict()}
     if args.output:
-        data["outputs"] = [str(band.to_csv(args.output))]
+        from ..datasets.workbook import write_in_format
+
+        data["outputs"] = [str(write_in_format(args.output, args.format, band.to_csv))]
         _note(f"wrote {data['outputs'][0]}")
     if args.plot:
         data["plot"] = str(band.plot(args.plot))

@@ -7,7 +7,8 @@
 4. compare it with the shipped synthetic measured time histories and measured spectrum, which
    were made (``scripts/make_sample_data.py``) from a model that is not exactly the fitted one:
    more trapped air, a damped rubber, sensor noise, no DC in F_T;
-5. write the validation report (``index.html``, ``scores.csv``, ``report.pdf``).
+5. write the validation report (``index.html``, ``report.pdf``, ``scores.csv``,
+   ``scores-all.csv``).
 """
 
 from __future__ import annotations
@@ -37,6 +38,9 @@ DEMO_THRESHOLDS = {
     "max_abs_phi_error_deg": 2.0,
     "min_F_T_fit_percent": 90.0,
 }
+#: The measured spectrum's own limits: its worst point over 1-50 Hz is held to 10 % in K (as
+#: in the manifest example of docs/formats.md), which the report's overview shades for it.
+DEMO_SPECTRUM_THRESHOLDS = {"max_abs_K_error_percent": 10.0}
 
 
 def sample_files() -> Path:
@@ -52,6 +56,12 @@ class DemoResult:
     report: ReportResult
     files: dict[str, Path] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        from .._frames import short_repr
+
+        return short_repr(self, folder=str(self.folder), counts=self.report.counts(),
+                          seconds=sum(self.seconds.values()))  # fmt: skip
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -180,6 +190,9 @@ def run_demo(
         {"name": p.stem, "measured": str(p.relative_to(out)), "params": "mount.toml"}
         for p in sorted((data / "measured").glob("*.csv"))
     ]
+    for case in cases:
+        if "spectrum" in case["name"]:
+            case["thresholds"] = DEMO_SPECTRUM_THRESHOLDS
     manifest = {
         "title": "hydromount demo: fitted mount against synthetic rig measurements",
         "thresholds": DEMO_THRESHOLDS,
@@ -188,5 +201,9 @@ def run_demo(
     files["manifest"] = write_toml(manifest, out / "manifest.toml")
     report = run_report(files["manifest"], out, jobs=jobs)
     files["report"] = report.html_path
+    files["report PDF"] = report.pdf_path
+    files["key scores"] = report.csv_path
+    if report.all_scores_path is not None:
+        files["every score"] = report.all_scores_path
     seconds["report"] = time.perf_counter() - t0
     return DemoResult(out, report, files, seconds)

@@ -5,9 +5,9 @@ import warnings
 import numpy as np
 import pytest
 
+from hydromount.components import kernelfn
 from hydromount.datasets.sweepfile import SWEEP_COLUMNS, read_sweep
 from hydromount.errors import RangeWarning
-from hydromount.components import kernelfn
 from hydromount.simulate import plot_sweeps, steady_state, sweep
 
 F_FIG10 = np.arange(4.0, 31.0, 1.0)
