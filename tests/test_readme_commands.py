@@ -97,3 +97,13 @@ def test_every_readme_command_runs(tmp_path, monkeypatch, capsys):
     assert load_params("mount.toml").name == "mount"
     assert load_params("fitted.toml").name == "fitted"
     assert "# params: mount\n" in Path("predicted.csv").read_text(encoding="utf-8")
+
+
+def test_the_example_records_are_the_shipped_ones():
+    """examples/records/ holds copies of the shipped rig records (a manifest reads only its own
+    folder): the same bytes, so that a regenerated sample cannot leave the example behind."""
+    shipped = ROOT / SAMPLES / "measured"
+    copies = sorted((ROOT / "examples" / "records").glob("*.csv"))
+    assert [p.name for p in copies] == sorted(p.name for p in shipped.glob("*.csv"))
+    for p in copies:
+        assert p.read_bytes() == (shipped / p.name).read_bytes(), p.name
