@@ -43,7 +43,7 @@ def main() -> None:
     for j, x in enumerate(AMPS):
         for name, r in res.items():
             f, phi = r.peak_loss_angle(j)
-            xd = f"{r.X_d[i10, j] * 1e3:.3f}" if r.X_d is not None else "—"
+            xd = f"{r.outputs['X_d'][i10, j] * 1e3:.3f}" if "X_d" in r.outputs else "—"
             print(f"| {x * 1e3:g} | {name} | {np.degrees(phi):.1f} | {f:g} | "
                   f"{r.K[i10, j] / 1e3:.0f} | {r.K[i30, j] / 1e3:.0f} | {xd} |")  # fmt: skip
     print(f"figure: {args.o}")

@@ -17,7 +17,7 @@ import numpy as np
 from .. import laws
 from .kernelfn import kernel_function
 from .section import Field, ParamSection
-from .spec import SIG_HEAD, Component, Slot, State
+from .spec import SIG_HEAD, Component, Output, Slot, State
 
 __all__ = ["COMPONENT", "PARAMS", "Decoupler", "decoupler_rows", "decoupler_volumes",
            "stop_travel"]  # fmt: skip
@@ -204,6 +204,28 @@ COMPONENT = Component(
     pack=_pack,
     phases=(("volumes", decoupler_volumes), ("rows", decoupler_rows)),
     optional=True,
+    describes="with a decoupler",
     active=lambda params: params.section("decoupler") is not None,
+    outputs=(
+        Output(
+            "x_d",
+            "cycle",
+            lambda states, system: states["x_d"],
+            "length",
+            "mm",
+            "m",
+            "decoupler plate travel from its centre, up positive (toward chamber 1)",
+            fmu_name="x_d",
+        ),
+        Output(
+            "X_d",
+            "amplitude",
+            "x_d",
+            "length",
+            "mm",
+            "m",
+            "the decoupler plate's first-harmonic amplitude",
+        ),
+    ),
 )
 X_D, SECTION, LOSS = (COMPONENT.slot(n) for n in ("x_d", "plate", "loss"))

@@ -24,7 +24,7 @@ from .. import laws, laws_gas
 from .chambers import CC, UPPER, chamber_series
 from .kernelfn import kernel_function
 from .section import Field, ParamSection
-from .spec import C_AIR, C_PATM, SIG_HEAD, Component, Slot, State
+from .spec import C_AIR, C_PATM, SIG_HEAD, Component, Output, Slot, State
 
 __all__ = ["COMPONENT", "PARAMS", "GasParams", "gas_law", "gas_pressure", "gas_rows"]
 
@@ -237,6 +237,28 @@ COMPONENT = Component(
     pack=_pack,
     phases=(("upper_law", gas_law), ("rows", gas_rows)),
     optional=True,
+    describes="with gas release (docs/gas-release.md)",
     active=lambda params: params.upper_chamber.gas is not None,
+    outputs=(
+        Output(
+            "gas",
+            "cycle",
+            lambda states, system: system.air_m3 + states["dn"],
+            "volume",
+            "cc",
+            "m^3",
+            "free air in the upper chamber, as its volume at p_atm (V-bar_air at rest)",
+            fmu_name="n",
+        ),
+        Output(
+            "gas_mean",
+            "mean",
+            "free_air",
+            "volume",
+            "cc",
+            "m^3",
+            "the cycle's mean free air n (normal volume)",
+        ),
+    ),
 )
 DN, SECTION, LOSS, FREE_AIR = (COMPONENT.slot(n) for n in ("dn", "air", "loss", "free_air"))

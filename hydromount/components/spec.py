@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 __all__ = [
     "Component",
+    "Output",
     "Slot",
     "State",
     "slot_count",
@@ -100,6 +101,51 @@ class Slot:
 
 
 @dataclass(frozen=True)
+class Output:
+    """An output a component declares: a column of the files, a value of the results.
+
+    ``kind`` says what it is and what ``ref`` names:
+
+    - ``"cycle"``: a signal over the steady cycle (a time-history column, an FMU output);
+      ``ref(states, system)`` gives it in SI from the sampled states by name (arrays, or
+      scalars inside the FMU) and the model's :class:`~hydromount.simulate.model.System`;
+    - ``"amplitude"``: the first-harmonic amplitude of the harmonic signal ``ref`` (a sweep
+      column, a steady state's value);
+    - ``"mean"``: the cycle mean of the rate ``ref`` (one of the component's ``means``).
+
+    Attributes
+    ----------
+    name : str
+        The column's name in the files (``x_d``, ``X_d``, ``gas``, ``gas_mean``).
+    kind : str
+    ref : str or callable
+    quantity : str
+        Its quantity, for the files' unit conversion (``length``, ``volume``).
+    unit : str
+        The unit the files write it in (``mm``, ``cc``).
+    si_unit : str
+        Its SI unit (``m``, ``m^3``).
+    doc : str
+        What it is, one line (the docs, the FMU's description).
+    fmu_name : str or None
+        The FMU output's name (a ``cycle`` output; None: not an FMU output).
+    """
+
+    name: str
+    kind: str
+    ref: str | Callable
+    quantity: str
+    unit: str
+    si_unit: str
+    doc: str
+    fmu_name: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("cycle", "amplitude", "mean"):
+            raise ValueError(f"output {self.name!r}: unknown kind {self.kind!r}")
+
+
+@dataclass(frozen=True)
 class Component:
     """A part of the model and what it declares (its kernel functions live in its module).
 
@@ -129,6 +175,11 @@ class Component:
     order : float
         Its place among the components (the order of the states and of each phase's calls):
         the track 10, the chambers 20, the rubber 30, the decoupler 40, the gas model 50.
+    outputs : tuple of Output
+        Its outputs beyond the base model's (the files' columns, the results' values).
+    describes : str
+        How the files' ``# model:`` line names it (``with a decoupler``), for an optional
+        component.
     """
 
     name: str
@@ -142,6 +193,8 @@ class Component:
     optional: bool = False
     active: Callable = lambda params: True
     order: float = 100.0
+    outputs: tuple[Output, ...] = ()
+    describes: str = ""
 
     def __post_init__(self) -> None:
         for s in self.slots:

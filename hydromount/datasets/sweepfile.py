@@ -23,33 +23,46 @@ from .table import read_table
 from .text import metadata_value
 from .units import to_si
 
-__all__ = ["SWEEP_COLUMNS", "SweepData", "read_sweep", "write_sweep"]
+__all__ = ["SweepData", "read_sweep", "sweep_columns", "write_sweep"]
 
-#: (name, unit written, quantity, scale from SI to the written unit), in the order of DESIGN.md.
-SWEEP_COLUMNS = tuple(
-    (name, unit, quantity, 1.0 / to_si(1.0, unit, quantity))
-    for name, unit, quantity in (
-        ("frequency", "Hz", "frequency"),
-        ("amplitude", "mm", "length"),
-        ("K", "N/mm", "stiffness"),
-        ("phi_K", "deg", "angle"),
-        ("F_T0", "N", "force"),
-        ("Q_i1", "cm^2", "area"),
-        ("phi_qi1", "deg", "angle"),
-        ("Q_i2", "cm^2", "area"),
-        ("phi_qi2", "deg", "angle"),
-        ("p1_min", "kPa", "pressure"),
-        ("p1_max", "kPa", "pressure"),
-        ("X_d", "mm", "length"),  # the decoupler plate's first harmonic (where the model has one)
-        ("gas_mean", "cc", "volume"),  # the gas model's mean free air n (where the model has it)
-    )
+#: The base model's columns: (name, unit written, quantity), in the order of DESIGN.md.
+_BASE_COLUMNS = (
+    ("frequency", "Hz", "frequency"),
+    ("amplitude", "mm", "length"),
+    ("K", "N/mm", "stiffness"),
+    ("phi_K", "deg", "angle"),
+    ("F_T0", "N", "force"),
+    ("Q_i1", "cm^2", "area"),
+    ("phi_qi1", "deg", "angle"),
+    ("Q_i2", "cm^2", "area"),
+    ("phi_qi2", "deg", "angle"),
+    ("p1_min", "kPa", "pressure"),
+    ("p1_max", "kPa", "pressure"),
 )
+
+
+def sweep_columns() -> tuple[tuple[str, str, str, float], ...]:
+    """Every sweep column: (name, unit written, quantity, scale from SI to the written unit).
+
+    The base model's, then each component's declared sweep outputs (a first-harmonic amplitude
+    or a cycle mean: the decoupler's ``X_d``, the gas model's ``gas_mean``) in the components'
+    order; a file has the components' columns only where its model has them.
+    """
+    from ..components import components
+
+    declared = [(o.name, o.unit, o.quantity) for c in components() for o in c.outputs
+                if o.kind in ("amplitude", "mean")]  # fmt: skip
+    return tuple((name, unit, quantity, 1.0 / to_si(1.0, unit, quantity))
+                 for name, unit, quantity in (*_BASE_COLUMNS, *declared))  # fmt: skip
+
+
 _REQUIRED = ("frequency", "amplitude", "K", "phi_K")
 
 
 @dataclass
 class SweepData:
-    """A sweep table in SI: ``values[name]`` arrays for the names of ``SWEEP_COLUMNS`` present."""
+    """A sweep table in SI: ``values[name]`` arrays for the names of :func:`sweep_columns`
+    present."""
 
     values: dict[str, np.ndarray]
     metadata: dict[str, str] = field(default_factory=dict)
@@ -64,7 +77,7 @@ def read_sweep(path: str | Path) -> SweepData:
     """Read a ``sweep`` CSV; rows with a bad cell in a present column are left out and reported."""
     table = read_table(path, "sweep")
     spec = {}
-    for name, _unit, quantity, _scale in SWEEP_COLUMNS:
+    for name, _unit, quantity, _scale in sweep_columns():
         col = table.require(name) if name in _REQUIRED else table.find(name)
         if col is not None:
             spec[name] = (col, quantity)
@@ -100,7 +113,7 @@ def write_sweep(
     extra: Sequence[tuple[str, str, float, np.ndarray]] = (),
     status: Sequence[str] | None = None,
 ) -> Path:
-    """Write SI sweep values (names of ``SWEEP_COLUMNS``; missing ones are left out) as CSV.
+    """Write SI sweep values (names of :func:`sweep_columns`; missing ones are left out) as CSV.
 
     ``extra`` appends more columns after DESIGN's, each ``(name, unit, SI → unit scale,
     SI values)``, e.g. the uncertainty band ``K_std [N/mm]``; read_sweep ignores them.
@@ -112,7 +125,7 @@ def write_sweep(
     (:func:`~hydromount.datasets.atomic.atomic_write`).
     """
     p = Path(path)
-    cols = [(n, u, s) for n, u, _q, s in SWEEP_COLUMNS if n in values]
+    cols = [(n, u, s) for n, u, _q, s in sweep_columns() if n in values]
     arrays = [np.asarray(values[n], dtype=float) * s for n, _u, s in cols]
     for name, unit, scale, v in extra:
         cols.append((name, unit, scale))

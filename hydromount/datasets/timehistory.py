@@ -20,19 +20,33 @@ from .table import read_table
 from .text import metadata_value
 from .units import to_si
 
-__all__ = ["SIGNALS", "TimeHistory", "read_timehistory", "write_timehistory"]
+__all__ = ["TimeHistory", "read_timehistory", "signal_columns", "write_timehistory"]
 
-#: Optional signals: name -> (quantity for unit conversion, unit written by the writer, SI attr).
-SIGNALS = {
+#: The base model's optional signals: name -> (quantity for unit conversion, unit written).
+_BASE_SIGNALS = {
     "p1": ("pressure", "kPa"),
     "p2": ("pressure", "kPa"),
     "q_i1": ("flow", "lpm"),
     "q_i2": ("flow", "lpm"),
     "V1": ("volume", "cc"),
     "V2": ("volume", "cc"),
-    "x_d": ("length", "mm"),  # the decoupler plate's travel (DESIGN.md, Model extensions)
-    "gas": ("volume", "cc"),  # the free air n of the gas model, as its volume at p_atm
 }
+
+
+def signal_columns() -> dict[str, tuple[str, str]]:
+    """Every optional signal: name -> (quantity for unit conversion, unit written).
+
+    The base model's, then each component's declared cycle outputs in the components' order
+    (the decoupler's ``x_d``, the gas model's ``gas``: DESIGN.md, "Model extensions").
+    """
+    from ..components import components
+
+    out = dict(_BASE_SIGNALS)
+    for comp in components():
+        for o in comp.outputs:
+            if o.kind == "cycle":
+                out[o.name] = (o.quantity, o.unit)
+    return out
 
 
 @dataclass
@@ -97,7 +111,7 @@ class TimeHistory:
         from .._frames import frame
 
         cols = {"t [s]": self.t, "x [mm]": self.x * 1e3, "F_T [N]": self.F_T}
-        for name, (quantity, unit) in SIGNALS.items():
+        for name, (quantity, unit) in signal_columns().items():
             if name in self.signals:
                 cols[f"{name} [{unit}]"] = self.signals[name] / to_si(1.0, unit, quantity)
         return frame(cols)
@@ -121,7 +135,8 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         "x": (table.require("x"), "length"),
         "F_T": (table.require("F_T"), "force"),
     }
-    for name, (quantity, _unit) in SIGNALS.items():
+    signals = signal_columns()
+    for name, (quantity, _unit) in signals.items():
         col = table.find(name)
         if col is not None:
             required[name] = (col, quantity)
@@ -163,7 +178,7 @@ def read_timehistory(path: str | Path) -> TimeHistory:
         t=values["t"][order],
         x=values["x"][order],
         F_T=values["F_T"][order],
-        signals={k: values[k][order] for k in SIGNALS if k in values},
+        signals={k: values[k][order] for k in signals if k in values},
         frequency_hz=float(frequency),
         amplitude_m=float(amplitude),
         preload_n=preload,
@@ -201,7 +216,7 @@ def write_timehistory(
         ("x", "mm", "length", history.x),
         ("F_T", "N", "force", history.F_T),
     ]
-    for name, (quantity, unit) in SIGNALS.items():
+    for name, (quantity, unit) in signal_columns().items():
         if name in history.signals:
             cols.append((name, unit, quantity, history.signals[name]))
     data = np.column_stack([np.asarray(v, dtype=float) / to_si(1.0, u, q) for _n, u, q, v in cols])

@@ -64,8 +64,9 @@ class Output:
         The FMU variable's name, unit (FMI unit name) and description.
     direct : bool
         Whether it depends on the input x directly (F_T, p1), or on the state only (x_d, n).
-    value : callable(sig, y) -> float
-        Reads it from the right-hand side's signal vector ``sig`` and the state ``y``.
+    value : callable(sig, y, system) -> float
+        Reads it from the right-hand side's signal vector ``sig``, the state ``y`` and the
+        model's numbers ``system``.
     """
 
     name: str
@@ -90,19 +91,21 @@ def outputs_of(params: MountParams | Layout) -> tuple[Output, ...]:
     lay = params if isinstance(params, Layout) else model_layout(params)
     out = [
         Output("F_T", "N", "transmitted force about the preload, Eq. (14) [N]", True,
-               lambda sig, y: sig[SIG_F]),
+               lambda sig, y, s: sig[SIG_F]),
         Output("p1", "Pa", "upper chamber pressure, absolute, Eq. (26)"
                + (" (the gas model's consistent law)" if lay.has("gas") else "") + " [Pa]", True,
-               lambda sig, y: sig[SIG_P1]),
+               lambda sig, y, s: sig[SIG_P1]),
     ]  # fmt: skip
-    if lay.has("decoupler"):
-        i = lay.slot("x_d")
-        out.append(Output("x_d", "m", "decoupler plate travel from its centre, up positive "
-                          "(toward chamber 1) [m]", False, lambda sig, y: y[i]))  # fmt: skip
-    if lay.has("gas"):
-        k = SIG_HEAD + lay.rate("free_air")  # the gas component writes n there
-        out.append(Output("n", "m3", "free air in the upper chamber, as its volume at p_atm "
-                          "(V-bar_air at rest) [m^3]", False, lambda sig, y: sig[k]))  # fmt: skip
+    names = lay.state_names
+    for o in lay.outputs_of("cycle"):  # the components' declared outputs over time
+        if o.fmu_name is None:
+            continue
+
+        def value(sig, y, s, o=o):
+            return o.ref(dict(zip(names, y, strict=True)), s)
+
+        unit = o.si_unit.replace("^", "")  # FMI's unit names: m3
+        out.append(Output(o.fmu_name, unit, f"{o.doc} [{o.si_unit}]", False, value))
     return tuple(out)
 
 
@@ -277,7 +280,8 @@ class TimeStepper:
         velocity ``xdot`` [m/s]: the right-hand side's signals (F_T of Eq. 14 about the
         preload [N], p1 absolute [Pa]) and, where the model has them, x_d [m] and n [m^3]."""
         self._eval(self.state, float(x), float(xdot), self.t)
-        return {o.name: float(o.value(self._sig, self.state)) for o in self.outputs_info}
+        return {o.name: float(o.value(self._sig, self.state, self.system))
+                for o in self.outputs_info}  # fmt: skip
 
     def outputs(self, x: float, xdot: float) -> tuple[float, float]:
         """(F_T [N], p1 [Pa]) of the current state at stroke ``x`` [m] and velocity ``xdot`` [m/s].

@@ -40,7 +40,7 @@ class AmplitudeStudy:
         """One row per amplitude in the units of the table's header (``_COLUMNS``)."""
         out = []
         for X, ss in zip(self.amplitudes_m, self.runs[label], strict=True):
-            gas = getattr(ss, "gas_mean_m3", None)
+            gas = ss.values.get("gas_mean")
             out.append((X * 1e3, ss.loop_area_J, ss.loop_area_J / (X * 1e3) ** 2,
                         ss.K_N_m * 1e-3, float(np.degrees(ss.phi_K_rad)), ss.p1_min_pa * 1e-3,
                         np.nan if gas is None else gas * 1e6))  # fmt: skip

@@ -28,7 +28,7 @@ from ..components.spec import (
     slot_count,
 )
 
-__all__ = ["Layout", "layout", "optional_components", "pack_constants"]
+__all__ = ["Layout", "layout", "model_parts", "optional_components", "pack_constants"]
 
 
 def optional_components() -> tuple[str, ...]:
@@ -59,6 +59,10 @@ class Layout:
         State name → slot.
     ic : numpy.ndarray of int64
         The integer table of the kernel.
+    flow_slots : slice
+        The slots of the track-path flows.
+    outputs : tuple of :class:`~hydromount.components.spec.Output`
+        The components' declared outputs, in the components' order.
     """
 
     components: tuple[str, ...]
@@ -70,6 +74,7 @@ class Layout:
     index: dict[str, int]
     ic: np.ndarray
     flow_slots: slice = field(default_factory=lambda: slice(0, 0))
+    outputs: tuple = ()
     _quads: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -102,6 +107,10 @@ class Layout:
             raise KeyError(
                 f"the model has no rate {name!r}; its rates are {', '.join(self.rates)}"
             ) from None
+
+    def outputs_of(self, *kinds: str) -> tuple:
+        """The declared outputs of the given kinds (``cycle``, ``amplitude``, ``mean``)."""
+        return tuple(o for o in self.outputs if o.kind in kinds)
 
     def has(self, component: str) -> bool:
         return component in self.components
@@ -190,8 +199,15 @@ def layout(params, system=None) -> Layout:
     flow_names = [n for n in signals if n.startswith("q_i")]
     if flow_names:
         flows = slice(index[flow_names[0]], index[flow_names[0]] + len(flow_names))
+    outputs = tuple(o for comp in chosen for o in comp.outputs)
     return Layout(names, key, tuple(states), tuple(signals), tuple(rates), tuple(losses), index,
-                  ic, flows)  # fmt: skip
+                  ic, flows, outputs)  # fmt: skip
+
+
+def model_parts(lay: Layout) -> list[str]:
+    """How the files' ``# model:`` line names the layout's optional components
+    (``with a decoupler``), in their order."""
+    return [c.describes for c in components() if c.name in lay.components and c.describes]
 
 
 def pack_constants(params, system, lay: Layout) -> tuple[np.ndarray, np.ndarray]:

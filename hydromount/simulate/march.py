@@ -23,7 +23,7 @@ import numpy as np
 from . import kernel, periodic
 from .model import system
 from .solve import (
-    cycle_means,
+    declared_values,
     filter_quadratures,
     force_scale,
     frequency_solution,
@@ -198,8 +198,7 @@ class Grids(NamedTuple):
     dlt: np.ndarray
     steps: np.ndarray
     status: np.ndarray
-    x_d: np.ndarray | None
-    gas: np.ndarray | None
+    outputs: dict  # the components' declared amplitudes and means by name, (nf, na) each
     evals: np.ndarray
 
 
@@ -218,9 +217,7 @@ def record(params, g: Grids, i, lanes, parts, guess, h, ys, worst):
             y_next = np.zeros((n, sol.y0.shape[1]))
         y_next[sub], h_next[sub] = sol.y0, sol.h_next
         _file(g, (i, at), sol.K, sol.phi_K, sol.coef[:, 0], sol.Q, sol.extremes, sol.converged,
-              sol.cycles, sol.delta_F, sol.steps, sol.evaluations,
-              (lambda sol=sol: sol.amplitude_of("x_d")),
-              (lambda sol=sol: sol.mean_of("free_air")))  # fmt: skip
+              sol.cycles, sol.delta_F, sol.steps, sol.evaluations, sol.output_values)  # fmt: skip
         keep_worst(worst, range_problems(params, sol))
     if y_next is not None:  # (else every point failed: continue from the last)
         ys = [*ys[-(HISTORY - 1) :], y_next]
@@ -239,8 +236,8 @@ def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst)
     f_hz = np.array([s.frequency_hz for s in run.systems[:n]])[:, None]
     _file(g, (slice(i0, i0 + n), lanes), stiffness(coef, X, M), loss_angle(coef, M),
           coef[..., 0], Q, out.extremes[:n], out.converged[:n], out.cycles[:n],
-          out.delta_F[:n], out.steps[:n], out.evaluations[:n], lambda: np.abs(first["x_d"]),
-          lambda: cycle_means(lay, energy, f_hz)["free_air"])  # fmt: skip
+          out.delta_F[:n], out.steps[:n], out.evaluations[:n],
+          lambda: declared_values(lay, first, energy, f_hz))  # fmt: skip
     for k in np.flatnonzero(out_of_range(params, out.extremes[:n]).any(axis=1)):
         sol = frequency_solution(run.systems[k], X, out.at(int(k)), M)
         keep_worst(worst, range_problems(params, sol))
@@ -248,20 +245,20 @@ def record_run(params, g: Grids, i0, lanes, run: RunSolution, n: int, ys, worst)
     return ys, out.h_next[n - 1].copy()
 
 
-def _file(g: Grids, at, K, phi, f0, Q, extremes, converged, cycles, delta, steps, evals, x_d,
-          gas) -> None:  # fmt: skip
+def _file(g: Grids, at, K, phi, f0, Q, extremes, converged, cycles, delta, steps, evals,
+          values) -> None:  # fmt: skip
     """Solutions into the grids at ``at`` (one frequency's lanes, or a run's frequencies ×
-    lanes): ``x_d`` and ``gas`` are callables, asked only where the model has them."""
+    lanes): ``values`` is a callable giving the declared outputs by name, asked only where the
+    model has some."""
     g.K[at], g.phi[at], g.f0[at], g.Q[at] = K, phi, f0, Q
     g.pmin[at] = extremes[..., 0, kernel.EXT_P1MIN]
     g.pmax[at] = extremes[..., 0, kernel.EXT_P1MAX]
     g.conv[at], g.cyc[at] = converged, cycles
     g.dlt[at], g.steps[at] = delta, steps
     g.evals[at] = evals
-    if g.x_d is not None:
-        g.x_d[at] = x_d()
-    if g.gas is not None:
-        g.gas[at] = gas()
+    if g.outputs:
+        for name, v in values().items():
+            g.outputs[name][at] = v
     g.status[at] = np.where(converged, STATUS_OK, STATUS_NOT_CONVERGED)
 
 

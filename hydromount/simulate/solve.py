@@ -24,6 +24,7 @@ __all__ = [
     "CycleSamples",
     "FrequencySolution",
     "cycle_means",
+    "declared_values",
     "filter_quadratures",
     "force_scale",
     "frequency_solution",
@@ -61,6 +62,11 @@ class FrequencySolution:
     def loss_J(self, name: str) -> np.ndarray:
         """Energy dissipated per cycle by one component (``track``, ``rubber``, …) [J]."""
         return self.energy[:, 1 + self.system.layout.rate(name)]
+
+    def output_values(self) -> dict[str, np.ndarray]:
+        """The components' declared amplitude and mean outputs per lane, by name (SI)."""
+        s = self.system
+        return declared_values(s.layout, self.first, self.energy, s.frequency_hz)
 
     def mean_of(self, name: str) -> np.ndarray:
         """The cycle mean of a rate a component integrates for it (``free_air``: the gas
@@ -227,6 +233,21 @@ def filter_quadratures(lay, quad: np.ndarray, X: np.ndarray, omega, harmonics: i
     return coef, first, Q, energy
 
 
+def declared_values(lay, first: dict, energy: np.ndarray, frequency_hz) -> dict[str, np.ndarray]:
+    """The components' declared amplitudes (|ŝ| of a harmonic signal's first harmonic) and
+    means (:func:`cycle_means`) by name, from :func:`filter_quadratures`' ``first`` and
+    ``energy`` [SI]."""
+    means = None
+    out = {}
+    for o in lay.outputs_of("amplitude", "mean"):
+        if o.kind == "amplitude":
+            out[o.name] = np.abs(first[o.ref])
+        else:
+            means = cycle_means(lay, energy, frequency_hz) if means is None else means
+            out[o.name] = means[o.ref]
+    return out
+
+
 def cycle_means(lay, energy: np.ndarray, frequency_hz) -> dict[str, np.ndarray]:
     """The cycle mean of each rate the layout integrates for its mean (``lay.means``), from
     the integrals ``energy`` (…, 1 + NL) of :func:`filter_quadratures`: ∫ r dt over one period
@@ -298,8 +319,9 @@ def range_problems(params: MountParams, sol: FrequencySolution) -> list[tuple[st
 
 @dataclass
 class CycleSamples:
-    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}, and
-    the other states by name (``x_d`` [m], ``v_d`` [m/s] with a decoupler)."""
+    """One sampled cycle: t [s], F_T [N], p1, p2 [Pa], V1, V2 [m^3], q {name: [m^3/s]}, the
+    other states by name (``x_d`` [m], ``v_d`` [m/s] with a decoupler) and the components'
+    declared cycle outputs by name (SI: ``x_d`` [m], ``gas`` [m^3])."""
 
     t: np.ndarray
     F_T: np.ndarray
@@ -309,12 +331,7 @@ class CycleSamples:
     V2: np.ndarray
     q: dict
     states: dict
-    gas: np.ndarray | None = None  # the free air n = V̄_air + dn (gas model) [m^3]
-
-    @property
-    def x_d(self) -> np.ndarray | None:
-        """The decoupler plate's travel [m] (None without one)."""
-        return self.states.get("x_d")
+    outputs: dict
 
 
 def sample_cycle(sol: FrequencySolution, lane: int, n: int, rtol: float, backend=None):
@@ -333,8 +350,8 @@ def sample_cycle(sol: FrequencySolution, lane: int, n: int, rtol: float, backend
     lay = s.layout
     q = {f"q_i{j + 1}": rec[:, lay.slot(f"q_i{j + 1}")] for j in range(s.n_paths)}
     states = {name: rec[:, i] for i, name in enumerate(lay.state_names)}
+    outputs = {o.name: o.ref(states, s) for o in lay.outputs_of("cycle")}
     return CycleSamples(
         t, rec[:, S + kernel.REC_F], rec[:, S + kernel.REC_P1], rec[:, S + kernel.REC_P2],
-        rec[:, S + kernel.REC_V1], rec[:, S + kernel.REC_V2], q, states,
-        s.air_m3 + states["dn"] if "dn" in states else None,
+        rec[:, S + kernel.REC_V1], rec[:, S + kernel.REC_V2], q, states, outputs,
     )  # fmt: skip

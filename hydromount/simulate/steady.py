@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import ConvergenceWarning, RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
+from .assemble import model_parts
 from .equilibrium import Equilibrium, equilibrium
 from .solve import range_problems, sample_cycle, solve_frequency
 from .steady_result import SteadyState
@@ -130,8 +131,7 @@ def steady_state(
 
     arr = resample(int(samples_per_cycle))
     ext = sol.extremes[0]
-    has_dec = sol.system.layout.has("decoupler")
-    has_gas = sol.system.layout.has("gas")
+    lay = sol.system.layout
     return SteadyState(
         params_name=params.name,
         frequency_hz=float(frequency_hz),
@@ -148,8 +148,7 @@ def steady_state(
         converged=bool(sol.converged[0]),
         steps_per_cycle=int(sol.steps[0]),
         loop_area_J=float(sol.energy[0, 0]),
-        track_loss_J=float(sol.energy[0, 1]),
-        rubber_loss_J=float(sol.energy[0, 2]),
+        losses_J={name: float(sol.loss_J(name)[0]) for name in lay.losses},
         t=arr.t,
         x=amplitude_m * np.sin(2 * np.pi * frequency_hz * arr.t),
         F_T=arr.F_T,
@@ -161,11 +160,9 @@ def steady_state(
         preload_n=params.operating.preload_N,
         path_names=tuple(p.name for p in params.track),
         p_atm_pa=params.operating.p_atm_pa,
-        decoupler_loss_J=float(sol.loss_J("decoupler")[0]) if has_dec else 0.0,
-        X_d_m=float(sol.amplitude_of("x_d")[0]) if has_dec else None,
-        x_d=arr.x_d,
-        gas_loss_J=float(sol.loss_J("gas")[0]) if has_gas else 0.0,
-        gas_mean_m3=float(sol.mean_of("free_air")[0]) if has_gas else None,
-        gas=arr.gas,
+        outputs=arr.outputs,
+        values={name: float(v[0]) for name, v in sol.output_values().items()},
+        declared=lay.outputs,
+        model=" ".join(["Kim & Singh (1993) Eqs. 14, 19-26", *model_parts(lay)]),
         _resample=resample,
     )

@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import laws
 from ..datasets.timehistory import TimeHistory
+from ..datasets.units import to_si
 from .equilibrium import Equilibrium
 from .fourier import Harmonics
 
@@ -38,22 +39,26 @@ class SteadyState:
         periodicity residual of the last cycle (scaled), the tolerance both had to meet.
     steps_per_cycle : int
         Accepted integrator steps of the last cycle.
-    loop_area_J, track_loss_J, rubber_loss_J : float
-        ∮ F_T dx over one cycle, and the energy dissipated in the track resistances and in b_r.
-    decoupler_loss_J : float
-        The energy dissipated by the decoupler plate's damping b_d (0 without one) [J].
-    X_d_m : float or None
-        The plate's first-harmonic amplitude (None without a decoupler) [m].
+    loop_area_J : float
+        ∮ F_T dx over one cycle [J].
+    losses_J : dict of str to float
+        The energy each component dissipates per cycle, by its loss's name (``track``,
+        ``rubber``, and ``decoupler``, ``gas`` where the model has them) [J].
     t, x, F_T, p1, p2, V1, V2 : numpy.ndarray
         One steady cycle sampled at ``samples_per_cycle`` + 1 points from t = 0 to T
         (x = X sin ωt) [s, m, N, Pa, Pa, m^3, m^3].
     q : dict of str to numpy.ndarray
         Path flows over that cycle, keyed ``q_i1``, ``q_i2``, … [m^3/s].
-    x_d : numpy.ndarray or None
-        The plate's travel over that cycle (None without a decoupler) [m].
-    gas_loss_J, gas_mean_m3, gas : float, float or None, numpy.ndarray or None
-        The gas model's dissipation per cycle [J], its mean free air n (normal volume) [m^3]
-        and n over the cycle [m^3] (0, None, None without ``[upper_chamber.gas]``).
+    outputs : dict of str to numpy.ndarray
+        The components' declared outputs over that cycle, by name (SI: the decoupler plate's
+        travel ``x_d`` [m], the gas model's free air ``gas`` [m^3]).
+    values : dict of str to float
+        The components' declared amplitudes and means, by name (SI: the plate's first
+        harmonic ``X_d`` [m], the mean free air ``gas_mean`` [m^3]).
+    declared : tuple of Output
+        The declarations of those outputs (their units and docs), in the components' order.
+    model : str
+        What the model is (the equations and its optional components, for the files).
     """
 
     params_name: str | None
@@ -71,8 +76,7 @@ class SteadyState:
     converged: bool
     steps_per_cycle: int
     loop_area_J: float
-    track_loss_J: float
-    rubber_loss_J: float
+    losses_J: dict[str, float]
     t: np.ndarray
     x: np.ndarray
     F_T: np.ndarray
@@ -84,12 +88,10 @@ class SteadyState:
     preload_n: float | None = None
     path_names: tuple[str, ...] = ()
     p_atm_pa: float = laws.P_ATM_PA
-    decoupler_loss_J: float = 0.0
-    X_d_m: float | None = None
-    x_d: np.ndarray | None = None
-    gas_loss_J: float = 0.0
-    gas_mean_m3: float | None = None
-    gas: np.ndarray | None = None
+    outputs: dict[str, np.ndarray] = field(default_factory=dict)
+    values: dict[str, float] = field(default_factory=dict)
+    declared: tuple = ()
+    model: str = "Kim & Singh (1993) Eqs. 14, 19-26"
     _resample: object = field(default=None, repr=False)
 
     # ---- the paper's frequency-response quantities (Eqs. 33-36)
@@ -137,9 +139,29 @@ class SteadyState:
         return float(np.angle(self.Q[1])) if len(self.Q) > 1 else 0.0
 
     @property
+    def track_loss_J(self) -> float:
+        """Energy dissipated per cycle in the track's resistances [J]."""
+        return self.losses_J["track"]
+
+    @property
+    def rubber_loss_J(self) -> float:
+        """Energy dissipated per cycle by the rubber's damping b_r [J]."""
+        return self.losses_J["rubber"]
+
+    @property
     def dissipated_J(self) -> float:
-        """Energy dissipated per cycle: track, rubber and decoupler [J]."""
-        return self.track_loss_J + self.rubber_loss_J + self.decoupler_loss_J + self.gas_loss_J
+        """Energy dissipated per cycle by every component [J]."""
+        return sum(self.losses_J.values())
+
+    def output(self, name: str):
+        """A declared output by name: an amplitude or a mean (``X_d``, ``gas_mean``) [SI], or
+        an array over the cycle (``x_d``, ``gas``)."""
+        if name in self.values:
+            return self.values[name]
+        if name in self.outputs:
+            return self.outputs[name]
+        have = ", ".join([*self.values, *self.outputs]) or "none"
+        raise KeyError(f"this model has no output {name!r}; its outputs: {have}")
 
     @property
     def energy_balance(self) -> float:
@@ -166,10 +188,8 @@ class SteadyState:
                    "V2": tile(arrs.V2)}  # fmt: skip
         for name, v in arrs.q.items():
             signals[name] = tile(v)
-        if arrs.x_d is not None:
-            signals["x_d"] = tile(arrs.x_d)
-        if arrs.gas is not None:
-            signals["gas"] = tile(arrs.gas)
+        for name, v in arrs.outputs.items():
+            signals[name] = tile(v)
         return TimeHistory(
             t=t,
             x=self.amplitude_m * np.sin(2.0 * np.pi * self.frequency_hz * t),
@@ -182,9 +202,7 @@ class SteadyState:
             source="predicted",
             metadata={
                 "params": str(self.params_name),
-                "model": "Kim & Singh (1993) Eqs. 14, 19-26"
-                + (" with a decoupler" if self.x_d is not None else "")
-                + (" with gas release (docs/gas-release.md)" if self.gas is not None else ""),
+                "model": self.model,
                 "generator": "hydromount simulate",
             },
         )
@@ -238,12 +256,17 @@ class SteadyState:
                 "steps_per_cycle": int(self.steps_per_cycle),
             },
         }
-        if self.X_d_m is not None:
-            out["X_d_mm"] = self.X_d_m * 1e3
-        if self.gas is not None:
-            out["gas_mean_cc"] = self.gas_mean_m3 * 1e6
-            out["gas_min_cc"], out["gas_max_cc"] = self.gas.min() * 1e6, self.gas.max() * 1e6
-            out["gas_loss_J"] = self.gas_loss_J
+        for o in self.declared:  # in the files' units, the unit in the key
+            scale = 1.0 / to_si(1.0, o.unit, o.quantity)
+            if o.kind == "cycle":
+                arr = self.outputs[o.name]
+                out[f"{o.name}_min_{o.unit}"] = float(arr.min() * scale)
+                out[f"{o.name}_max_{o.unit}"] = float(arr.max() * scale)
+            else:
+                out[f"{o.name}_{o.unit}"] = float(self.values[o.name] * scale)
+        for name, loss in self.losses_J.items():
+            if name not in ("track", "rubber"):  # (the base model's: in dissipated_J)
+                out[f"{name}_loss_J"] = loss
         for j, name in enumerate(self.path_names):
             out[f"Q_i{j + 1}_cm2"] = float(abs(self.Q[j]) * 1e4)
             out[f"phi_qi{j + 1}_deg"] = float(np.degrees(np.angle(self.Q[j])))
@@ -268,14 +291,17 @@ class SteadyState:
                 f"  Q_i{j + 1} ({name}) = {abs(self.Q[j]) * 1e4:.5g} cm^2,  "
                 f"phi_qi{j + 1} = {np.degrees(np.angle(self.Q[j])):.3f} deg"
             )
-        if self.X_d_m is not None:
-            lines.append(f"  X_d   = {self.X_d_m * 1e3:.5g} mm (decoupler plate, first harmonic)")
-        if self.gas is not None:
-            lo, hi = self.gas.min() * 1e6, self.gas.max() * 1e6
-            lines.append(
-                f"  gas   = {self.gas_mean_m3 * 1e6:.4g} cc mean free air ({lo:.4g} .. {hi:.4g} "
-                f"cc), dissipating {self.gas_loss_J:.4g} J"
-            )
+        for o in self.declared:
+            scale = 1.0 / to_si(1.0, o.unit, o.quantity)
+            if o.kind == "cycle":
+                arr = self.outputs[o.name] * scale
+                lines.append(f"  {o.name} over the cycle: {arr.min():.4g} .. {arr.max():.4g} "
+                             f"{o.unit} ({o.doc})")  # fmt: skip
+            else:
+                lines.append(f"  {o.name} = {self.values[o.name] * scale:.5g} {o.unit} ({o.doc})")
+        extra = {k: v for k, v in self.losses_J.items() if k not in ("track", "rubber")}
+        if extra:
+            lines.append("  dissipated by " + ", ".join(f"{k} {v:.4g} J" for k, v in extra.items()))
         lines += [
             f"  p1 min/max = {self.p1_min_pa / 1e3:.4g} / {self.p1_max_pa / 1e3:.4g} kPa (abs)",
             f"  loop area {self.loop_area_J:.5g} J, dissipated {self.dissipated_J:.5g} J",

@@ -17,6 +17,7 @@ import numpy as np
 from ..errors import RangeWarning
 from ..params import MountParams
 from . import kernel, periodic
+from .assemble import layout as make_layout
 from .cavitation import vapour_pressure
 from .equilibrium import equilibrium
 from .march import (  # noqa: F401 (the order: re-exported)
@@ -215,8 +216,8 @@ def sweep(
     dlt = np.full((nf, na), np.nan)
     steps = np.zeros((nf, na), int)
     status = np.full((nf, na), STATUS_OK, dtype=object)
-    x_d = np.full((nf, na), np.nan) if params.section("decoupler") is not None else None
-    gas = np.full((nf, na), np.nan) if params.upper_chamber.gas is not None else None
+    declared = make_layout(params).outputs_of("amplitude", "mean")
+    outputs = {o.name: np.full((nf, na), np.nan) for o in declared}
     evals = np.zeros((nf, na, 2), np.int64)
     bar = None
     if progress:
@@ -225,7 +226,7 @@ def sweep(
         bar = tqdm(total=nf * na, unit="point", desc=f"sweep {params.name or ''}".strip(),
                    leave=False)  # fmt: skip
     n_threads = sweep_threads(threads, nf, na, backend or kernel.default_backend())
-    grids = Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, x_d, gas, evals)
+    grids = Grids(K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, status, outputs, evals)
     solver = dict(harmonics=harmonics, tol=tol, rtol=rtol, max_cycles=max_cycles, backend=backend,
                   reuse=True, compiled=compiled_pays(n_threads, nf, na))  # fmt: skip
     t0 = time.perf_counter()
@@ -275,7 +276,7 @@ def sweep(
         warnings.warn(f"{message} (worst point of the sweep; {key})", RangeWarning, stacklevel=2)
     result = SweepResult(
         params.name, f, X, K, phi, f0, Q, pmin, pmax, conv, cyc, dlt, steps, tol, seconds, eq,
-        status=status, X_d=x_d, evaluations=evals, gas_mean=gas, threads=n_threads,
+        status=status, outputs=outputs, declared=declared, evaluations=evals, threads=n_threads,
         vapour_pressure_pa=vapour_pressure(params),
     )  # fmt: skip
     warn_status(result)

@@ -61,9 +61,11 @@ class SweepResult:
     equilibrium: Equilibrium | None = None
     metadata: dict = field(default_factory=dict)
     status: np.ndarray | None = None
-    gas_mean: np.ndarray | None = None  # (nf, na) the gas model's mean free air [m^3]
     vapour_pressure_pa: float = field(default_factory=vapour_pressure)
-    X_d: np.ndarray | None = None  # (nf, na) the decoupler plate's first harmonic [m]
+    #: (nf, na) each: the components' declared amplitudes and means by name (SI: the
+    #: decoupler plate's first harmonic X_d [m], the gas model's mean free air gas_mean [m^3])
+    outputs: dict = field(default_factory=dict)
+    declared: tuple = ()  # their declarations (hydromount.components.spec.Output)
     evaluations: np.ndarray | None = None  # (nf, na, 2) rhs evaluations: plain, variational
     threads: int = 1  # threads the amplitudes were dealt out to (sweep_points.sweep_threads)
 
@@ -83,7 +85,8 @@ class SweepResult:
 
     @property
     def values(self) -> dict[str, np.ndarray]:
-        """The sweep table in SI, one row per point (frequency-major), keyed by SWEEP_COLUMNS."""
+        """The sweep table in SI, one row per point (frequency-major), keyed by the sweep columns
+        (:func:`~hydromount.datasets.sweepfile.sweep_columns`)."""
         nf, na = self.K.shape
         f = np.repeat(self.frequencies_hz, na)
         x = np.tile(self.amplitudes_m, nf)
@@ -103,10 +106,8 @@ class SweepResult:
             "p1_min": self.p1_min.ravel(),
             "p1_max": self.p1_max.ravel(),
         }
-        if self.X_d is not None:
-            out["X_d"] = self.X_d.ravel()
-        if self.gas_mean is not None:
-            out["gas_mean"] = self.gas_mean.ravel()
+        for name, grid in self.outputs.items():
+            out[name] = grid.ravel()
         return out
 
     def to_csv(self, path):
@@ -137,10 +138,11 @@ class SweepResult:
     def to_pandas(self):
         """One row per point, the ``sweep`` CSV's columns (``K [N/mm]``, ``phi_K [deg]``, ...)."""
         from .._frames import frame
-        from ..datasets.sweepfile import SWEEP_COLUMNS
+        from ..datasets.sweepfile import sweep_columns
 
         values = self.values
-        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in SWEEP_COLUMNS if n in values})
+        cols = sweep_columns()
+        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in cols if n in values})
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""

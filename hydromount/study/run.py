@@ -26,7 +26,7 @@ import pandas as pd
 
 from .. import __version__
 from ..datasets.paramfile import write_toml
-from ..datasets.sweepfile import SWEEP_COLUMNS
+from ..datasets.sweepfile import sweep_columns
 from ..datasets.text import metadata_value
 from ..errors import RangeWarning
 from ..execute import atomic_path, run_tasks
@@ -35,13 +35,16 @@ from .spec import StudySpec, Variant
 
 __all__ = ["StudyResult", "VariantRun", "run_study", "run_variant"]
 
-#: The sweep columns of a study's tables, as written (``K [N/mm]``), in the sweep CSV's order.
-SWEEP_HEADERS = tuple(f"{name} [{unit}]" for name, unit, _q, _s in SWEEP_COLUMNS)
+
+def sweep_headers() -> tuple[str, ...]:
+    """The sweep columns of a study's tables, as written (``K [N/mm]``), in the sweep CSV's
+    order."""
+    return tuple(f"{name} [{unit}]" for name, unit, _q, _s in sweep_columns())
 
 
 @dataclass
 class VariantRun:
-    """One variant's map in file units (the columns of SWEEP_HEADERS plus ``status``)."""
+    """One variant's map in file units (the columns of :func:`sweep_headers` plus ``status``)."""
 
     index: int
     key: str
@@ -52,7 +55,7 @@ class VariantRun:
     error: str | None = None
 
     def frame(self) -> pd.DataFrame:
-        df = pd.DataFrame({h: self.columns[h] for h in SWEEP_HEADERS})
+        df = pd.DataFrame({h: self.columns[h] for h in sweep_headers()})
         df["status"] = self.status
         return df
 
@@ -70,9 +73,10 @@ def run_variant(task: tuple[MountParams, Variant, np.ndarray, np.ndarray]) -> Va
             result = sweep(base.with_values(variant.values), f_hz, x_m)
         except Exception as exc:  # a variant's failure is its row's status, not the study's end
             n = len(f_hz) * len(x_m)
-            cols = {h: np.full(n, np.nan) for h in SWEEP_HEADERS}
-            cols[SWEEP_HEADERS[0]] = np.repeat(np.asarray(f_hz, float), len(x_m))
-            cols[SWEEP_HEADERS[1]] = np.tile(np.asarray(x_m, float), len(f_hz)) * 1e3
+            headers = sweep_headers()
+            cols = {h: np.full(n, np.nan) for h in headers}
+            cols[headers[0]] = np.repeat(np.asarray(f_hz, float), len(x_m))
+            cols[headers[1]] = np.tile(np.asarray(x_m, float), len(f_hz)) * 1e3
             why = f"failed: {type(exc).__name__}: {exc}".replace("\n", " ")
             return VariantRun(variant.index, variant.key, cols, [why] * n,
                               time.perf_counter() - t0, [], why)  # fmt: skip
@@ -80,7 +84,7 @@ def run_variant(task: tuple[MountParams, Variant, np.ndarray, np.ndarray]) -> Va
     n = len(f_hz) * len(x_m)
     cols = {  # a column the model does not have (X_d without a decoupler, gas_mean) is empty
         h: np.asarray(values[name], float).ravel() * scale if name in values else np.full(n, np.nan)
-        for h, (name, _u, _q, scale) in zip(SWEEP_HEADERS, SWEEP_COLUMNS, strict=True)
+        for h, (name, _u, _q, scale) in zip(sweep_headers(), sweep_columns(), strict=True)
     }
     status = [str(s) for s in result.status.ravel()]  # ok, not-converged or failed: … (sweep)
     msgs = [str(w.message) for w in caught if issubclass(w.category, RangeWarning)]
@@ -205,9 +209,10 @@ def _load_run(out: Path, v: Variant) -> VariantRun | None:
         info = read_toml(meta)
     except Exception:  # a damaged file from elsewhere: run the variant again
         return None
-    if list(df.columns) != [*SWEEP_HEADERS, "status"]:
+    headers = sweep_headers()
+    if list(df.columns) != [*headers, "status"]:
         return None
-    cols = {h: df[h].to_numpy(float) for h in SWEEP_HEADERS}
+    cols = {h: df[h].to_numpy(float) for h in headers}
     return VariantRun(v.index, v.key, cols, list(df["status"]), float(info["seconds"]),
                       list(info["warnings"]), info["error"] or None)  # fmt: skip
 

@@ -112,7 +112,7 @@ def test_fmu_of_each_model_reproduces_simulate(tmp_path, name, extra, unit, cycl
     for key, want in (
         ("F_T", ss.F_T),
         ("p1", ss.p1),
-        (extra, ss.x_d if extra == "x_d" else ss.gas),
+        (extra, ss.outputs["x_d"] if extra == "x_d" else ss.outputs["gas"]),
     ):
         assert np.max(np.abs(got[key] - want)) <= 5e-3 * np.ptp(want), key
 

@@ -9,7 +9,9 @@ must reproduce bit for bit (tests/simulate/test_bits_unchanged.py).
 - the linear K*(ω) at 8 frequencies.
 
 ``python tests/simulate/bits.py`` writes ``tests/simulate/data/bits.npz`` (done once, before a
-change of the simulator's structure, on the code that the change must reproduce).
+change of the simulator's structure, on the code that the change must reproduce).  The keys
+name the quantities as the results held them then (``X_d_m``, ``gas_mean_m3``,
+``decoupler_loss_J``); ``record`` reads the same quantities from today's results.
 """
 
 from __future__ import annotations
@@ -49,10 +51,11 @@ def record() -> dict[str, np.ndarray]:
         params = builtin_params(name)
         res = sweep(params, FREQUENCIES_HZ, AMPLITUDES_M, threads=1)
         for field in ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "converged", "cycles",
-                      "delta_F", "steps", "gas_mean", "X_d", "evaluations"):  # fmt: skip
-            value = getattr(res, field)
-            if value is not None:
-                out[f"{name}/sweep/{field}"] = np.asarray(value)
+                      "delta_F", "steps", "evaluations"):  # fmt: skip
+            out[f"{name}/sweep/{field}"] = np.asarray(getattr(res, field))
+        for field, output in (("gas_mean", "gas_mean"), ("X_d", "X_d")):  # declared outputs
+            if output in res.outputs:
+                out[f"{name}/sweep/{field}"] = np.asarray(res.outputs[output])
         out[f"{name}/sweep/status"] = np.asarray(res.status, dtype=str)
         for f, X in POINTS:
             ss = steady_state(params, f, X)
@@ -62,11 +65,13 @@ def record() -> dict[str, np.ndarray]:
                 out[f"{tag}/th/{col}"] = np.asarray(value)
             for field in ("K_N_m", "phi_K_rad", "F_T0_N", "p1_min_pa", "p1_max_pa", "cycles",
                           "delta_F", "residual", "steps_per_cycle", "loop_area_J",
-                          "track_loss_J", "rubber_loss_J", "decoupler_loss_J", "gas_loss_J",
-                          "X_d_m", "gas_mean_m3"):  # fmt: skip
-                value = getattr(ss, field)
-                if value is not None:
-                    out[f"{tag}/{field}"] = np.asarray(value)
+                          "track_loss_J", "rubber_loss_J"):  # fmt: skip
+                out[f"{tag}/{field}"] = np.asarray(getattr(ss, field))
+            for field in ("decoupler", "gas"):  # a component's loss: 0 where the model has none
+                out[f"{tag}/{field}_loss_J"] = np.asarray(ss.losses_J.get(field, 0.0))
+            for field, output in (("X_d_m", "X_d"), ("gas_mean_m3", "gas_mean")):
+                if output in ss.values:
+                    out[f"{tag}/{field}"] = np.asarray(ss.values[output])
             out[f"{tag}/Q"] = np.asarray(ss.Q)
             out[f"{tag}/harmonics"] = np.asarray(ss.harmonics.amplitude)
             out[f"{tag}/phases"] = np.asarray(ss.harmonics.phase)

@@ -103,7 +103,7 @@ def test_floor_holds_on_a_wide_map(gas_set):
     assert r.converged.all()
     p_v = gas_set.upper_chamber.gas.vapour_pressure_pa
     assert (r.p1_min >= p_v * (1 - 1e-12)).all()
-    assert r.gas_mean.min() > 0
+    assert r.outputs["gas_mean"].min() > 0
 
 
 def test_energy_balance_and_newton_carries_n(gas_set):
@@ -115,10 +115,11 @@ def test_energy_balance_and_newton_carries_n(gas_set):
         ss = steady_state(p, 15.0, 0.5e-3, rtol=1e-10, tol=1e-10)
         assert ss.converged
         assert ss.cycles <= 15
-        assert ss.gas_loss_J > 0  # released at low pressure, absorbed at high: dissipative
+        assert ss.losses_J["gas"] > 0  # released at low pressure, absorbed at high: dissipative
         # the imbalance is the integrator's error: 1e-6 at the default rtol 1e-8, 4e-10 here
         assert abs(ss.energy_balance) < 1e-8
-        assert_allclose(ss.gas_mean_m3, np.mean(ss.gas[:-1]), rtol=1e-3)  # 512 samples
+        n = ss.outputs["gas"][:-1]  # 512 samples
+        assert_allclose(ss.values["gas_mean"], np.mean(n), rtol=1e-3)
 
 
 @pytest.mark.slow
@@ -134,5 +135,5 @@ def test_against_an_independent_integration(gas_set):
     assert reference_cycle(slow, 15.0, 0.5e-3, cycles=15, samples=11).drift > 1e-4
     ss = steady_state(gas_set, 15.0, 0.5e-3)
     assert_allclose(ss.p1_min_pa, ref.p1.min(), rtol=1e-4)
-    assert_allclose(ss.gas_mean_m3, np.mean(ref.n[:-1]), rtol=1e-4)
+    assert_allclose(ss.values["gas_mean"], np.mean(ref.n[:-1]), rtol=1e-4)
     assert_allclose(ss.loop_area_J, ref.loop_area_J, rtol=1e-4)

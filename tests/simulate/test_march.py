@@ -13,7 +13,7 @@ from hydromount.simulate import sweep
 
 sweep_module = importlib.import_module("hydromount.simulate.sweep")
 FIELDS = ("K", "phi_K", "F_T0", "Q", "p1_min", "p1_max", "cycles", "delta_F", "steps",
-          "evaluations", "status", "converged", "X_d", "gas_mean")  # fmt: skip
+          "evaluations", "status", "converged")  # fmt: skip
 
 
 def _both(mp, params, f, x):
@@ -44,6 +44,9 @@ def _same(a, b):
             assert (x == y).all(), name
         else:  # identical, not close: the same operations on the same numbers
             assert np.array_equal(x, y, equal_nan=True), name
+    assert a.outputs.keys() == b.outputs.keys()  # the declared outputs (X_d, gas_mean)
+    for name in a.outputs:
+        assert np.array_equal(a.outputs[name], b.outputs[name], equal_nan=True), name
 
 
 def test_runs_of_frequencies_are_the_frequency_by_frequency_map(params_n, monkeypatch):

@@ -59,8 +59,7 @@ def test_samples_are_the_laws_on_the_periodic_orbit(damped, solved):
         assert_allclose(cs.V2, V2, rtol=1e-12)
         assert_allclose(cs.F_T, F, rtol=1e-9, atol=1e-9 * np.abs(F).max())
         assert set(cs.q) == {"q_i1", "q_i2"}
-        assert cs.gas is None
-        assert cs.x_d is None
+        assert cs.outputs == {}  # the base model declares none
         sc = sol.system.scales(X[lane])[0]
         assert_allclose(y[:, -1] / sc, y[:, 0] / sc, atol=1e-6)
     assert (samples[1].V1 < 0).any()  # the larger lane reaches the trapped-air branch

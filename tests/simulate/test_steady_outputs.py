@@ -112,14 +112,13 @@ def test_energy_identity_with_a_decoupler_and_with_gas(ss, dec, gas):
     1e-6 allowed; the integrator closes it to ~1e-8 here, the gas model's at rtol 1e-10 to
     ~4e-10)."""
     for s in (ss, dec, gas):
-        parts = s.track_loss_J + s.rubber_loss_J + s.decoupler_loss_J + s.gas_loss_J
+        parts = sum(s.losses_J.values())
         assert s.dissipated_J == pytest.approx(parts, rel=1e-15)
         assert abs(s.energy_balance) < 1e-6
         assert s.energy_balance == (s.loop_area_J - s.dissipated_J) / s.loop_area_J
-    assert dec.decoupler_loss_J > 1e-3 * dec.loop_area_J
-    assert gas.gas_loss_J > 1e-3 * gas.loop_area_J
-    assert ss.decoupler_loss_J == 0.0
-    assert ss.gas_loss_J == 0.0
+    assert dec.losses_J["decoupler"] > 1e-3 * dec.loop_area_J
+    assert gas.losses_J["gas"] > 1e-3 * gas.loop_area_J
+    assert list(ss.losses_J) == ["track", "rubber"]  # no component beyond the base model's
     assert replace(ss, loop_area_J=0.0).energy_balance == 0.0  # no work: no ratio
 
 
@@ -127,27 +126,31 @@ def test_decoupler_and_gas_outputs_against_their_samples(dec, gas):
     """X_d is the first harmonic of the plate's sampled travel (FFT of 256 samples: 1e-3);
     the gas model's mean free air is the cycle mean of its samples (1e-3); the dict and the
     summary give them in mm and cc."""
-    c = np.fft.rfft(dec.x_d[:-1]) / 256
-    assert dec.X_d_m == pytest.approx(2 * abs(c[1]), rel=1e-3)
-    assert gas.gas_mean_m3 == pytest.approx(gas.gas[:-1].mean(), rel=1e-3)
+    c = np.fft.rfft(dec.outputs["x_d"][:-1]) / 256
+    assert dec.values["X_d"] == pytest.approx(2 * abs(c[1]), rel=1e-3)
+    assert gas.values["gas_mean"] == pytest.approx(gas.outputs["gas"][:-1].mean(), rel=1e-3)
     d = dec.to_dict()
-    assert d["X_d_mm"] == pytest.approx(dec.X_d_m * 1e3, rel=1e-15)
+    assert d["X_d_mm"] == pytest.approx(dec.values["X_d"] * 1e3, rel=1e-15)
     assert "gas_mean_cc" not in d
-    assert f"  X_d   = {dec.X_d_m * 1e3:.5g} mm (decoupler plate, first harmonic)" in dec.summary()
+    x_d_mm = dec.values["X_d"] * 1e3
+    line = f"  X_d = {x_d_mm:.5g} mm (the decoupler plate's first-harmonic amplitude)"
+    assert line in dec.summary()
     g = gas.to_dict()
     assert "X_d_mm" not in g
-    assert g["gas_mean_cc"] == pytest.approx(gas.gas_mean_m3 * 1e6, rel=1e-15)
-    assert g["gas_min_cc"] == pytest.approx(gas.gas.min() * 1e6, rel=1e-15)
-    assert g["gas_max_cc"] == pytest.approx(gas.gas.max() * 1e6, rel=1e-15)
+    assert g["gas_mean_cc"] == pytest.approx(gas.values["gas_mean"] * 1e6, rel=1e-15)
+    assert g["gas_min_cc"] == pytest.approx(gas.outputs["gas"].min() * 1e6, rel=1e-15)
+    assert g["gas_max_cc"] == pytest.approx(gas.outputs["gas"].max() * 1e6, rel=1e-15)
     assert g["gas_min_cc"] < g["gas_mean_cc"] < g["gas_max_cc"]
-    assert g["gas_loss_J"] == gas.gas_loss_J
-    assert (
-        f"  gas   = {gas.gas_mean_m3 * 1e6:.4g} cc mean free air ({gas.gas.min() * 1e6:.4g} .. "
-        f"{gas.gas.max() * 1e6:.4g} cc), dissipating {gas.gas_loss_J:.4g} J"
-    ) in gas.summary()
+    assert g["gas_loss_J"] == gas.losses_J["gas"]
+    n_cc, mean_cc = gas.outputs["gas"] * 1e6, gas.values["gas_mean"] * 1e6
+    loss = gas.losses_J["gas"]
+    summary = gas.summary()
+    assert f"  gas over the cycle: {n_cc.min():.4g} .. {n_cc.max():.4g} cc (free air" in summary
+    assert f"  gas_mean = {mean_cc:.5g} cc (the cycle's mean free air n" in summary
+    assert f"  dissipated by gas {loss:.4g} J" in summary
     for s, extra in ((dec, "x_d"), (gas, "gas")):
         th = s.to_timehistory(cycles=2)
-        a = getattr(s, extra)
+        a = s.outputs[extra]
         np.testing.assert_array_equal(th.signals[extra][:256], a[:-1])
         np.testing.assert_array_equal(th.signals[extra][256:], a)
     assert (

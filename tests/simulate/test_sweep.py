@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from hydromount.components import kernelfn
-from hydromount.datasets.sweepfile import SWEEP_COLUMNS, read_sweep
+from hydromount.datasets.sweepfile import read_sweep, sweep_columns
 from hydromount.errors import RangeWarning
 from hydromount.simulate import plot_sweeps, steady_state, sweep
 
@@ -46,7 +46,7 @@ def test_sweep_equals_single_points(params_n):
 def test_csv_and_plot(params_n, tmp_path):
     r = sweep(params_n, [5.0, 10.0], [0.5e-3, 1e-3])
     back = read_sweep(r.to_csv(tmp_path / "s.csv"))
-    assert set(back.values) == {c[0] for c in SWEEP_COLUMNS} - {"X_d", "gas_mean"}  # base model
+    assert set(back.values) == {c[0] for c in sweep_columns()} - {"X_d", "gas_mean"}  # base model
     np.testing.assert_allclose(back.values["K"], r.values["K"], rtol=1e-9)
     np.testing.assert_allclose(back.values["amplitude"], [0.5e-3, 1e-3, 0.5e-3, 1e-3])
     for v in r.values.values():

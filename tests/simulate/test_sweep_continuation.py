@@ -245,10 +245,10 @@ def test_decoupler_column():
     1e-5), and a column of the table."""
     p = load_params("kim-singh-1993-N-decoupler")
     r = sweep(p, [20.0], [1e-3])
-    assert r.gas_mean is None
+    assert "gas_mean" not in r.outputs
     ss = steady_state(p, 20.0, 1e-3, samples_per_cycle=16)
-    assert r.X_d[0, 0] == pytest.approx(ss.X_d_m, rel=1e-5)
-    assert r.values["X_d"][0] == r.X_d[0, 0]
+    assert r.outputs["X_d"][0, 0] == pytest.approx(ss.values["X_d"], rel=1e-5)
+    assert r.values["X_d"][0] == r.outputs["X_d"][0, 0]
 
 
 def test_gas_model_columns_and_vapour_pressure():
@@ -258,12 +258,12 @@ def test_gas_model_columns_and_vapour_pressure():
     p = p.with_values({"upper_chamber.gas.vapour_pressure_kPa": 9.0})
     r = sweep(p, [20.0], [1e-3])
     assert r.vapour_pressure_pa == 9e3
-    assert r.X_d is None
+    assert "X_d" not in r.outputs
     ss = steady_state(p, 20.0, 1e-3, samples_per_cycle=16)
     # both converged to tol 1e-7 on the same orbit: the mean air agrees to 1e-5
-    assert r.gas_mean[0, 0] == pytest.approx(ss.gas_mean_m3, rel=1e-5)
-    assert r.values["gas_mean"][0] == r.gas_mean[0, 0]
-    assert r.gas_mean.dtype == np.float64
+    assert r.outputs["gas_mean"][0, 0] == pytest.approx(ss.values["gas_mean"], rel=1e-5)
+    assert r.values["gas_mean"][0] == r.outputs["gas_mean"][0, 0]
+    assert r.outputs["gas_mean"].dtype == np.float64
 
 
 def _watch_split(mp):

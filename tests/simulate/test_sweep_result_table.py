@@ -97,7 +97,7 @@ def test_one_path_has_a_zero_second_path_and_optional_columns_appear():
     """A one-path track: Q_i2 and φ_qi2 are 0 (not NaN, not the first path's); the plate's X_d
     and the gas model's mean are columns exactly when the result holds them."""
     xd, gas = np.full((3, 2), 1.5e-4), np.arange(6.0).reshape(3, 2) * 1e-7
-    r = _result(J=1, X_d=xd, gas_mean=gas)
+    r = _result(J=1, outputs={"X_d": xd, "gas_mean": gas})
     v = r.values
     assert v["Q_i2"].tolist() == [0.0] * 6
     assert v["phi_qi2"].tolist() == [0.0] * 6
@@ -158,7 +158,7 @@ def test_csv_in_its_units_with_status_cavitation_and_metadata(tmp_path):
 def test_to_pandas_columns_are_the_csv_units():
     """to_pandas: the CSV's columns with the same SI → unit scales (φ_K in degrees, K in N/mm)."""
     pytest.importorskip("pandas")
-    r = _result(X_d=np.full((3, 2), 2e-4))
+    r = _result(outputs={"X_d": np.full((3, 2), 2e-4)})
     df = r.to_pandas()
     assert list(df.columns) == ["frequency [Hz]", "amplitude [mm]", "K [N/mm]", "phi_K [deg]",
                                 "F_T0 [N]", "Q_i1 [cm^2]", "phi_qi1 [deg]", "Q_i2 [cm^2]",

@@ -65,7 +65,7 @@ def test_small_amplitude_short_circuit(params_n, params_d):
     dec = steady_state(params_d, 30.0, 1e-5, samples_per_cycle=64)
     assert dec.K_N_m < base.K_N_m
     assert dec.K_N_m - k_static < 0.05 * (base.K_N_m - k_static)  # actual 0.02
-    assert dec.X_d_m < params_d.section("decoupler").gap_m  # never on a stop
+    assert dec.values["X_d"] < params_d.section("decoupler").gap_m  # never on a stop
     assert abs(dec.Q_i1_m2) < 0.1 * abs(base.Q_i1_m2)  # the track carries almost nothing
 
 
@@ -90,7 +90,7 @@ def test_linear_against_nonlinear_at_small_amplitude(params_d, with_track_law, f
     k_lin = linear_stiffness(p, f)
     np.testing.assert_allclose(ss.K_N_m, abs(k_lin), rtol=5e-3)
     np.testing.assert_allclose(ss.phi_K_rad, np.angle(k_lin), atol=5e-3)  # 0.3°
-    assert ss.X_d_m < p.section("decoupler").gap_m
+    assert ss.values["X_d"] < p.section("decoupler").gap_m
 
 
 def test_linear_static_limit(params_d):
@@ -107,7 +107,7 @@ def test_energy_balance(params_d, f, x):
     dissipate (the centring spring and the stops are elastic)."""
     p = params_d.with_values({"rubber.damping_N_s_m": 80.0})
     ss = steady_state(p, f, x, samples_per_cycle=4096)
-    assert ss.decoupler_loss_J > 0
+    assert ss.losses_J["decoupler"] > 0
     loop = np.trapezoid(ss.F_T, ss.x)  # from the sampled loop, independent of the quadratures
     np.testing.assert_allclose(loop, ss.dissipated_J, rtol=1e-3)
     assert abs(ss.energy_balance) < 1e-6  # the integrated work against the integrated losses
@@ -116,15 +116,15 @@ def test_energy_balance(params_d, f, x):
 def test_outputs_carry_the_plate(params_d, tmp_path):
     ss = steady_state(params_d, 10.0, 0.5e-3, samples_per_cycle=256)
     gap = params_d.section("decoupler").gap_m
-    assert ss.X_d_m > gap  # 0.5 mm stroke: the plate reaches its stops
-    assert np.abs(ss.x_d).max() > gap
+    assert ss.values["X_d"] > gap  # 0.5 mm stroke: the plate reaches its stops
+    assert np.abs(ss.outputs["x_d"]).max() > gap
     th = read_timehistory(write_timehistory(tmp_path / "th.csv", ss.to_timehistory()))
-    np.testing.assert_allclose(th.signals["x_d"], ss.x_d, rtol=1e-8, atol=1e-12)
+    np.testing.assert_allclose(th.signals["x_d"], ss.outputs["x_d"], rtol=1e-8, atol=1e-12)
     assert "x_d [mm]" in (tmp_path / "th.csv").read_text()
     d = ss.to_dict()
-    np.testing.assert_allclose(d["X_d_mm"], ss.X_d_m * 1e3)
+    np.testing.assert_allclose(d["X_d_mm"], ss.values["X_d"] * 1e3)
     r = sweep(params_d, [10.0], [0.5e-3])
-    np.testing.assert_allclose(r.X_d[0, 0], ss.X_d_m, rtol=1e-5)
+    np.testing.assert_allclose(r.outputs["X_d"][0, 0], ss.values["X_d"], rtol=1e-5)
     back = read_sweep(r.to_csv(tmp_path / "s.csv"))
-    np.testing.assert_allclose(back.values["X_d"], r.X_d.ravel(), rtol=1e-9)
+    np.testing.assert_allclose(back.values["X_d"], r.outputs["X_d"].ravel(), rtol=1e-9)
     assert "X_d [mm]" in (tmp_path / "s.csv").read_text()
