@@ -33,7 +33,10 @@ def workers_up(pid: int) -> int:
     everything and named themselves (a Dask worker still importing when Ctrl-C comes prints
     its KeyboardInterrupt: see hydromount.execute)."""
     ps = subprocess.run(["ps", "--ppid", str(pid), "-o", "args="], capture_output=True, text=True)
-    lines = [ln for ln in ps.stdout.splitlines() if "resource_tracker" not in ln]
+    # a spawned process still importing shows as 'python -c ... spawn_main(...)' (whose path
+    # may hold 'hydromount', as CI's venv does) until it names itself 'dask worker'
+    lines = [ln for ln in ps.stdout.splitlines()
+             if "resource_tracker" not in ln and "spawn_main" not in ln]  # fmt: skip
     return sum("dask worker" in ln or "hydromount" in ln for ln in lines)
 
 
