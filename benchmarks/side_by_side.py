@@ -2,14 +2,16 @@
 
 For a refactor that must not change speed: each round runs, for each checkout in turn, a child
 process that imports that checkout, compiles (untimed, its own numba cache) and then times the
-50 × 10 map (1–50 Hz × 0.1–1.0 mm, one thread) of each built-in set asked for, ``--repeat``
-times, keeping the least.  The rounds alternate the checkouts, so a slow minute of this shared
-machine hits both.  Timed is the process's CPU time (``time.process_time``: the map runs on one
-thread, so this is its compute, and another job's load on the machine does not count), and the
-wall time beside it.  Prints the median over the rounds per set and checkout and the ratio
-(this checkout / the other).
+50 × 10 map (1–50 Hz × 0.1–1.0 mm, on ``--threads``, default one) of each built-in set asked
+for, ``--repeat`` times, keeping the least.  The rounds alternate the checkouts, so a slow
+minute of this shared machine hits both.  Timed is the process's CPU time
+(``time.process_time``; with one thread, the map's compute), and the wall time beside it.  On a
+2-core machine shared with other jobs neither is a measure (the same code on both sides has
+differed by 1.7×): run it on an otherwise idle machine.  Prints the median over the rounds per
+set and checkout and the ratio (this checkout / the other).
 
-Usage: ``python benchmarks/side_by_side.py OTHER_CHECKOUT [--rounds N] [--sets A,B]``.
+Usage: ``python benchmarks/side_by_side.py OTHER_CHECKOUT [--rounds N] [--sets A,B]
+[--threads T]``.
 """
 
 from __future__ import annotations
@@ -37,20 +39,20 @@ out = {{}}
 warnings.simplefilter("ignore")
 for name in {sets!r}:
     p = builtin_params(name)
-    sweep(p, F[:3], X[:2], threads=1)  # compile (or load the cache)
+    sweep(p, F[:3], X[:2], threads={threads})  # compile (or load the cache)
     best = (float("inf"), float("inf"))
     for _ in range({repeat}):
         c0, t0 = time.process_time(), time.perf_counter()
-        sweep(p, F, X, threads=1)
+        sweep(p, F, X, threads={threads})
         best = min(best, (time.process_time() - c0, time.perf_counter() - t0))
     out[name] = best
 print(json.dumps(out))
 """
 
 
-def _run(root: Path, sets, cache: Path, repeat: int) -> dict[str, list[float]]:
+def _run(root: Path, sets, cache: Path, repeat: int, threads: int) -> dict[str, list[float]]:
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(root)}
-    code = _CHILD.format(root=str(root), sets=tuple(sets), repeat=repeat)
+    code = _CHILD.format(root=str(root), sets=tuple(sets), repeat=repeat, threads=threads)
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                          check=True, cwd=root)  # fmt: skip
     return json.loads(res.stdout.strip().splitlines()[-1])
@@ -61,6 +63,7 @@ def main() -> None:
     ap.add_argument("other", type=Path, help="the other checkout (e.g. a git worktree)")
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--repeat", type=int, default=3, help="maps per child (the least counts)")
+    ap.add_argument("--threads", type=int, default=1, help="the sweep's threads (default 1)")
     ap.add_argument("--sets", default=",".join(SETS))
     args = ap.parse_args()
     sets = args.sets.split(",")
@@ -70,7 +73,7 @@ def main() -> None:
         for r in range(args.rounds):
             order = list(roots) if r % 2 == 0 else list(reversed(roots))
             for label in order:
-                got = _run(roots[label], sets, Path(tmp) / label, args.repeat)
+                got = _run(roots[label], sets, Path(tmp) / label, args.repeat, args.threads)
                 for s in sets:
                     times[label][s].append(got[s])
             print(f"round {r + 1}/{args.rounds} done", file=sys.stderr)

@@ -3,7 +3,7 @@
 The paper's model (Eq. 26) gives the upper chamber a fixed amount of trapped air V̄_air that only
 acts below p_atm (Eq. 26b), and lets p1 fall to nearly zero absolute.  Section 5.4 of the paper
 names what is missing: gas released from the liquid at low pressure, absorbed again at high
-pressure, and the vapour pressure as a floor.  ``../shared/DESIGN.md`` ("Model extensions")
+pressure, and the vapour pressure as a floor.  docs/gas-release.md
 fixes the model implemented here.  With n the free air as its volume at p_atm (normal volume):
 
     V1 = V_wall(p1) + V̄_air − p_atm n / p1           the consistent chamber law, solved for p1
@@ -80,7 +80,7 @@ def wall_onset(exponents: Sequence[float], coefficients_kpa: Sequence[float]) ->
     """V0, the volume where the rising branch of the wall law crosses p_atm [m^3].
 
     Eq. (15) (−6.4 V + 29.2 V^(7/6), kPa and cc) dips below zero gauge for V < (6.4/29.2)^6 =
-    1.1e-4 cc; V_wall jumps from 0 to V0 at p_atm (negligible, DESIGN.md).  A law that is
+    1.1e-4 cc; V_wall jumps from 0 to V0 at p_atm (negligible, docs/gas-release.md).  A law that is
     positive from V = 0 on has V0 = 0.
 
     Examples
@@ -207,7 +207,7 @@ def gas_chamber_pressure(
 
     Notes
     -----
-    V1 = V_wall(p1) + V̄_air − p_atm n / p1 (DESIGN.md "Model extensions"); for n = V̄_air and
+    V1 = V_wall(p1) + V̄_air − p_atm n / p1 (docs/gas-release.md); for n = V̄_air and
     V1 < 0 this is Eq. (26b), p1 = p_atm V̄_air / (V̄_air + |V1|).
 
     Examples
@@ -270,7 +270,7 @@ def static_upper_volume(
     coefficients_kpa: Sequence[float],
     p_atm_pa: float,
 ) -> float:
-    """V̄1 of the static state: V_wall(p̄) + V̄_air (1 − p_atm / p̄) [m^3] (DESIGN.md)."""
+    """V̄1 of the static state: V_wall(p̄) + V̄_air (1 − p_atm / p̄) [m^3] (docs/gas-release.md)."""
     wall = float(wall_volume(p_bar_pa, exponents, coefficients_kpa, p_atm_pa))
     return wall + air_m3 * (1.0 - p_atm_pa / p_bar_pa)
 

@@ -538,6 +538,19 @@ class MountParams:
         return d
 
     # ---- dotted paths: the names that `fit dynamic --free` and `sweep --uncertainty` use
+    def __repr__(self) -> str:
+        from ._frames import short_repr
+
+        return short_repr(
+            self,
+            name=self.name,
+            paths=len(self.track),
+            sections=tuple(path for path, _values in self.sections)
+            + (("upper_chamber.gas",) if self.upper_chamber.gas is not None else ()),
+            preload_N=self.operating.preload_N,
+            file=self.file,
+        )
+
     def section(self, path: str) -> Any:
         """A component's own section by its dotted path (``"decoupler"``,
         ``"upper_chamber.gas"``), or None if the set has none."""

@@ -1,4 +1,4 @@
-"""The decoupler: a plate between the chambers, in parallel with the track (DESIGN.md).
+"""The decoupler: a plate between the chambers, in parallel with the track (docs/decoupler.md).
 
 States x_d (up positive, toward chamber #1) and v_d = ẋ_d.  With dz(x) = x − δ for x > δ,
 x + δ for x < −δ, else 0:
@@ -22,7 +22,7 @@ from .spec import SIG_HEAD, Component, Output, Slot, State
 __all__ = ["COMPONENT", "PARAMS", "Decoupler", "decoupler_rows", "decoupler_volumes",
            "stop_travel"]  # fmt: skip
 
-#: The ``[decoupler]`` section of a parameter file (DESIGN.md, "Model extensions").
+#: The ``[decoupler]`` section of a parameter file (docs/decoupler.md).
 PARAMS = ParamSection(
     path="decoupler",
     class_name="Decoupler",

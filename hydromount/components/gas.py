@@ -1,4 +1,4 @@
-"""The gas in the upper chamber: released and absorbed air, the vapour floor (DESIGN.md).
+"""The gas in the upper chamber: released and absorbed air, the vapour floor (docs/gas-release.md).
 
 State dn = n − V̄_air, the free air (as its volume at p_atm) above its static amount, so that the
 static state is dn = 0 like every other state.  The chamber law of the base model is replaced by
@@ -28,7 +28,7 @@ from .spec import C_AIR, C_PATM, SIG_HEAD, Component, Output, Slot, State
 
 __all__ = ["COMPONENT", "PARAMS", "GasParams", "gas_law", "gas_pressure", "gas_rows"]
 
-#: The ``[upper_chamber.gas]`` section of a parameter file (DESIGN.md, "Model extensions");
+#: The ``[upper_chamber.gas]`` section of a parameter file (docs/gas-release.md);
 #: ``upper_chamber.trapped_air_cc`` (V̄_air) is the free air of the static state.
 PARAMS = ParamSection(
     path="upper_chamber.gas",

@@ -25,7 +25,8 @@ from .units import to_si
 
 __all__ = ["SweepData", "read_sweep", "sweep_columns", "write_sweep"]
 
-#: The base model's columns: (name, unit written, quantity), in the order of DESIGN.md.
+#: The base model's columns: (name, unit written, quantity), in the order of docs/formats.md
+#: ("sweep").
 _BASE_COLUMNS = (
     ("frequency", "Hz", "frequency"),
     ("amplitude", "mm", "length"),

@@ -37,7 +37,7 @@ def signal_columns() -> dict[str, tuple[str, str]]:
     """Every optional signal: name -> (quantity for unit conversion, unit written).
 
     The base model's, then each component's declared cycle outputs in the components' order
-    (the decoupler's ``x_d``, the gas model's ``gas``: DESIGN.md, "Model extensions").
+    (the decoupler's ``x_d``, the gas model's ``gas``: docs/formats.md, "timehistory").
     """
     from ..components import components
 

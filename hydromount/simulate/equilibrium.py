@@ -9,7 +9,7 @@ The paper (Eq. 18) drops V̄1 ("V̄1 + V̄2 ≈ V̄2 since C1 ≪ C2"), solves f
 Eq. (16) and V̄1 from Eq. (15): ``method="paper"``.  ``method="exact"`` keeps V̄1 in the balance
 (one equation in V̄2 with V̄1 = V1(p2(V̄2))).  An ``[equilibrium]`` section of the parameter file
 overrides the computed values.  With ``[upper_chamber.gas]`` the free air V̄_air is compressed
-at p̄ too: V̄1 = V_wall(p̄) + V̄_air (1 − p_atm/p̄) (DESIGN.md, :mod:`hydromount.laws_gas`).
+at p̄ too: V̄1 = V_wall(p̄) + V̄_air (1 − p_atm/p̄) (docs/gas-release.md, :mod:`hydromount.laws_gas`).
 """
 
 from __future__ import annotations

@@ -121,8 +121,12 @@ class SweepResult:
         meta["vapour_pressure"] = f"{self.vapour_pressure_pa / 1e3:g} kPa"
         meta["cavitation"] = f"{int(self.cavitation.sum())} of {self.cavitation.size} points"
         meta.update(self.metadata)
-        extra = [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
-        return write_sweep(path, self.values, meta, extra, status=list(self.status.ravel()))
+        return write_sweep(path, self.values, meta, self._extra_columns(),
+                           status=list(self.status.ravel()))  # fmt: skip
+
+    def _extra_columns(self) -> list:
+        """The CSV's columns after the sweep columns: (name, unit, SI → unit, values)."""
+        return [("cavitation", "-", 1.0, self.cavitation.ravel())]  # 1: p1 ≤ p_v
 
     def __repr__(self) -> str:
         from .._frames import short_repr
@@ -136,13 +140,17 @@ class SweepResult:
         )
 
     def to_pandas(self):
-        """One row per point, the ``sweep`` CSV's columns (``K [N/mm]``, ``phi_K [deg]``, ...)."""
+        """One row per point, the ``sweep`` CSV's columns in its order and units (``K [N/mm]``,
+        ``phi_K [deg]``, …, ``cavitation [-]``, ``status``)."""
         from .._frames import frame
         from ..datasets.sweepfile import sweep_columns
 
         values = self.values
-        cols = sweep_columns()
-        return frame({f"{n} [{u}]": values[n] * s for n, u, _q, s in cols if n in values})
+        cols = {f"{n} [{u}]": values[n] * s for n, u, _q, s in sweep_columns() if n in values}
+        for name, unit, scale, v in self._extra_columns():
+            cols[f"{name} [{unit}]"] = np.asarray(v, float) * scale
+        cols["status"] = [str(v) for v in self.status.ravel()]
+        return frame(cols)
 
     def to_dict(self) -> dict:
         """Summary numbers for ``--json``."""

@@ -147,3 +147,30 @@ def test_a_failed_variants_rows_carry_the_grid_as_an_ok_variants_do(monkeypatch)
     assert_allclose(bad.columns["amplitude [mm]"], [0.2, 0.5, 1.0] * 2, rtol=1e-15)
     assert np.isnan(bad.columns["K [N/mm]"]).all()
     assert bad.status == [bad.error] * 6
+
+
+@pytest.mark.parametrize(
+    ("coefficients_kPa", "is_refused"),
+    [
+        # p − p_atm = c1 V + c2 V², V in cc, at the top of 0..7 cc: (gauge, slope)
+        ((10.0, -1.0), True),  # 21 kPa, falling (−4 kPa/cc): one half of the condition fails
+        ((-10.0, 1.0), True),  # −21 kPa, rising (+4 kPa/cc): the other half fails
+        ((10.0, 1.0), False),  # 119 kPa, rising (+24 kPa/cc): a chamber that fills
+    ],
+)
+def test_a_chamber_law_must_be_positive_and_rising_at_the_top(coefficients_kPa, is_refused):
+    """The compound check of plausibility._check_law: both p − p_atm > 0 and dp/dV > 0 at the
+    top of the fitted range; either failing alone refuses the file, naming the key."""
+    from hydromount.params import MountParams
+
+    d = builtin_params("kim-singh-1993-N").to_dict()
+    d["upper_chamber"].update(exponents=[1.0, 2.0], coefficients_kPa=list(coefficients_kPa),
+                              volume_range_cc=[0.0, 7.0])  # fmt: skip
+    d["upper_chamber"].pop("stderr_kPa", None)
+    d["upper_chamber"].pop("covariance_kPa2", None)
+    if is_refused:
+        with pytest.raises(InputError, match="a chamber's pressure rises as it fills") as info:
+            MountParams.from_dict(d)
+        assert info.value.key == "upper_chamber.coefficients_kPa"
+    else:
+        assert MountParams.from_dict(d).upper_chamber.coefficients_kPa == coefficients_kPa

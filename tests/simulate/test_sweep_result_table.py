@@ -156,14 +156,17 @@ def test_csv_in_its_units_with_status_cavitation_and_metadata(tmp_path):
 
 
 def test_to_pandas_columns_are_the_csv_units():
-    """to_pandas: the CSV's columns with the same SI → unit scales (φ_K in degrees, K in N/mm)."""
+    """to_pandas: the CSV's columns, all of them in its order (cavitation and status last, as
+    the CSV has them), with the same SI → unit scales (φ_K in degrees, K in N/mm)."""
     pytest.importorskip("pandas")
     r = _result(outputs={"X_d": np.full((3, 2), 2e-4)})
     df = r.to_pandas()
     assert list(df.columns) == ["frequency [Hz]", "amplitude [mm]", "K [N/mm]", "phi_K [deg]",
                                 "F_T0 [N]", "Q_i1 [cm^2]", "phi_qi1 [deg]", "Q_i2 [cm^2]",
                                 "phi_qi2 [deg]", "p1_min [kPa]", "p1_max [kPa]",
-                                "X_d [mm]"]  # fmt: skip
+                                "X_d [mm]", "cavitation [-]", "status"]  # fmt: skip
+    assert df["status"].tolist() == [str(v) for v in r.status.ravel()]
+    assert df["cavitation [-]"].tolist() == r.cavitation.ravel().astype(float).tolist()
     np.testing.assert_allclose(df["K [N/mm]"], r.K.ravel() / 1e3, rtol=1e-12)
     np.testing.assert_allclose(df["phi_K [deg]"], np.degrees(r.phi_K.ravel()), rtol=1e-12)
     np.testing.assert_allclose(df["amplitude [mm]"], [0.5, 2.0] * 3, rtol=1e-12)
