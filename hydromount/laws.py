@@ -14,7 +14,10 @@ The inertia-track laws are written in one general form,
 
 which holds the three laws the identification can fit: the paper's orifice law Δp = k q|q|
 (Table 1; a = 0, n = 2), the power law Δp = k |q|^n sign(q) (a = 0) and the linear-quadratic law
-Δp = a q + k q|q| (n = 2).  Coefficients in SI: a [Pa s/m^3], k [Pa (s/m^3)^n].
+Δp = a q + k q|q| (n = 2).  Coefficients in SI: a [Pa s/m^3], k [Pa (s/m^3)^n].  The law itself
+is written once, in the track component (:func:`hydromount.components.track.path_drop`, on
+arrays :data:`hydromount.components.track.pressure_drop`); here are its unit conversions and
+discharge coefficient (Eq. 17).
 """
 
 from __future__ import annotations
@@ -42,8 +45,6 @@ __all__ = [
     "k_from_discharge_coefficient",
     "k_kpa_lpm_to_si",
     "k_si_to_kpa_lpm",
-    "track_pressure_drop",
-    "track_pressure_drop_slope",
     "trapped_air_pressure",
     "upper_chamber_pressure",
 ]
@@ -224,34 +225,6 @@ def upper_chamber_pressure(
     positive = np.maximum(v, 0.0)
     law = p_atm_pa + chamber_pressure(positive, exponents, coefficients_kpa)
     return np.where(v > 0, law, trapped_air_pressure(np.minimum(v, 0.0), p_atm_pa, air_m3))
-
-
-def track_pressure_drop(q_m3_s: ArrayLike, a: float, k: float, n: float = 2.0) -> NDArray:
-    """Pressure drop of one inertia-track path, Δp = a q + k sign(q)|q|^n [Pa].
-
-    Parameters
-    ----------
-    q_m3_s : array_like
-        Volume flow rate, positive from chamber #2 to #1 [m^3/s].
-    a : float
-        Linear (laminar) coefficient [Pa s/m^3].
-    k : float
-        Orifice coefficient [Pa (s/m^3)^n]; Table 1 gives k for n = 2 in kPa/lpm².
-    n : float, optional
-        Exponent of the orifice term, default 2 (the paper's law) [-].
-
-    Notes
-    -----
-    Eqs. (19)–(20) write the resistive drop as Δp_f q/|q| with Δp_f = k q² (Table 1).
-    """
-    q = np.asarray(q_m3_s, dtype=float)
-    return a * q + k * np.sign(q) * np.abs(q) ** n
-
-
-def track_pressure_drop_slope(q_m3_s: ArrayLike, a: float, k: float, n: float = 2.0) -> NDArray:
-    """d(Δp)/dq of :func:`track_pressure_drop` [Pa s/m^3]."""
-    q = np.asarray(q_m3_s, dtype=float)
-    return a + k * n * np.abs(q) ** (n - 1.0)
 
 
 def k_kpa_lpm_to_si(k_kpa_lpm: float, n: float = 2.0) -> float:

@@ -24,6 +24,7 @@ from ._tables import Section, drop_none, listify
 from .components import sections as component_sections
 from .components.gas import PARAMS as GAS_SECTION
 from .components.gas import GasParams
+from .components.track import pressure_drop as track_pressure_drop
 from .errors import InputError
 
 __all__ = [
@@ -271,8 +272,8 @@ class TrackPath:
         return a, laws.k_kpa_lpm_to_si(self.k_kPa_per_lpm2, 2.0), 2.0
 
     def pressure_drop(self, q_m3_s: ArrayLike) -> NDArray[np.float64]:
-        """Steady-flow pressure drop Δp_f(q) [Pa] (Table 1)."""
-        return laws.track_pressure_drop(q_m3_s, *self.law_si())
+        """Steady-flow pressure drop Δp_f(q) [Pa] (Table 1; the track component's law)."""
+        return track_pressure_drop(q_m3_s, *self.law_si())[0]
 
 
 @dataclass(frozen=True)

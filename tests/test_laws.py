@@ -5,6 +5,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from hydromount import laws
+from hydromount.components.track import pressure_drop
 
 TABLE_1 = [  # code, k [kPa/lpm^2], C_du as printed (Table 1, A_i = 0.2726 cm^2, rho = 1059)
     ("A2", 2.064, 0.310),
@@ -62,5 +63,5 @@ def test_trapped_air_branch_is_continuous_at_zero():
 
 def test_track_law_general_form():
     q = np.array([-2e-4, 0.0, 3e-4])
-    assert_allclose(laws.track_pressure_drop(q, 0.0, 5.0), 5.0 * q * np.abs(q), rtol=1e-15)
-    assert_allclose(laws.track_pressure_drop(q, 7.0, 0.0), 7.0 * q, rtol=1e-15)
+    assert_allclose(pressure_drop(q, 0.0, 5.0, 2.0)[0], 5.0 * q * np.abs(q), rtol=1e-15)
+    assert_allclose(pressure_drop(q, 7.0, 0.0, 2.0)[0], 7.0 * q, rtol=1e-15)

@@ -11,6 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from hydromount import laws
+from hydromount.components.track import pressure_drop
 
 UPPER = ([1.0, 7 / 6], [-6.4, 29.2])  # Eq. (15), kPa and cc
 LOWER = ([2.5, 6, 6.5], [5.26e-3, -8.9e-8, 1.41e-8])  # Eq. (16)
@@ -96,16 +97,14 @@ def test_track_law_is_odd_and_its_slope_is_its_derivative(a, k, n):
     """Δp(−q) = −Δp(q) (reverse flows), the analytic value, and d(Δp)/dq by central
     differences on both signs of q (h = 1e-9 m^3/s: error ~1e-8 relative; 1e-6 allowed)."""
     q = RNG.uniform(1e-5, 4e-4, 9)
-    dp = laws.track_pressure_drop(q, a, k, n)
+    dp = _drop(q, a, k, n)
     assert_allclose(dp, a * q + k * q**n, rtol=1e-14)
-    assert_allclose(laws.track_pressure_drop(-q, a, k, n), -dp, rtol=1e-15)
+    assert_allclose(_drop(-q, a, k, n), -dp, rtol=1e-15)
     h = 1e-9
     for s in (q, -q):
-        numeric = (
-            laws.track_pressure_drop(s + h, a, k, n) - laws.track_pressure_drop(s - h, a, k, n)
-        ) / (2 * h)
-        assert_allclose(laws.track_pressure_drop_slope(s, a, k, n), numeric, rtol=1e-6)
-    assert_allclose(laws.track_pressure_drop_slope(0.0, a, k, n), a, rtol=0, atol=1e-9 * (a + 1))
+        numeric = (_drop(s + h, a, k, n) - _drop(s - h, a, k, n)) / (2 * h)
+        assert_allclose(_slope(s, a, k, n), numeric, rtol=1e-6)
+    assert_allclose(_slope(0.0, a, k, n), a, rtol=0, atol=1e-9 * (a + 1))
 
 
 def test_orifice_coefficient_units():
@@ -125,5 +124,15 @@ def test_inertance_eq21():
 def test_default_exponent_is_the_papers_orifice_law():
     """n defaults to 2 (Table 1's Δp = k q|q|) in the law and in its slope, 2 k |q|."""
     q = np.array([-3e-4, 1e-4, 2e-4])
-    assert_allclose(laws.track_pressure_drop(q, 0.0, 4e11), 4e11 * q * np.abs(q), rtol=1e-15)
-    assert_allclose(laws.track_pressure_drop_slope(q, 0.0, 4e11), 8e11 * np.abs(q), rtol=1e-15)
+    assert_allclose(_drop(q, 0.0, 4e11), 4e11 * q * np.abs(q), rtol=1e-15)
+    assert_allclose(_slope(q, 0.0, 4e11), 8e11 * np.abs(q), rtol=1e-15)
+
+
+def _drop(q, a, k, n=2.0):
+    """The track component's law on arrays: Δp (the kernel's path_drop, the same source)."""
+    return pressure_drop(q, a, k, n)[0]
+
+
+def _slope(q, a, k, n=2.0):
+    """Its slope dΔp/dq."""
+    return pressure_drop(q, a, k, n)[1]

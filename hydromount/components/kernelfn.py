@@ -11,16 +11,20 @@ of them.
 
 from __future__ import annotations
 
+import functools
 import importlib.util
 import inspect
 import types
 from pathlib import Path
+
+import numpy as np
 
 __all__ = [
     "HAVE_NUMBA",
     "NUMBA_ERROR",
     "generation",
     "kernel_function",
+    "numpy_form",
     "registered",
     "source_files",
 ]
@@ -60,3 +64,24 @@ def registered() -> dict[str, types.FunctionType]:
 def source_files() -> list[Path]:
     """The files that define a registered kernel function, sorted."""
     return sorted({Path(inspect.getsourcefile(fn)).resolve() for fn in _REGISTRY.values()})
+
+
+def numpy_form(fn, outputs: int = 1):
+    """The numpy form of a scalar kernel function: the same source, element by element.
+
+    The law is written once, as the kernel function that numba compiles into the model; this
+    gives it to the equilibrium, the fits and the plots on arrays, with numpy's broadcasting of
+    the arguments.  A function returning a tuple gives one array per element of the tuple
+    (``outputs`` of them).  It runs the interpreted function per element (about a microsecond
+    each): for data, not for inner loops.
+    """
+    vec = np.vectorize(fn, otypes=[float] * outputs)
+
+    @functools.wraps(fn)
+    def form(*args):
+        out = vec(*(np.asarray(a, dtype=float) for a in args))
+        if outputs == 1:
+            return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
+        return tuple(o[()] if o.ndim == 0 else o for o in out)
+
+    return form

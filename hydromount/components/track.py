@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .kernelfn import kernel_function
+from .kernelfn import kernel_function, numpy_form
 from .spec import SIG_HEAD, Component, Slot, State
 
-__all__ = ["COMPONENT", "path_drop", "track_rows"]
+__all__ = ["COMPONENT", "path_drop", "pressure_drop", "track_rows"]
 
 #: Numbers per path in the section.
 _PER_PATH = 4
@@ -31,6 +31,11 @@ def path_drop(q, a, k, n):
     pw = aq**n
     drop = a * q + (k * pw if q >= 0.0 else -k * pw)
     return drop, a + k * n * aq ** (n - 1.0)
+
+
+#: Δp and dΔp/dq of :func:`path_drop` on arrays (q broadcast against a, k, n) [Pa, Pa s/m^3]:
+#: the law as the simulator has it, for the fits, the synthetic bench data and the plots.
+pressure_drop = numpy_form(path_drop, outputs=2)
 
 
 @kernel_function

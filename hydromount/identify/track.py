@@ -1,7 +1,7 @@
 """Inertia-track resistance: fit Δp–q laws to steady-flow tests and C_du by Eq. (17).
 
 One fit per channel and path (Table 1) over all the files given for it.  Three laws, all of the
-form Δp = a q + k sign(q)|q|^n of :func:`hydromount.laws.track_pressure_drop`:
+form Δp = a q + k sign(q)|q|^n of :func:`hydromount.components.track.path_drop`:
 
 ``quadratic`` (default, Table 1)
     Δp = k q|q|, ordinary least squares through the origin, so that any OLS on the same data

@@ -2,6 +2,7 @@
 tests that check the simulator against them."""
 
 import numpy as np
+from reference_laws import track_drop
 
 from hydromount import laws
 
@@ -27,7 +28,7 @@ def laws_rhs(p, eq, f_hz, y, x, xd):
     loss = 0.0
     for j, path in enumerate(p.track):
         inert = laws.inertance(p.fluid.density_kg_m3, path.length_cm * 1e-2, path.area_cm2 * 1e-4)
-        drop = laws.track_pressure_drop(y[1 + j], *path.law_si())
+        drop = track_drop(y[1 + j], *path.law_si())
         f[1 + j] = (p2 - p1 - drop) / inert  # Eqs. (19)-(21)
         loss = loss + y[1 + j] * drop
     F = k_r * x + b_r * xd + a_p * (eq.p_pa - p1)  # Eq. (14)

@@ -12,6 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 from numpy.testing import assert_allclose
+from reference_laws import track_drop_slope
 
 from hydromount import laws
 from hydromount.params import Rubber
@@ -35,7 +36,7 @@ def _closed_form(p, eq, f):
     a_p = p.rubber.piston_area_m2
     s = 2j * np.pi * np.asarray(f, float)
     imp = [laws.inertance(p.fluid.density_kg_m3, t.length_cm * 1e-2, t.area_cm2 * 1e-4) * s
-           + laws.track_pressure_drop_slope(0.0, *t.law_si()) for t in p.track]  # fmt: skip
+           + track_drop_slope(0.0, *t.law_si()) for t in p.track]  # fmt: skip
     Z = 1.0 / sum(1.0 / z for z in imp)
     V = a_p * s1 / (s * Z + s1 + s2)  # per unit x
     P = a_p * s1 - (s1 + s2) * V

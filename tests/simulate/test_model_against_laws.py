@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from laws_reference import laws_rhs
 from numpy.testing import assert_allclose, assert_array_equal
+from reference_laws import track_drop
 
 from hydromount import laws
 from hydromount.components.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B
@@ -248,7 +249,7 @@ def test_track_drops_follow_each_paths_own_law(mixed):
     out = track_drops(qq, s)
     assert out.shape == (2, 2, 3)
     for j, path in enumerate(mixed.track):
-        assert_allclose(out[j], laws.track_pressure_drop(qq[j], *path.law_si()), rtol=1e-12,
+        assert_allclose(out[j], track_drop(qq[j], *path.law_si()), rtol=1e-12,
                         atol=1e-12)  # fmt: skip
 
 
@@ -309,6 +310,6 @@ def test_track_drops_of_integer_flows_are_not_truncated(params_n):
     q = np.array([[0, 1, -2], [1, 1, 3]])
     out = track_drops(q, s)
     for j, path in enumerate(paths):
-        assert_allclose(out[j], laws.track_pressure_drop(q[j].astype(float), *path.law_si()),
+        assert_allclose(out[j], track_drop(q[j].astype(float), *path.law_si()),
                         rtol=1e-12)  # fmt: skip
     assert out.dtype == float

@@ -19,6 +19,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from reference_laws import track_drop
 from scipy.integrate import cumulative_trapezoid, solve_ivp
 
 from hydromount import laws
@@ -105,7 +106,7 @@ def test_flows_obey_the_track_and_continuity_laws(cycle):
     rho = p.fluid.density_kg_m3
     for path, q in zip(p.track, flows, strict=True):
         a, k, n = path.law_si()
-        drive = ss.p2 - ss.p1 - laws.track_pressure_drop(q, a, k, n)
+        drive = ss.p2 - ss.p1 - track_drop(q, a, k, n)
         dq = cumulative_trapezoid(drive, ss.t, initial=0.0) / path.inertance(rho)
         np.testing.assert_allclose(q - q[0], dq, rtol=0, atol=3e-4 * np.ptp(q))
 
@@ -151,7 +152,7 @@ def _laws_rhs(p, eq, f, X):
             v1, up.exponents, up.coefficients_kPa, p_atm, up.trapped_air_m3
         )
         p2 = p_atm + laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa)
-        drops = np.array([laws.track_pressure_drop(qj, *c) for qj, c in zip(q, coef, strict=True)])
+        drops = np.array([track_drop(qj, *c) for qj, c in zip(q, coef, strict=True)])
         return np.concatenate([[-q.sum()], (p2 - p1 - drops) / inert])
 
     return fun

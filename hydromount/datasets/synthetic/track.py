@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import laws
+from ...components.track import pressure_drop
 from ..atomic import atomic_write
 from ..units import to_si
 
@@ -80,7 +81,7 @@ class TrackReadings:
 
     def true_drop_pa(self, q_m3_s: np.ndarray) -> np.ndarray:
         """The true law Δp(q) [Pa]."""
-        return laws.track_pressure_drop(q_m3_s, *_law_si(self.law, self.truth))
+        return pressure_drop(q_m3_s, *_law_si(self.law, self.truth))[0]
 
 
 def _law_si(law: str, truth: Mapping[str, float]) -> tuple[float, float, float]:
