@@ -254,6 +254,7 @@ class CsvCells:
         else:
             kwargs = {"dtype": {j: str for j in indices}, "na_filter": False}
         indices = sorted({*indices, *text})
+        kwargs.update(_exact_floats(pd))
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # pandas' own notes; every row is checked here
             return pd.read_csv(
@@ -270,6 +271,13 @@ class CsvCells:
                 encoding="utf-8",
                 **kwargs,
             )
+
+
+def _exact_floats(pd) -> dict:
+    """pandas 2's default float parser may miss the nearest double by an ulp (a 17-digit time
+    of 5e5 s, a 16-digit score): ``round_trip`` reads what Python's ``float()`` reads.  pandas
+    3 reads so by default and deprecates the argument."""
+    return {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
 
 
 _SPECIAL = np.zeros(256, dtype=bool)

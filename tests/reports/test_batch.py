@@ -4,6 +4,7 @@ import csv
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 from report_checks import check_self_contained, read_scores
@@ -188,6 +189,14 @@ def test_report_writes_the_score_tables_as_workbooks(manifest, tmp_path, capsys)
     # scores-all.csv (every digit): a workbook keeps 16 significant digits (openpyxl writes
     # "%.16g"; Excel itself keeps 15), so its numbers are the CSV's to 1e-15 relative
     book = pd.read_excel(out / "scores-all.xlsx")
-    pd.testing.assert_frame_equal(
-        book, pd.read_csv(out / "scores-all.csv"), check_exact=False, rtol=1e-15, atol=0
-    )
+    # read as the package's own reader reads a CSV (pandas 2's default parser may miss the
+    # nearest double by an ulp; datasets._cells._exact_floats)
+    from hydromount.datasets._cells import _exact_floats
+
+    csv = pd.read_csv(out / "scores-all.csv", **_exact_floats(pd))
+    assert list(book.columns) == list(csv.columns)
+    for col in csv.columns:
+        if pd.api.types.is_numeric_dtype(csv[col]):
+            np.testing.assert_allclose(book[col], csv[col], rtol=1e-15, atol=0, err_msg=col)
+        else:
+            assert book[col].tolist() == csv[col].tolist(), col
