@@ -403,20 +403,6 @@ class EquilibriumOverride:
 
 
 # --------------------------------------------------------------------------- the whole set
-_SECTIONS = (
-    "schema",
-    "name",
-    "fluid",
-    "upper_chamber",
-    "lower_chamber",
-    "track",
-    "rubber",
-    "operating",
-    "equilibrium",
-    "provenance",
-)  # and the components' own top-level sections (``MountParams.sections``)
-
-
 def _top_sections():
     """The top-level parameter sections the components declare (``[decoupler]``, …)."""
     return [sec for sec in component_sections() if "." not in sec.path]

@@ -163,11 +163,10 @@ class Layout:
         return out
 
 
-def layout(params, system=None) -> Layout:
+def layout(params) -> Layout:
     """The layout of the model a parameter set asks for (components in their fixed order).
 
-    ``system`` (a :class:`~.model.System`) is not needed: the slots do not depend on the
-    numbers (:func:`pack_constants` writes those).
+    The slots do not depend on the numbers (:func:`pack_constants` writes those).
     """
     chosen = [comp for comp in components() if comp.active(params)]
     states: list[State] = []

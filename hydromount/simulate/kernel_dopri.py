@@ -163,6 +163,7 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
             M = MC
         L = y0.shape[0]
         S, NH, NL, NQ, ND, NSENS, NZ = cycle_sizes(ic, M, want_jac)
+        HT = ic[IC_HTAB]  # where the harmonic signals' slots start in ic
         BS = ND + NQ  # where the sensitivities start
         n_ctrl = 1 + 2 * M
         G = grid.shape[1]
@@ -315,12 +316,12 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
                         s_m = s_next
                     base = ND + 1 + 2 * M
                     for i in range(NH):
-                        h_i = zt[ic[ic[IC_HTAB] + i]]
+                        h_i = zt[ic[HT + i]]
                         k[st, base + 2 * i] = h_i * sn
                         k[st, base + 2 * i + 1] = h_i * cs
                         info[st, _N_INFO_FIXED + i] = abs(h_i)
                         if want_jac:
-                            slot = ic[ic[IC_HTAB] + i]
+                            slot = ic[HT + i]
                             for col in range(S):
                                 phi_ = zt[S + slot * S + col]
                                 k[st, BS + (1 + 2 * M + 2 * i) * S + col] = phi_ * sn

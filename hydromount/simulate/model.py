@@ -205,7 +205,7 @@ def system(
 
 @lru_cache(maxsize=64)
 def _fastest_rate(key: tuple, c_bytes: bytes, ic_bytes: bytes) -> float:
-    """:attr:`System.fastest_rate_1_s` for the tables ``c`` (without k_r, b_r, ω) and ``ic``."""
+    """:attr:`System.fastest_rate_1_s` for the tables ``c`` (k_r, b_r zeroed) and ``ic``."""
     c = np.frombuffer(c_bytes, float).copy()
     ic = np.frombuffer(ic_bytes, np.int64).copy()
     S = int(ic[IC_S])
