@@ -405,7 +405,19 @@ class EquilibriumOverride:
 # --------------------------------------------------------------------------- the whole set
 def _top_sections():
     """The top-level parameter sections the components declare (``[decoupler]``, …)."""
-    return [sec for sec in component_sections() if "." not in sec.path]
+    return [sec for sec in component_sections() if "." not in sec.path and sec.within is None]
+
+
+def _within(raw: Any, table: str, file: str | None) -> tuple[Any, list]:
+    """A base table with the keys of the components' sections written in it taken out
+    (:attr:`~.components.section.ParamSection.within`): (the rest, [(path, values)])."""
+    out = []
+    for sec in component_sections():
+        if sec.within == table:
+            raw, own = sec.split(raw)
+            if own is not None:
+                out.append((sec.path, sec.read(own, file)))
+    return raw, out
 
 
 @dataclass(frozen=True)
@@ -425,7 +437,8 @@ class MountParams:
     equilibrium: EquilibriumOverride = field(default_factory=EquilibriumOverride)
     provenance: Mapping[str, Any] = field(default_factory=dict)
     name: str | None = None
-    #: The components' own top-level sections present in the file, as (path, values) pairs in
+    #: The components' own sections present in the file, as (path, values) pairs: those
+    #: written in a base table first (``rubber.maxwell``), then the top-level ones, each in
     #: the components' order (``[decoupler]``: hydromount.components.decoupler).
     sections: tuple[tuple[str, Any], ...] = ()
     #: The file it was read from, for errors found later (e.g. by the equilibrium).
@@ -472,13 +485,14 @@ class MountParams:
         paths = tuple(
             TrackPath.from_dict(p, file, f"track.paths.{i}") for i, p in enumerate(paths_raw)
         )
-        rubber = Rubber.from_dict(s.raw("rubber"), file)
+        rubber_raw, within = _within(s.raw("rubber"), "rubber", file)
+        rubber = Rubber.from_dict(rubber_raw, file)
         operating = Operating.from_dict(s.raw("operating"), file)
         eq_raw = s.raw("equilibrium", required=False)
         equilibrium = (
             EquilibriumOverride() if eq_raw is None else EquilibriumOverride.from_dict(eq_raw, file)
         )
-        extra = []
+        extra = list(within)
         for sec in _top_sections():
             raw = s.raw(sec.path, required=False)
             if raw is not None:
@@ -519,7 +533,11 @@ class MountParams:
         if not self.equilibrium.is_empty:
             d["equilibrium"] = self.equilibrium.to_dict()
         for path, values in self.sections:
-            d[path] = values.to_dict()
+            sec = values.section
+            if sec.within is None:
+                d[path] = values.to_dict()
+            else:  # (its keys sit in another section's table)
+                d[sec.within].update(values.to_dict())
         if self.provenance:
             d["provenance"] = copy.deepcopy(dict(self.provenance))
         return d
@@ -542,8 +560,9 @@ class MountParams:
         """A component's own section by its dotted path (``"decoupler"``,
         ``"upper_chamber.gas"``), or None if the set has none."""
         head, _, rest = path.partition(".")
-        if not rest:
-            return dict(self.sections).get(path)
+        got = dict(self.sections).get(path)
+        if got is not None or not rest:
+            return got
         node: Any = getattr(self, head, None)
         for part in rest.split("."):
             node = getattr(node, part, None)

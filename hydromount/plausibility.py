@@ -190,9 +190,13 @@ def check_params(params: MountParams, file: str | None = None) -> None:
         if values is None:
             continue
         for f, v in section.implausible(values):
-            shown = f"{v:.6g} {f.unit}".strip()
-            message = f"{f.symbol} = {shown} is not plausible; expected {f.plausible_text()}"
-            raise InputError(f"{message}: {f.why}", **at(f"{section.path}.{f.key}"))
+            items = list(enumerate(v)) if f.is_list else [(None, v)]
+            i, bad = next((i, x) for i, x in items if not f.holds([x] if f.is_list else x))
+            shown = f"{bad:.6g} {f.unit}".strip()
+            what = f.symbol if i is None else f"{f.symbol}[{i}]"
+            message = f"{what} = {shown} is not plausible; expected {f.plausible_text()}"
+            key = f"{section.table}.{f.key}" + ("" if i is None else f".{i}")
+            raise InputError(f"{message}: {f.why}", **at(key))
 
 
 def _check_law(ch: Any, name: str, file: str | None) -> None:

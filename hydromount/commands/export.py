@@ -82,13 +82,13 @@ def _run_fmu(args: argparse.Namespace, params) -> int:
         )
     if Path(args.output).suffix.lower() != ".fmu":
         raise InputError(f"-o {args.output}: an FMU file must end in .fmu")
-    from ..export.fmu import rubber_frequency_warning
+    from ..export.fmu import rubber_branches_note
 
     out = write_fmu(params, args.output, source=args.params)
     _note(f"wrote {out}")
-    frozen = rubber_frequency_warning(params)
-    if frozen:
-        _note(f"warning: {frozen}")
+    rubber = rubber_branches_note(params)
+    if rubber:
+        _note(f"note: {rubber}")
     from .. import __version__
 
     data = {

@@ -70,15 +70,22 @@ def _add_simulate(sub):
     p = _common(
         sub.add_parser(
             "simulate",
-            help="periodic steady state at one frequency and amplitude",
+            help="periodic steady state at one frequency and amplitude, or any drive x(t)",
             description="Simulate the test rig: x = X sin(2π f t) about the static equilibrium; "
             "print the harmonics of F_T, K, phi_K, Q_i1, Q_i2, p1 min/max and convergence; "
-            "write the steady cycle(s) as a timehistory CSV (source: predicted).",
+            "write the steady cycle(s) as a timehistory CSV (source: predicted). With --drive "
+            "DRIVE.csv (a timehistory record, '# excitation: drive', e.g. from 'hydromount "
+            "drive'): the model from its static state driven by the record's x(t) (a cubic "
+            "spline between samples; a rubber table is its Maxwell branches), every "
+            "timehistory column written at the drive's own sample times.",
         )
     )
     p.add_argument("params", metavar="PARAMS", help="parameter file or built-in set name")
-    p.add_argument("--frequency", required=True, metavar="HZ", help="excitation frequency [Hz]")
-    p.add_argument("--amplitude", required=True, metavar="MM", help="stroke amplitude X [mm]")
+    p.add_argument("--frequency", metavar="HZ", help="excitation frequency [Hz]")
+    p.add_argument("--amplitude", metavar="MM", help="stroke amplitude X [mm]")
+    p.add_argument("--drive", metavar="DRIVE.csv",
+                   help="a drive record x(t) (timehistory; any excitation): simulate it instead "
+                   "of a sine")  # fmt: skip
     p.add_argument("-o", "--output", metavar="TIMEHISTORY.csv", help="write the time history")
     p.add_argument("--plot", metavar="FILE.png", help="draw x/F_T, F_T-x, p1, p1-x (Figs. 6, 8)")
     p.add_argument("--cycles", type=int, default=1, help="steady cycles to write (default 1)")
@@ -93,6 +100,15 @@ def _run_simulate(args) -> int:
     from ..datasets.timehistory import write_timehistory
     from ..grid import AMPLITUDE_MM, FREQUENCY_HZ, one_value
     from ..simulate import steady_state
+
+    if args.drive is not None:
+        if args.frequency is not None or args.amplitude is not None:
+            raise InputError("--drive takes x(t) from its file: give it without --frequency "
+                             "and --amplitude")  # fmt: skip
+        return _run_drive(args)
+    if args.frequency is None or args.amplitude is None:
+        raise InputError("simulate needs --frequency and --amplitude (a sine), or --drive "
+                         "DRIVE.csv")  # fmt: skip
 
     f = one_value(args.frequency, "--frequency", FREQUENCY_HZ)
     x_mm = one_value(args.amplitude, "--amplitude", AMPLITUDE_MM)
@@ -114,6 +130,27 @@ def _run_simulate(args) -> int:
         _note(f"wrote {data['plot']}")
     _emit(args, ss.summary(), data)
     return EXIT_OK if ss.converged else EXIT_FAILED
+
+
+def _run_drive(args) -> int:
+    from ..datasets.timehistory import read_timehistory, write_timehistory
+    from ..simulate.drive import simulate_drive
+
+    params = _params(args.params)
+    record = read_timehistory(args.drive)
+    result = simulate_drive(params, record.t, record.x, equilibrium_method=args.method)
+    data = result.to_dict()
+    data["drive"] = str(args.drive)
+    note_steady(args, params, result, data)
+    if args.output:
+        th = result.to_timehistory({"drive": str(args.drive)})
+        data["output"] = str(write_timehistory(args.output, th))
+        _note(f"wrote {data['output']}")
+    if args.plot:
+        data["plot"] = str(result.plot(args.plot))
+        _note(f"wrote {data['plot']}")
+    _emit(args, result.summary(), data)
+    return EXIT_OK
 
 
 @command

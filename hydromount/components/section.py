@@ -60,6 +60,11 @@ class Field:
         The default bounds of a dynamic fit (:data:`FIT_KINDS`).
     doc : str
         What the key is, one line (the values class's docstring, the docs).
+    lo_open : bool
+        Whether ``lo`` itself is excluded.
+    is_list : bool
+        Whether the key holds a non-empty list of numbers (each checked against ``lo`` and
+        the plausible range) rather than one number.
     """
 
     key: str
@@ -73,6 +78,7 @@ class Field:
     fit: str
     doc: str
     lo_open: bool = False
+    is_list: bool = False
 
     def __post_init__(self) -> None:
         if self.fit not in FIT_KINDS:
@@ -82,10 +88,12 @@ class Field:
         lo, hi = self.plausible
         return f"[{lo:g}, {hi:g}] {self.unit}".strip()
 
-    def holds(self, value: float) -> bool:
-        """Whether ``value`` (in the file's unit) lies in the plausible range."""
+    def holds(self, value) -> bool:
+        """Whether ``value`` (in the file's unit; every item of a list) lies in the plausible
+        range."""
         lo, hi = self.plausible
-        return math.isfinite(value) and lo <= value <= hi
+        items = value if self.is_list else (value,)
+        return all(math.isfinite(v) and lo <= v <= hi for v in items)
 
 
 @dataclass(frozen=True)
@@ -104,6 +112,13 @@ class ParamSection:
     module : str
         The module that declares it (the values class is importable from there, so that it
         pickles: a study's workers receive parameter sets).
+    within : str or None
+        The table its keys are written in when that is another section's (the Maxwell
+        branches' keys sit in ``[rubber]``): the section is then present when any of its keys
+        is, and then needs all of them.  None: its own table at ``path``.
+    check : callable(values) -> (str, str) or None, optional
+        What the keys must meet together (e.g. lists of matching lengths): the key and the
+        message of the first violation, or None.
     """
 
     path: str
@@ -111,6 +126,13 @@ class ParamSection:
     title: str
     class_name: str
     module: str
+    within: str | None = None
+    check: Any = None
+
+    @property
+    def table(self) -> str:
+        """The dotted path of the table its keys are written in."""
+        return self.within or self.path
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -139,10 +161,22 @@ class ParamSection:
             Naming the file and the dotted key: missing, unknown, not a finite number, below
             its bound.
         """
-        s = Section(d, self.path if prefix is None else prefix, file)
-        values = {f.key: s.number(f.key, lo=f.lo, lo_open=f.lo_open) for f in self.fields}
+        s = Section(d, self.table if prefix is None else prefix, file)
+        values = {f.key: _read(s, f) for f in self.fields}
         s.done()
-        return self.values(**values)
+        out = self.values(**values)
+        bad = None if self.check is None else self.check(out)
+        if bad is not None:
+            raise s.error(*bad)
+        return out
+
+    def split(self, d: Any) -> tuple[Any, Any]:
+        """A table of :attr:`within` split into its own keys and this section's: (the rest,
+        this section's keys or None when the table has none of them)."""
+        if not isinstance(d, dict) or not any(k in d for k in self.keys):
+            return d, None
+        return ({k: v for k, v in d.items() if k not in self.keys},
+                {k: v for k, v in d.items() if k in self.keys})  # fmt: skip
 
     def implausible(self, values) -> list[tuple[Field, float]]:
         """The keys whose value lies outside its plausible range, with the value."""
@@ -152,7 +186,7 @@ class ParamSection:
     def markdown(self) -> str:
         """The section's key table (docs/formats.md)."""
         lines = [
-            f"| `[{self.path}]` key | symbol | what | plausible | why |",
+            f"| `[{self.table}]` key | symbol | what | plausible | why |",
             "|---|---|---|---|---|",
         ]
         for f in self.fields:
@@ -164,15 +198,31 @@ class ParamSection:
 _CLASSES: dict[tuple[str, str], type] = {}
 
 
+def _read(s: Section, f: Field):
+    """One key's value: a number, or a tuple of numbers for a list, each at least ``lo``."""
+    if not f.is_list:
+        return s.number(f.key, lo=f.lo, lo_open=f.lo_open)
+    values = s.numbers(f.key)
+    for i, v in enumerate(values):
+        if f.lo is not None and (v < f.lo or (f.lo_open and v == f.lo)):
+            rel = ">" if f.lo_open else ">="
+            raise s.error(f.key, f"item {i} is {v:g}: expected {rel} {f.lo:g}")
+    return tuple(values)
+
+
 def _values_class(section: ParamSection) -> type:
     """A frozen dataclass with the section's keys, its SI properties and ``to_dict``."""
 
     def to_dict(self) -> dict:
-        return {f.key: getattr(self, f.key) for f in section.fields}
+        return {f.key: list(v) if f.is_list else v
+                for f in section.fields for v in (getattr(self, f.key),)}  # fmt: skip
 
     def si(f: Field):
-        def get(self) -> float:
-            return getattr(self, f.key) * f.si_factor
+        def get(self):
+            value = getattr(self, f.key)
+            if f.is_list:
+                return tuple(v * f.si_factor for v in value)
+            return value * f.si_factor
 
         get.__doc__ = f"{f.symbol} in SI ({f.doc})."
         return property(get)
@@ -181,13 +231,16 @@ def _values_class(section: ParamSection) -> type:
     for f in section.fields:
         if f.si_name != f.key:
             namespace[f.si_name] = si(f)
-    cls = make_dataclass(section.class_name, [(f.key, float) for f in section.fields],
+    cls = make_dataclass(section.class_name,
+                         [(f.key, tuple if f.is_list else float) for f in section.fields],
                          frozen=True, namespace=namespace)  # fmt: skip
     cls.__doc__ = (
         section.title
         + "\n\nAttributes\n----------\n"
         + "\n".join(
-            f"{f.key} : float\n    {f.symbol}, {f.doc} [{f.unit or '-'}]." for f in section.fields
+            f"{f.key} : {'tuple of float' if f.is_list else 'float'}\n    {f.symbol}, {f.doc} "
+            f"[{f.unit or '-'}]."
+            for f in section.fields
         )
     )
     cls.__module__ = section.module  # pickled by reference: the module's name for the class

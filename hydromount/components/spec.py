@@ -34,6 +34,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 __all__ = [
+    "DOMAINS",
     "Component",
     "Output",
     "Slot",
@@ -61,6 +62,9 @@ SIG_HEAD = len(SIGNALS)
 ROWS = ("F_T", "p1", "p2", "V1", "V2")
 R_F, R_P1, R_P2, R_V1, R_V2 = range(len(ROWS))
 N_ROWS_EXTRA = len(ROWS)
+
+#: Where a model is solved: the periodic solver's frequency domain, a drive's time domain.
+DOMAINS = ("frequency", "time")
 
 #: Every component slot declared so far: (component, slot) → its entry of ``ic``.
 _ALLOCATED: dict[tuple[str, str], int] = {}
@@ -180,6 +184,14 @@ class Component:
     describes : str
         How the files' ``# model:`` line names it (``with a decoupler``), for an optional
         component.
+    domains : tuple of str
+        Where it takes part: ``"frequency"`` (the periodic solver, the maps) and ``"time"``
+        (a drive x(t), the FMU).  The rubber's Maxwell branches are of the time domain only;
+        the frequency domain keeps the rubber's table.
+    head : callable(params) -> dict of str to float, optional
+        Entries of the head of ``c`` (:data:`HEAD`, by name) that it sets where it is laid
+        out (the Maxwell branches carry the rubber's frequency dependence: k_r is then their
+        k_0 and b_r is 0).
     """
 
     name: str
@@ -195,8 +207,14 @@ class Component:
     order: float = 100.0
     outputs: tuple[Output, ...] = ()
     describes: str = ""
+    domains: tuple[str, ...] = ("frequency", "time")
+    head: Callable | None = None
 
     def __post_init__(self) -> None:
+        for d in self.domains:
+            if d not in DOMAINS:
+                raise ValueError(f"component {self.name!r}: unknown domain {d!r} "
+                                 f"(the domains are {', '.join(DOMAINS)})")  # fmt: skip
         for s in self.slots:
             _ALLOCATED.setdefault((self.name, s.name), len(FRAMEWORK_SLOTS) + len(_ALLOCATED))
 

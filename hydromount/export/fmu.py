@@ -10,9 +10,10 @@ no direct dependence), and the ``ModelStructure/InitialUnknowns`` that FMI 2.0 r
 outputs computed at initialization (pythonfmu writes none, which
 ``fmpy.validation.validate_fmu`` reports).
 
-A rubber given as a frequency table is a Voigt element in the FMU, its k_r and b_r taken at
-the FMU parameter ``rubber_frequency_Hz`` (default: the table's first frequency) for the whole
-run: :func:`rubber_frequency_warning` says so, and ``hydromount export`` prints it.
+A rubber given as a frequency table is its Maxwell branches in the FMU, as in any time-domain
+run (:mod:`hydromount.components.maxwell`): the file's, or fitted to the table when the FMU
+starts; :func:`rubber_branches_note` says which and how closely, and ``hydromount export``
+prints it.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ import zipfile
 from pathlib import Path
 from xml.dom.minidom import parseString
 
+import numpy as np
+
 from .. import __version__
 from ..datasets.atomic import atomic_path
 from ..datasets.paramfile import save_params
@@ -30,7 +33,7 @@ from ..params import MountParams
 from .slave import PARAMS_FILE, fmi_name
 from .stepper import outputs_of
 
-__all__ = ["MODEL_IDENTIFIER", "rubber_frequency_warning", "write_fmu"]
+__all__ = ["MODEL_IDENTIFIER", "rubber_branches_note", "write_fmu"]
 
 #: The FMU's model identifier (the class in its script, the name of its binaries).
 MODEL_IDENTIFIER = "HydroMount"
@@ -91,8 +94,7 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
 
     Notes
     -----
-    A rubber table is evaluated at the FMU parameter ``rubber_frequency_Hz`` only (default its
-    first frequency): :func:`rubber_frequency_warning`.
+    A rubber table is its Maxwell branches in the FMU: :func:`rubber_branches_note`.
     """
     from pythonfmu import FmuBuilder
 
@@ -115,27 +117,34 @@ def write_fmu(params: MountParams, path: str | Path, *, source: str | None = Non
     return out
 
 
-def rubber_frequency_warning(params: MountParams) -> str | None:
-    """The warning for an FMU of a parameter set whose rubber is a frequency table, else None.
-
-    The FMU's rubber is a Voigt element: k_r and b_r are read off the table at the FMU
-    parameter ``rubber_frequency_Hz`` (default: the table's first frequency) and held for the
-    whole run, whatever the frequency of the drive.
+def rubber_branches_note(params: MountParams) -> str | None:
+    """What the FMU's rubber is, for a parameter set whose rubber is a frequency table (else
+    None): its Maxwell branches, the file's or fitted to the table, and how closely they
+    follow the table over its band.
 
     Examples
     --------
     >>> from hydromount.datasets import load_params
-    >>> rubber_frequency_warning(load_params("kim-singh-1993-N")) is None  # constant k_r, b_r
+    >>> rubber_branches_note(load_params("kim-singh-1993-N")) is None  # constant k_r, b_r
     True
     """
-    freqs = params.rubber.frequency_Hz
-    if not freqs:
+    from ..components.maxwell import PARAMS, branches, maxwell_modulus
+
+    r = params.rubber
+    if not r.frequency_Hz:
         return None
+    br = branches(params)
+    f = np.asarray(r.frequency_Hz, float)
+    want = np.asarray(r.stiffness_N_m) + 1j * 2 * np.pi * f * np.asarray(r.damping_N_s_m)
+    got = maxwell_modulus(f, br.stiffness_N_m, br.time_s)
+    mag = 100 * float(np.max(np.abs(np.abs(got) / np.abs(want) - 1)))
+    phase = float(np.degrees(np.max(np.abs(np.angle(got / want)))))
+    whose = ("the file's" if params.section(PARAMS.path) is not None
+             else "fitted to the table (`fit rubber` writes them into the file)")  # fmt: skip
     return (
-        f"the rubber is a frequency table ({freqs[0]:g}-{freqs[-1]:g} Hz): the FMU evaluates "
-        f"k_r, b_r at rubber_frequency_Hz = {freqs[0]:g} Hz for the whole run; set that FMU "
-        "parameter to the drive's frequency, or the rubber is frozen at the table's first "
-        "frequency (docs/export.md)"
+        f"the rubber is a frequency table ({f[0]:g}-{f[-1]:g} Hz): in the FMU it is its "
+        f"{len(br.time_s)} Maxwell branches, {whose}; at the table's frequencies they are "
+        f"within {mag:.2g} % in |K*| and {phase:.2g} deg (docs/time-domain.md)"
     )
 
 

@@ -11,8 +11,8 @@ and where the model has them the decoupler plate's travel ``x_d`` [m] and the ga
 air ``n`` [m^3] (:func:`~hydromount.export.stepper.outputs_of`);
 every numeric entry of the parameter file as a parameter, named by its dotted path with list
 indices in brackets (``track.paths[0].length_cm``, ``upper_chamber.covariance_kPa2[0,1]``: FMI
-2.0 structured names, :func:`fmi_name`); ``rubber_frequency_Hz`` (where a rubber table's k_r(f),
-b_r(f) are taken, for the whole run: default the table's first frequency) and
+2.0 structured names, :func:`fmi_name`); ``rubber_frequency_Hz`` (kept for the FMUs that set
+it; no effect: a rubber table is its Maxwell branches in the time domain) and
 ``input_extrapolation`` (order of the polynomial through the last inputs that carries x over a
 step: 0 hold, 1 linear, 2 quadratic).
 """
@@ -119,9 +119,8 @@ class MountSlave(Fmi2Slave):
                      setter=lambda v, p=path: self._values.__setitem__(p, float(v))))  # fmt: skip
         reg(Real("rubber_frequency_Hz", causality=Fmi2Causality.parameter,
                  variability=Fmi2Variability.fixed, start=self.rubber_frequency_Hz,
-                 description="frequency at which a rubber table's k_r(f), b_r(f) are taken "
-                 "for the whole run: set it to the drive's frequency (default the table's "
-                 "first frequency; no effect for constant k_r, b_r) [Hz]"))  # fmt: skip
+                 description="no effect (kept for FMUs that set it): a rubber table is its "
+                 "Maxwell branches in the time domain [Hz]"))  # fmt: skip
         reg(Integer("input_extrapolation", causality=Fmi2Causality.parameter,
                     variability=Fmi2Variability.fixed, start=self.input_extrapolation,
                     description="order of the polynomial through the last inputs that carries "

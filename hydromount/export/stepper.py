@@ -5,14 +5,16 @@ Everything the co-simulation unit needs from :mod:`hydromount.simulate` goes thr
 numbers and its layout of named states (:func:`hydromount.simulate.model.system`,
 :mod:`hydromount.simulate.assemble`), and the compiled right-hand side of the model specification
 (:mod:`hydromount.simulate.rhs`: the base model's Eqs. 14, 19–26 and whichever optional
-components the parameter set has, the decoupler and the gas model), which writes dy/dt and
-the signals p1, p2, V1, V2, F_T of each evaluation.  The outputs are those signals, so the
-FMU uses the model's own laws (the gas model's consistent p1, the decoupler's volumes).
+components the parameter set has: the decoupler, the gas model, the rubber's Maxwell
+branches), which writes dy/dt and the signals p1, p2, V1, V2, F_T of each evaluation.  The
+outputs are those signals, so the FMU uses the model's own laws (the gas model's consistent
+p1, the decoupler's volumes).
 
 The periodic kernel of :mod:`hydromount.simulate.kernel` integrates in phase for x = X sin θ
-only, so it cannot step an arbitrary input; the steps here are the same Dormand–Prince 5(4)
-pair with the same kind of error control, on the time axis, with x(t) a polynomial over each
-step.
+only, so it cannot step an arbitrary input; a step here is one interval of the compiled drive
+loop of ``simulate --drive`` (:mod:`hydromount.simulate.drive_kernel`: the same Dormand–Prince
+5(4) pair and error control on the time axis), with x(t) a cubic over the step.  The model is
+the time domain's: a rubber table is its Maxwell branches (:mod:`hydromount.components.maxwell`).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ from ..params import MountParams
 from ..simulate import equilibrium
 from ..simulate.assemble import Layout
 from ..simulate.assemble import layout as model_layout
+from ..simulate.drive_kernel import N_SIGNALS, STATS
 from ..simulate.jit import build, default_backend
 from ..simulate.model import system
 
@@ -38,20 +41,6 @@ __all__ = ["DEFAULT_RTOL", "Output", "TimeStepper", "outputs_of"]
 DEFAULT_RTOL = 1e-8
 #: Stroke and frequency that set the states' absolute tolerance scales: 1 mm, 50 Hz.
 _X_REF_M, _W_REF = 1e-3, 2 * math.pi * 50.0
-
-# Dormand–Prince 5(4): nodes, stage weights, error weights (b5 - b4)
-_C = (0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0)
-_A = (
-    (),
-    (1 / 5,),
-    (3 / 40, 9 / 40),
-    (44 / 45, -56 / 15, 32 / 9),
-    (19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729),
-    (9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656),
-    (35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84),
-)
-_A_ROWS = tuple(np.array(row) for row in _A)
-_E = np.array([71 / 57600, 0.0, -71 / 16695, 71 / 1920, -17253 / 339200, 22 / 525, -1 / 40])
 
 
 @dataclass(frozen=True)
@@ -88,7 +77,7 @@ def outputs_of(params: MountParams | Layout) -> tuple[Output, ...]:
     >>> [o.name for o in outputs_of(load_params("kim-singh-1993-N-gas"))]
     ['F_T', 'p1', 'n']
     """
-    lay = params if isinstance(params, Layout) else model_layout(params)
+    lay = params if isinstance(params, Layout) else model_layout(params, "time")
     out = [
         Output("F_T", "N", "transmitted force about the preload, Eq. (14) [N]", True,
                lambda sig, y, s: sig[SIG_F]),
@@ -117,9 +106,8 @@ class TimeStepper:
     params : MountParams
         The parameter set.
     rubber_frequency_hz : float, optional
-        Frequency at which k_r(f), b_r(f) of a rubber table are taken: a Voigt element in the
-        time domain has one k_r and one b_r [Hz].  Default: the table's lowest frequency (no
-        effect for constant k_r, b_r).
+        Kept for the FMU's parameter of that name; it has no effect: a rubber table is its
+        Maxwell branches in the time domain, and a rubber of constants has one k_r, b_r [Hz].
     rtol : float, optional
         Relative tolerance of the step control [-].
     equilibrium_method : {"paper", "exact"}, optional
@@ -131,7 +119,8 @@ class TimeStepper:
     ----------
     state_names : tuple of str
         The states in order, from the model's layout: ``V``, ``q_i1`` … ``q_iJ``, then
-        ``x_d``, ``v_d`` with a decoupler and ``dn`` with the gas model.
+        ``f_m1`` … with the rubber's Maxwell branches, ``x_d``, ``v_d`` with a decoupler and
+        ``dn`` with the gas model.
     outputs_info : tuple of Output
         What :meth:`values` returns (:func:`outputs_of`).
 
@@ -168,7 +157,7 @@ class TimeStepper:
             freqs = params.rubber.frequency_Hz
             rubber_frequency_hz = float(freqs[0]) if freqs else 1.0
         self.equilibrium = equilibrium(params, equilibrium_method)
-        self.system = system(params, rubber_frequency_hz, self.equilibrium)
+        self.system = system(params, rubber_frequency_hz, self.equilibrium, domain="time")
         self.layout = self.system.layout
         self.state_names = self.layout.state_names
         self.outputs_info = outputs_of(self.layout)
@@ -176,14 +165,19 @@ class TimeStepper:
         self.rtol = float(rtol)
         # each state's own natural size at the reference stroke and frequency (the layout's)
         self._atol = self.rtol * self.layout.scales(np.array([_X_REF_M]), _W_REF, self.system)[0]
-        self._rhs = build(self.layout.key, backend or default_backend()).rhs
+        kern = build(self.layout.key, backend or default_backend())
+        self._rhs, self._drive = kern.rhs, kern.drive
         self._f_buf = np.empty(n)
         self._J = np.zeros((n + N_ROWS_EXTRA, n + 2))
         self._sig = np.empty(SIG_HEAD + len(self.layout.rates))
+        # the drive loop's arguments for one interval (simulate.drive_kernel)
+        self._coef, self._t = np.zeros((1, 4)), np.zeros(2)
+        self._ctrl = np.array([self.rtol, 0.0, 2000.0])
+        self._y0, self._y_out = np.zeros(n), np.zeros((2, n))
+        self._sig_out, self._stats = np.zeros((2, N_SIGNALS)), np.zeros(len(STATS))
         self.state = np.zeros(n)
         self.t = 0.0
         self._h = None  # the step size the control proposes next [s]
-        self._k0 = None  # FSAL: (x, the derivative at the current state and that x), if known
 
     def static_state(self) -> np.ndarray:
         """The state at the static equilibrium: the layout's zero vector (class notes)."""
@@ -192,7 +186,7 @@ class TimeStepper:
     def reset(self) -> None:
         """Back to the static equilibrium at t = 0."""
         self.state = self.static_state()
-        self.t, self._h, self._k0 = 0.0, None, None
+        self.t, self._h = 0.0, None
 
     def _eval(self, y: np.ndarray, x: float, xdot: float, t: float) -> np.ndarray:
         """dy/dt at (y, x, ẋ) (the compiled right-hand side); its signals stay in ``_sig``."""
@@ -214,8 +208,9 @@ class TimeStepper:
         h : float
             The step [s].
         x_poly : sequence of float
-            The stroke over the step as polynomial coefficients in s, lowest order first
-            (``[x0, (x1 - x0) / h]`` is x linear from x0 to x1) [m, m/s, m/s^2, ...].
+            The stroke over the step as polynomial coefficients in s, lowest order first, up
+            to the cubic (``[x0, (x1 - x0) / h]`` is x linear from x0 to x1) [m, m/s, m/s^2,
+            m/s^3].
 
         Raises
         ------
@@ -225,54 +220,29 @@ class TimeStepper:
         """
         if not h > 0:
             raise ValueError(f"the step must be positive, got {h} s")
-        c = [float(v) for v in x_poly][::-1]  # highest order first
-
-        def x_at(s: float) -> tuple[float, float]:
-            value = slope = 0.0
-            for ck in c:  # Horner, with the derivative
-                slope = slope * s + value
-                value = value * s + ck
-            return value, slope
-
-        y, s = self.state, 0.0
-        dt = min(self._h or h, h)
-        x_start = x_at(0.0)
-        # FSAL: the last stage of the previous step is the first of this one if x is the same
-        # (ẋ enters F_T alone, Eq. 14, not dy/dt)
-        if self._k0 and self._k0[0] == x_start[0]:
-            k0 = self._k0[1]
-        else:
-            k0 = self._eval(y, *x_start, self.t)
-        ks = np.empty((7, y.size))
-        while s < h * (1 - 1e-12):
-            free, dt = dt, min(dt, h - s)  # the proposal, and the step cut to the interval
-            ks[0] = k0
-            try:
-                for i in range(1, 7):
-                    yi = y + dt * (_A_ROWS[i] @ ks[:i])
-                    ks[i] = self._eval(yi, *x_at(s + _C[i] * dt), self.t + s + _C[i] * dt)
-            except DomainError:
-                if dt > 1e-6 * h:  # a trial stage left the domain: try a shorter step first
-                    dt *= 0.25
-                    continue
-                raise
-            y_new = yi  # the 7th stage is the 5th-order solution (FSAL)
-            err = dt * (_E @ ks)
-            scale = self._atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
-            ratio = float(np.sqrt(np.mean((err / scale) ** 2)))
-            if not np.all(np.isfinite(y_new)) or not math.isfinite(ratio):
-                if dt < 1e-14 * max(h, 1.0):
-                    raise DomainError(f"the integration failed: a value became non-finite "
-                                      f"at t = {self.t + s:.6g} s")  # fmt: skip
-                dt *= 0.25
-                continue
-            if ratio <= 1.0:
-                s += dt
-                y, k0 = y_new, ks[6].copy()
-            dt *= min(5.0, max(0.2, 0.9 * ratio**-0.2)) if ratio > 0 else 5.0
-            if ratio <= 1.0 and free > dt:
-                dt = free  # a step cut short by the interval does not shrink the next one
-        self.state, self._k0, self._h = y, (x_at(h)[0], k0), dt
+        c = [float(v) for v in x_poly]
+        if len(c) > 4:
+            raise ValueError(f"x over a step is at most a cubic, got {len(c) - 1}th order")
+        c += [0.0] * (4 - len(c))
+        # the drive loop of simulate --drive over one interval (x a cubic in s over it)
+        self._coef[0] = c[::-1]
+        self._t[1] = h
+        self._ctrl[1] = min(self._h or h, h)
+        self._y0[:] = self.state
+        self._drive(self._coef, self._t, self.system.c, self.system.ic, self._y0, self._atol,
+                    self._ctrl, self._y_out, self._sig_out, self._stats)  # fmt: skip
+        status = int(self._stats[0])
+        if status:
+            at = self.t + float(self._stats[1])
+            if status == 1:
+                raise DomainError(
+                    "the lower chamber law (Eq. 16, lower_chamber) is defined for V2 > 0 only; "
+                    f"the state reaches V2 = {self._stats[2] * 1e6:.4g} cc at t = {at:.6g} s"
+                )
+            raise DomainError(f"the integration failed: a value became non-finite "
+                              f"at t = {at:.6g} s")  # fmt: skip
+        self.state = self._y_out[1].copy()
+        self._h = float(self._stats[5])
         self.t += h
 
     def values(self, x: float, xdot: float) -> dict[str, float]:

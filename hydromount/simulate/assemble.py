@@ -18,6 +18,7 @@ import numpy as np
 from ..components import components
 from ..components.spec import (
     C_HEAD,
+    DOMAINS,
     HEAD,
     IC_HTAB,
     IC_NH,
@@ -28,7 +29,8 @@ from ..components.spec import (
     slot_count,
 )
 
-__all__ = ["Layout", "layout", "model_parts", "optional_components", "pack_constants"]
+__all__ = ["Layout", "head_values", "layout", "model_parts", "optional_components",
+           "pack_constants"]  # fmt: skip
 
 
 def optional_components() -> tuple[str, ...]:
@@ -63,6 +65,8 @@ class Layout:
         The slots of the track-path flows.
     outputs : tuple of :class:`~hydromount.components.spec.Output`
         The components' declared outputs, in the components' order.
+    domain : str
+        ``"frequency"`` or ``"time"`` (:func:`layout`).
     """
 
     components: tuple[str, ...]
@@ -75,6 +79,7 @@ class Layout:
     ic: np.ndarray
     flow_slots: slice = field(default_factory=lambda: slice(0, 0))
     outputs: tuple = ()
+    domain: str = "frequency"
     _quads: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
@@ -163,12 +168,16 @@ class Layout:
         return out
 
 
-def layout(params) -> Layout:
-    """The layout of the model a parameter set asks for (components in their fixed order).
+def layout(params, domain: str = "frequency") -> Layout:
+    """The layout of the model a parameter set asks for (components in their fixed order), in
+    the frequency domain (the periodic solver) or the time domain (a drive x(t)): each
+    component where it declares itself active and of that domain.
 
     The slots do not depend on the numbers (:func:`pack_constants` writes those).
     """
-    chosen = [comp for comp in components() if comp.active(params)]
+    if domain not in DOMAINS:
+        raise ValueError(f"unknown domain {domain!r}; expected one of {', '.join(DOMAINS)}")
+    chosen = [comp for comp in components() if domain in comp.domains and comp.active(params)]
     states: list[State] = []
     signals: list[str] = []
     rates: list[str] = []
@@ -200,13 +209,22 @@ def layout(params) -> Layout:
         flows = slice(index[flow_names[0]], index[flow_names[0]] + len(flow_names))
     outputs = tuple(o for comp in chosen for o in comp.outputs)
     return Layout(names, key, tuple(states), tuple(signals), tuple(rates), tuple(losses), index,
-                  ic, flows, outputs)  # fmt: skip
+                  ic, flows, outputs, domain)  # fmt: skip
 
 
 def model_parts(lay: Layout) -> list[str]:
     """How the files' ``# model:`` line names the layout's optional components
     (``with a decoupler``), in their order."""
     return [c.describes for c in components() if c.name in lay.components and c.describes]
+
+
+def head_values(params, lay: Layout) -> dict[str, float]:
+    """The head entries the layout's components set (:attr:`Component.head`), by name."""
+    out: dict[str, float] = {}
+    for comp in components():
+        if comp.name in lay.components and comp.head is not None:
+            out.update(comp.head(params))
+    return out
 
 
 def pack_constants(params, system, lay: Layout) -> tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,7 @@ import numpy as np
 from .. import components
 from ..components import spec
 from ..components.kernelfn import HAVE_NUMBA, generation, registered, source_files
-from . import assemble, kernel_dopri, march_kernel, periodic_kernel, rhs
+from . import assemble, drive_kernel, kernel_dopri, march_kernel, periodic_kernel, rhs
 
 __all__ = ["build", "default_backend", "source_hash"]
 
@@ -90,7 +90,8 @@ def source_hash() -> int:
 
 @functools.cache
 def _hash_for(_generation: int) -> int:
-    framework = [Path(m.__file__).resolve() for m in (assemble, components, rhs, spec)]
+    framework = [Path(m.__file__).resolve()
+                 for m in (assemble, components, rhs, spec, drive_kernel)]  # fmt: skip
     framework.append(Path(__file__).resolve().parents[1] / "components" / "kernelfn.py")
     files = sorted({*source_files(), *framework, Path(__file__).resolve()})
     h = hashlib.sha256()
@@ -104,9 +105,11 @@ class Kernel:
     kernel functions by name (``fn``), for the wrappers in :mod:`.model`."""
 
     def __init__(self, key: tuple, backend: str, rhs, cycle, fn: dict, special=None,
-                 periodic=None, march=None) -> None:  # fmt: skip
+                 periodic=None, march=None, drive=None) -> None:  # fmt: skip
         self.key, self.backend, self.rhs, self.cycle, self.fn = key, backend, rhs, cycle, fn
         self.periodic, self.march = periodic, march
+        #: The model driven by a sampled x(t) (:func:`.drive_kernel.make_drive`).
+        self.drive = drive
         self._special = special
         self._cycles: dict = {}
         self._lock = threading.Lock()
@@ -168,7 +171,9 @@ def _build(key: tuple, backend: str, _generation: int) -> Kernel:
         cycle = _rebind(cycle_py, {**rhs_ns, "_steps": steps})
         periodic = _rebind(periodic_kernel.make_periodic(full), {"_steps": steps})
         march = _rebind(march_kernel.make_march(full), {"_periodic": periodic})
-        return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic, march=march)
+        drive = _rebind(drive_kernel.make_drive(full), {"_rhs": rhs_py})
+        return Kernel(key, backend, rhs_py, cycle, fn, periodic=periodic, march=march,
+                      drive=drive)  # fmt: skip
     numba, err = _numba()
     if numba is None:  # pragma: no cover
         raise ImportError(f"numba is not available: {err}")
@@ -211,7 +216,14 @@ def _build(key: tuple, backend: str, _generation: int) -> Kernel:
         )  # fmt: skip
         return cycle_fn, periodic_nb, periodic_py, march_nb
 
-    return Kernel(key, backend, rhs_nb, None, ns, special)
+    # a drive x(t): the right-hand side inlined into the time-axis loop (compiled at first use)
+    drive_rhs = numba.njit(error_model="numpy", inline="always")(
+        _rebind(rhs.make_rhs(full, False), ns, tag + "_drive_rhs")
+    )
+    drive_nb = numba.njit(cache=True, error_model="numpy", nogil=True)(
+        _rebind(drive_kernel.make_drive(full), {**ns, "_rhs": drive_rhs}, tag + "_drive")
+    )
+    return Kernel(key, backend, rhs_nb, None, ns, special, drive=drive_nb)
 
 
 def default_backend() -> str:

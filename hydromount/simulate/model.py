@@ -43,7 +43,7 @@ from ..components.spec import (
     SIG_V2,
 )
 from ..params import MountParams
-from .assemble import Layout, pack_constants
+from .assemble import Layout, head_values, pack_constants
 from .assemble import layout as make_layout
 from .equilibrium import Equilibrium, equilibrium
 from .jit import build, default_backend
@@ -142,6 +142,7 @@ def system(
     eq: Equilibrium | None = None,
     *,
     like: System | None = None,
+    domain: str = "frequency",
 ) -> System:
     """Pack a parameter set at one frequency (k_r(f), b_r(f) interpolated) for the integrators.
 
@@ -156,6 +157,10 @@ def system(
         The same parameter set and static state packed at another frequency (a sweep's first):
         only what depends on the frequency (k_r, b_r, ω) is packed anew (~5 µs instead of
         ~50 µs); the result is the same.
+    domain : {"frequency", "time"}, optional
+        The model of the periodic solver, or of a drive x(t) (the rubber's Maxwell branches
+        instead of its table: :func:`~.assemble.layout`); in the time domain
+        ``frequency_hz`` only names the rubber's frequency for a Voigt rubber.
     """
     if like is not None:
         k_r = float(params.rubber.stiffness(frequency_hz))
@@ -195,7 +200,9 @@ def system(
         lower_range_m3=lo.volume_range_m3,
         path_names=tuple(p.name for p in params.track),
     )
-    lay = make_layout(params)
+    lay = make_layout(params, domain)
+    for name, value in head_values(params, lay).items():  # (what a component sets instead)
+        object.__setattr__(s, name, float(value))
     c, ic = pack_constants(params, s, lay)
     object.__setattr__(s, "layout", lay)
     object.__setattr__(s, "c", c)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..datasets.figures import save_figure
 
-__all__ = ["plot_steady_state", "plot_sweep_results"]
+__all__ = ["plot_drive", "plot_steady_state", "plot_sweep_results"]
 
 
 def _pyplot():
@@ -99,5 +99,37 @@ def plot_sweep_results(results, path=None, labels=None):
     for a in (ak, ap):
         a.grid(alpha=0.3)
     ak.legend(fontsize=7, ncol=1 if len(results) == 1 else 2, loc="upper left")  # K rises with f
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def plot_drive(result, path=None):
+    """A drive's response: x(t), F_T(t), p1(t) over the record and the F_T–x loop.
+
+    Returns the saved path, or the figure when ``path`` is None.
+    """
+    plt = _pyplot()
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7.5))
+    t = result.t
+    x_mm = result.x * 1e3
+    ax[0, 0].plot(t, x_mm, "C1", lw=0.7)
+    ax[0, 0].set_ylabel("x [mm]")
+    ax[0, 0].set_title("the drive: stroke about the static position")
+    ax[1, 0].plot(t, result.F_T, "C0", lw=0.7)
+    ax[1, 0].set_ylabel("F_T [N]")
+    ax[1, 0].set_title("transmitted force about the preload")
+    ax[1, 1].plot(t, result.p1 / 1e3, "C2", lw=0.7)
+    ax[1, 1].set_ylabel("p1 [kPa, abs]")
+    ax[1, 1].set_title(f"upper chamber pressure (min {result.p1.min() / 1e3:.4g} kPa)")
+    for a in (ax[0, 0], ax[1, 0], ax[1, 1]):
+        a.set_xlabel("t [s]")
+    ax[0, 1].plot(x_mm, result.F_T, "C0", lw=0.5)
+    ax[0, 1].set_xlabel("x [mm]")
+    ax[0, 1].set_ylabel("F_T [N]")
+    ax[0, 1].set_title("F_T–x")
+    for a in ax.flat:
+        a.grid(alpha=0.3)
+    fig.suptitle(f"{result.params_name or 'mount'}: a drive of {len(t)} samples, "
+                 f"{t[-1] - t[0]:.4g} s (predicted; {result.model})")  # fmt: skip
     fig.tight_layout()
     return _save(fig, path)

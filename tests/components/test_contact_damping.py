@@ -80,7 +80,7 @@ def child(tmp_path_factory):
 def test_the_module_joins_the_model_and_the_file(child):
     assert child["components"] == ["track", "chambers", "rubber", "decoupler", "contact_damping"]
     assert child["base_components"] == ["track", "chambers", "rubber", "decoupler"]
-    assert child["key"] == [1, 1, 0]  # decoupler, contact_damping, gas (their order): its own
+    assert child["key"] == [0, 1, 1, 0]  # maxwell, decoupler, contact_damping, gas: its own
     assert child["section"] == B_C
     assert child["round_trip"]  # written and read back by the parameter file's own code
     assert "key 'contact_damping.damping_N_s_m'" in child["implausible"]

@@ -14,13 +14,35 @@ from pathlib import Path
 import pytest
 
 from hydromount.components import sections
+from hydromount.components.maxwell import fit_branches
 from hydromount.datasets import builtin_params
 from hydromount.errors import InputError
+from hydromount.params import MountParams
 from hydromount.identify.dynamic.names import POSITIVE_FLOOR, default_bounds, unit_of
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "formats.md"
-#: A built-in set that has each section.
-HOLDER = {"decoupler": "kim-singh-1993-N-decoupler", "upper_chamber.gas": "kim-singh-1993-N-gas"}
+
+
+def with_branches() -> MountParams:
+    """Code N with a rubber table (1-50 Hz) and its Maxwell branches in ``[rubber]``."""
+    d = builtin_params("kim-singh-1993-N").to_dict()
+    f, k, b = [1.0, 10.0, 50.0], [2.0e5, 2.1e5, 2.2e5], [150.0, 150.0, 150.0]
+    fit = fit_branches(f, k, b)
+    d["rubber"].update(frequency_Hz=f, stiffness_N_m=k, damping_N_s_m=b,
+                       maxwell_stiffness_N_m=list(fit.stiffness_N_m),
+                       maxwell_time_s=list(fit.time_s))  # fmt: skip
+    return MountParams.from_dict(d)
+
+
+#: A set that has each section: a built-in one, or one made here.
+HOLDER = {"decoupler": lambda: builtin_params("kim-singh-1993-N-decoupler"),
+          "upper_chamber.gas": lambda: builtin_params("kim-singh-1993-N-gas"),
+          "rubber.maxwell": with_branches}  # fmt: skip
+
+
+def key_of(sec, f) -> str:
+    """The dotted path of a key's (first) value in the file: in the table it is written in."""
+    return f"{sec.table}.{f.key}" + (".0" if f.is_list else "")
 #: How far outside a plausible bound the test steps: 1e-6 of the bound (or 1e-9 absolute at a
 #: bound of 0), far above the rounding of a value read from TOML (exact for these decimals).
 STEP = 1e-6
@@ -36,11 +58,13 @@ def test_the_docs_show_the_declarations(sec):
 
 @pytest.mark.parametrize("sec", sections(), ids=lambda s: s.path)
 def test_values_carry_si_and_round_trip(sec):
-    params = builtin_params(HOLDER[sec.path])
+    params = HOLDER[sec.path]()
     values = params.section(sec.path)
     assert tuple(values.to_dict()) == sec.keys
     for f in sec.fields:
-        assert getattr(values, f.si_name) == getattr(values, f.key) * f.si_factor
+        v = getattr(values, f.key)
+        want = tuple(x * f.si_factor for x in v) if f.is_list else v * f.si_factor
+        assert getattr(values, f.si_name) == want
     assert pickle.loads(pickle.dumps(params)) == params  # workers receive parameter sets
     assert type(values).__module__.startswith("hydromount.components.")
 
@@ -49,8 +73,8 @@ def test_values_carry_si_and_round_trip(sec):
     ("sec", "f"), CASES, ids=lambda c: getattr(c, "key", getattr(c, "path", ""))
 )
 def test_plausible_range_is_enforced_at_its_bounds(sec, f):
-    params = builtin_params(HOLDER[sec.path])
-    key = f"{sec.path}.{f.key}"
+    params = HOLDER[sec.path]()
+    key = key_of(sec, f)
     lo, hi = f.plausible
     for bound in (lo, hi):
         if math.isfinite(bound) and (f.lo is None or bound > f.lo or not f.lo_open):
@@ -69,7 +93,7 @@ def test_plausible_range_is_enforced_at_its_bounds(sec, f):
     ("sec", "f"), CASES, ids=lambda c: getattr(c, "key", getattr(c, "path", ""))
 )
 def test_fit_bounds_and_units_are_the_declared_ones(sec, f):
-    key = f"{sec.path}.{f.key}"
+    key = key_of(sec, f)
     expect = {"positive": (POSITIVE_FLOOR * 2.0, math.inf), "non-negative": (0.0, math.inf),
               "free": (-math.inf, math.inf)}[f.fit]  # fmt: skip
     assert default_bounds(key, 2.0) == expect

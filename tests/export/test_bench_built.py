@@ -10,6 +10,7 @@ back, its FMU must pass fmpy's validator, and the FMU must reproduce ``simulate`
 import contextlib
 import io
 import json
+import warnings
 
 import numpy as np
 import pytest
@@ -27,6 +28,7 @@ from hydromount.datasets.paramfile import save_params, write_toml  # noqa: E402
 from hydromount.datasets.provenance import sha256  # noqa: E402
 from hydromount.datasets.rubber import read_rubber  # noqa: E402
 from hydromount.datasets.track import read_track  # noqa: E402
+from hydromount.errors import RangeWarning  # noqa: E402
 from hydromount.export.slave import fmi_name  # noqa: E402
 from hydromount.identify.build import build_params  # noqa: E402
 from hydromount.identify.compliance import fit_compliance  # noqa: E402
@@ -35,6 +37,7 @@ from hydromount.identify.rubber import fit_rubber  # noqa: E402
 from hydromount.identify.track import fit_track  # noqa: E402
 from hydromount.reports.demo import sample_files  # noqa: E402
 from hydromount.simulate import steady_state  # noqa: E402
+from hydromount.simulate.drive import simulate_drive  # noqa: E402
 
 MOUNTS = ("demo", "fitted")
 RECORD = "N_15Hz_1mm.csv"
@@ -156,12 +159,13 @@ def test_fmu_validates_and_names_nested_lists_by_fmi_rules(fmu):
     assert float(by_name["rubber_frequency_Hz"].start) == params.rubber.frequency_Hz[0]
 
 
-def test_export_warns_that_the_rubber_table_is_frozen(fmu):
+def test_export_says_the_fmu_rubber_is_its_maxwell_branches(fmu):
     *_, err = fmu
-    warnings = [line for line in err.splitlines() if line.startswith("warning:")]
-    assert len(warnings) == 1  # one line
-    assert "rubber_frequency_Hz = 1 Hz" in warnings[0]
-    assert "drive's frequency" in warnings[0]
+    notes = [line for line in err.splitlines() if line.startswith("note:")]
+    assert len(notes) == 1  # one line
+    assert "the rubber is a frequency table (1-50 Hz)" in notes[0]
+    assert "Maxwell branches, fitted to the table" in notes[0]
+    assert not [line for line in err.splitlines() if line.startswith("warning:")]
 
 
 @pytest.mark.slow
@@ -174,16 +178,27 @@ def test_export_warns_that_the_rubber_table_is_frozen(fmu):
     [(7.0, 3), (15.0, 5), (30.0, 11)],
 )
 def test_fmu_matches_simulate(fmu, f, cycles):
+    """The FMU is the time-domain model: its rubber table is its Maxwell branches.  Against
+    ``simulate --drive`` of the same stroke (the same model) within 0.1 % of F_T's range,
+    sample for sample; against the periodic ``simulate`` (the table interpolated at f)
+    within what the branches' own error allows (docs/time-domain.md)."""
     _name, params_file, path, _err = fmu
     # 500 steps per cycle (docs/export.md: at 250 the input's extrapolation over a step near
-    # the trapped-air branch costs 0.17 % at 7 Hz); rubber_frequency_Hz set to the drive's
-    # frequency, where simulate takes the rubber table's k_r, b_r
+    # the trapped-air branch costs 0.17 % at 7 Hz)
     X, n = 1.0e-3, 500
-    ss = steady_state(load_params(params_file), f, X, samples_per_cycle=n)
-    out = fmu_run(path, f, X, n, cycles, {"rubber_frequency_Hz": f})
+    params = load_params(params_file)
+    out = fmu_run(path, f, X, n, cycles)
     F, p1 = out["F_T"], out["p1"]
-    # 0.1 % of the range (the issue's criterion), sample for sample on the same times;
-    # measured (demo, fitted): 0.021 %, 0.0097 % at 7 Hz; 0.0013 %, 0.0041 % at 15 Hz;
-    # 0.006 %, 0.0026 % at 30 Hz of F_T's range, and at most 0.019 % of p1's
-    assert np.max(np.abs(F - ss.F_T)) <= 1e-3 * np.ptp(ss.F_T)
-    assert np.max(np.abs(p1 - ss.p1)) <= 1e-3 * np.ptp(ss.p1)
+    t = np.arange(cycles * n + 1) / (f * n)
+    with warnings.catch_warnings():  # (at 30 Hz 1 mm takes V1 past the demo's fitted 7.03 cc)
+        warnings.simplefilter("ignore", RangeWarning)
+        drive = simulate_drive(params, t, X * np.sin(2 * np.pi * f * t))
+    # 0.1 % of the range (the issue's criterion), sample for sample on the same times
+    assert np.max(np.abs(F - drive.F_T[-n - 1 :])) <= 1e-3 * np.ptp(drive.F_T[-n - 1 :])
+    assert np.max(np.abs(p1 - drive.p1[-n - 1 :])) <= 1e-3 * np.ptp(drive.p1[-n - 1 :])
+    # the periodic steady state takes the table's k_r(f), b_r(f): the branches follow it to
+    # 1.43 % and 0.61° (the table's rising k_r with a constant b_r is no causal modulus), which
+    # leaves 0.38 %, 0.10 %, 0.11 % of F_T's range at 7, 15, 30 Hz (demo; Kramers-Kronig
+    # ties a rising stiffness to a loss the table lacks): held to 0.5 %
+    ss = steady_state(params, f, X, samples_per_cycle=n)
+    assert np.max(np.abs(F - ss.F_T)) <= 5e-3 * np.ptp(ss.F_T)

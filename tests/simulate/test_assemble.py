@@ -37,19 +37,20 @@ def at(component: str, slot: str) -> int:
 BASE = {IC_S: 3, IC_NH: 2, IC_NL: 2, ("track", "V"): 0, ("track", "q"): 1,
         ("track", "n_paths"): 2, ("track", "loss"): 0, ("rubber", "loss"): 1}  # fmt: skip
 TABLES = {
+    # the key: one flag per optional component (maxwell, decoupler, gas)
     # V, q_i1, q_i2; signals q_i1, q_i2; rates track, rubber
-    "kim-singh-1993-N": (BASE, (1, 2), (0, 0)),
+    "kim-singh-1993-N": (BASE, (1, 2), (0, 0, 0)),
     # + x_d (slot 3), v_d; signal x_d; loss decoupler
     "kim-singh-1993-N-decoupler": (
         {**BASE, IC_S: 5, IC_NH: 3, IC_NL: 3, ("decoupler", "x_d"): 3,
-         ("decoupler", "loss"): 2}, (1, 2, 3), (1, 0)),
+         ("decoupler", "loss"): 2}, (1, 2, 3), (0, 1, 0)),
     # + dn (slot 3); rates gas (a loss, place 2) and free_air (a mean, place 3)
     "kim-singh-1993-N-gas": (
         {**BASE, IC_S: 4, IC_NL: 4, ("gas", "dn"): 3, ("gas", "loss"): 2,
-         ("gas", "free_air"): 3}, (1, 2), (0, 1)),
+         ("gas", "free_air"): 3}, (1, 2), (0, 0, 1)),
 }  # fmt: skip
 SECTIONS = {("track", "paths"), ("chambers", "upper"), ("chambers", "lower"),
-            ("decoupler", "plate"), ("gas", "air")}  # fmt: skip
+            ("decoupler", "plate"), ("gas", "air"), ("maxwell", "branches")}  # fmt: skip
 
 
 def test_every_declared_slot_has_its_own_entry():
@@ -80,7 +81,7 @@ def test_integer_table_names_every_slot(name):
     assert lay.n_rows() == lay.n_states + N_ROWS_EXTRA
     assert lay.flows == slice(1, 3)
     assert lay.has("rubber")
-    assert lay.has("decoupler") == (key[0] == 1)
+    assert lay.has("decoupler") == (key[1] == 1)
 
 
 def test_float_table_holds_each_section_where_ic_says():

@@ -62,10 +62,14 @@ _UNITS = (
 
 
 def _declared(dotted: str):
-    """The declared field of a key in a component's own section, or None."""
+    """The declared field of a key in a component's own section (an item of a list key by
+    its index), or None."""
+    parts = dotted.split(".")
+    if len(parts) > 1 and parts[-1].isdigit():
+        parts = parts[:-1]
+    head, key = ".".join(parts[:-1]), parts[-1]
     for sec in sections():
-        head, _, key = dotted.rpartition(".")
-        if head == sec.path and key in sec.keys:
+        if head == sec.table and key in sec.keys:
             return sec.field(key)
     return None
 
