@@ -17,8 +17,8 @@ from hydromount.components import sections
 from hydromount.components.maxwell import fit_branches
 from hydromount.datasets import builtin_params
 from hydromount.errors import InputError
-from hydromount.params import MountParams
 from hydromount.identify.dynamic.names import POSITIVE_FLOOR, default_bounds, unit_of
+from hydromount.params import MountParams
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "formats.md"
 
@@ -43,6 +43,8 @@ HOLDER = {"decoupler": lambda: builtin_params("kim-singh-1993-N-decoupler"),
 def key_of(sec, f) -> str:
     """The dotted path of a key's (first) value in the file: in the table it is written in."""
     return f"{sec.table}.{f.key}" + (".0" if f.is_list else "")
+
+
 #: How far outside a plausible bound the test steps: 1e-6 of the bound (or 1e-9 absolute at a
 #: bound of 0), far above the rounding of a value read from TOML (exact for these decimals).
 STEP = 1e-6
