@@ -23,6 +23,7 @@ from collections.abc import Iterator, Sequence
 from . import __version__
 from .commands import (  # noqa: F401  (importing registers them)
     compare,
+    drive,
     identify,
     sets,
     simulate,

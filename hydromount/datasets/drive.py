@@ -21,6 +21,8 @@ __all__ = [
     "DEFAULT_SAMPLE_RATE_HZ",
     "MAX_DRIVE_SAMPLES",
     "NYQUIST_MARGIN",
+    "check_duration",
+    "check_period",
     "check_positive",
     "check_samples",
     "multisine_drive",
@@ -69,13 +71,30 @@ def check_samples(
         )
 
 
-def _samples(duration_s: float, sample_rate_hz: float) -> np.ndarray:
-    """t = n / fs for n = 0 .. round(duration fs), the last sample included [s]."""
+def check_period(period_s: float, sample_rate_hz: float, what_period: str, what_rate: str) -> int:
+    """The samples of a period (or a duration), refused unless a whole number ≥ 1."""
+    per = period_s * sample_rate_hz
+    if abs(per - round(per)) > _WHOLE_RTOL * per or round(per) < 1:
+        raise InputError(
+            f"{what_period} {period_s:g} s × {what_rate} {sample_rate_hz:g} Hz = {per:.6g} "
+            f"samples: a period must be a whole number of samples, e.g. {what_period} "
+            f"{max(round(per), 1) / sample_rate_hz:.10g}"
+        )
+    return round(per)
+
+
+def check_duration(duration_s: float, sample_rate_hz: float, what: str) -> int:
+    """The steps round(duration fs) of a drive, refused when under one."""
     n = round(duration_s * sample_rate_hz)
     if n < 1:
-        raise InputError(
-            f"duration {duration_s:g} s is shorter than one sample at {sample_rate_hz:g} Hz"
-        )
+        raise InputError(f"{what} {duration_s:g} s is shorter than one sample at "
+                         f"{sample_rate_hz:g} Hz")  # fmt: skip
+    return n
+
+
+def _samples(duration_s: float, sample_rate_hz: float) -> np.ndarray:
+    """t = n / fs for n = 0 .. round(duration fs), the last sample included [s]."""
+    n = check_duration(duration_s, sample_rate_hz, "duration_s")
     return np.arange(n + 1) / sample_rate_hz
 
 
@@ -155,10 +174,17 @@ def sweep_drive(
 def multisine_lines(band_hz: tuple[float, float], lines: int, period_s: float) -> np.ndarray:
     """The multisine's line numbers m (its frequencies are m / period) inside the band.
 
-    Every grid line m / period with lo ≤ m / period ≤ hi counts; of those, ``lines`` are
-    taken evenly spread over them, both ends included (m_j = ⌊m_lo + j (m_hi − m_lo) /
-    (N − 1) + ½⌋; one line: the middle one).  Raises an InputError saying how many fit when
-    the band holds fewer than ``lines``.
+    Every grid line m / period with lo ≤ m / period ≤ hi counts (m_lo .. m_hi).  When more
+    fit than ``lines`` (N), the N are equally spaced, a whole stride s = ⌊(m_hi − m_lo) /
+    (N − 1)⌋ grid steps apart, and centred in the band (m_j = m_lo + ⌊(m_hi − m_lo −
+    s (N − 1)) / 2⌋ + s j; one line: the middle one).  Equal spacing keeps Schroeder's low
+    crest factor: 20 lines in 5–50 Hz on a 1 Hz grid peak at 1.92 × the rms (lines 8, 10,
+    .., 46 Hz), against 3.02 when both ends are kept and the spacing alternates 2 and 3 Hz.
+
+    Raises
+    ------
+    InputError
+        Saying how many lines fit when the band holds fewer than ``lines``.
     """
     lo, hi = (check_positive(v, "band_hz", "Hz") for v in band_hz)
     if not hi > lo:
@@ -175,9 +201,9 @@ def multisine_lines(band_hz: tuple[float, float], lines: int, period_s: float) -
             f"k/period ({1 / period_s:g} Hz apart), {lines} asked: widen the band, lengthen "
             "the period or take fewer lines"
         )
-    if lines == 1:
-        return np.array([math.floor((m_lo + m_hi) / 2 + 0.5)])
-    return np.floor(m_lo + np.arange(lines) * (m_hi - m_lo) / (lines - 1) + 0.5).astype(int)
+    stride = (m_hi - m_lo) // (lines - 1) if lines > 1 else 0
+    start = m_lo + (m_hi - m_lo - stride * (lines - 1)) // 2
+    return start + stride * np.arange(lines)
 
 
 def multisine_drive(
@@ -195,7 +221,8 @@ def multisine_drive(
     band_hz : (float, float)
         Lowest and highest frequency a line may have (both included) [Hz].
     lines : int
-        N, the number of lines (:func:`multisine_lines` chooses them).
+        N, the number of lines (:func:`multisine_lines` chooses them: equally spaced,
+        centred in the band).
     rms_m : float
         rms of x over a period [m].
     period_s : float
@@ -234,15 +261,9 @@ def multisine_drive(
     rms = check_positive(rms_m, "rms_m", "m")
     if int(periods) != periods or periods < 1:
         raise InputError(f"periods: expected a whole number ≥ 1, got {periods!r}")
-    per = period * fs
-    if abs(per - round(per)) > _WHOLE_RTOL * per or round(per) < 1:
-        raise InputError(
-            f"period_s {period:g} s × sample_rate_hz {fs:g} Hz = {per:.6g} samples: a period "
-            f"must be a whole number of samples, e.g. {max(round(per), 1) / fs:.10g} s"
-        )
-    check_samples(fs, float(max(band_hz)), round(per) * periods, "sample_rate_hz", "periods")
+    n = check_period(period, fs, "period_s", "sample_rate_hz")
+    check_samples(fs, float(max(band_hz)), n * periods, "sample_rate_hz", "periods")
     m = multisine_lines(band_hz, lines, period)
-    n = round(per)
     k = np.arange(1, lines + 1)
     phases = -np.pi * k * (k - 1) / lines
     a = rms * math.sqrt(2.0 / lines)
