@@ -25,7 +25,7 @@ def test_every_documented_command_and_option_exists():
     for form in forms:
         words = form.split()[1:]
         parser = commands[words[0]]
-        if words[0] == "fit":  # fit compliance | track | rubber | dynamic
+        if words[0] in ("fit", "drive"):  # fit compliance | ...; drive sweep | ...
             parser = _subparsers(parser)[words[1]]
         known = {o for a in parser._actions for o in a.option_strings}
         for option in re.findall(r"(?<![\w-])(--?[a-z][\w-]*)", form):

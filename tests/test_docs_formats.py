@@ -65,3 +65,12 @@ def test_manifest_example(tmp_path):
     assert [c.name for c in m.cases] == ["N, 15 Hz, 0.5 mm", "N spectrum, 1 mm"]
     assert m.cases[1].thresholds["max_abs_K_error_percent"].limit == 10.0
     assert m.cases[1].own_thresholds == frozenset({"max_abs_K_error_percent"})
+
+
+def test_drive_example(tmp_path):
+    block = next(b for b in _blocks() if b.startswith("# hydromount: timehistory\n# excitation"))
+    (tmp_path / "d.csv").write_text(block)
+    d = read_timehistory(tmp_path / "d.csv")
+    assert d.excitation == "drive"
+    assert d.F_T is None
+    assert d.metadata["band"] == "2..40 Hz"

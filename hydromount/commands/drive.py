@@ -76,8 +76,8 @@ def _add_drive(sub):
     m = _common(kinds.add_parser(
         "multisine",
         help="periodic multisine: N equal lines in a band, Schroeder phases",
-        description="N equal-amplitude lines on the grid k/period inside the band (spread "
-        "evenly over the band's grid lines when more fit), Schroeder phases "
+        description="N equal-amplitude lines on the grid k/period inside the band (when more "
+        "fit: equally spaced, a whole number of grid lines apart, centred), Schroeder phases "
         "φ_k = −π k (k − 1) / N, scaled to the rms over a period, repeated --periods times; "
         "a period must be a whole number of samples.",
     ))  # fmt: skip
