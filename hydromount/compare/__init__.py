@@ -3,6 +3,8 @@
 - :func:`compare_histories` (two records) and :func:`compare_timehistory` (files, records or a
   parameter set that is simulated) give a :class:`CompareResult`;
 - :func:`compare_spectra` (two sweeps) gives a :class:`SpectraResult`;
+- :func:`drive_scores` (a drive record and its prediction, as arrays) gives a
+  :class:`DriveScores`, its frequency responses by :func:`h1_frequency_response`;
 - :func:`compare` takes two files (or objects) and picks the one that fits.
 
 Each result has ``.to_dict()`` (the ``compare --json`` object), ``.summary()`` (the table) and
@@ -15,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 from .._callable import make_callable
+from .drive import DriveScores, drive_scores
+from .frf import FrequencyResponse, h1_frequency_response
 from .histories import CompareResult, compare_analyses, compare_histories, compare_timehistory
 from .records import RecordAnalysis, analyse_record
 from .sine import SineFit, fit_sine
@@ -22,6 +26,8 @@ from .spectra import SpectraResult, compare_spectra
 
 __all__ = [
     "CompareResult",
+    "DriveScores",
+    "FrequencyResponse",
     "RecordAnalysis",
     "SineFit",
     "SpectraResult",
@@ -31,7 +37,9 @@ __all__ = [
     "compare_histories",
     "compare_spectra",
     "compare_timehistory",
+    "drive_scores",
     "fit_sine",
+    "h1_frequency_response",
     "predict_sweep",
 ]
 
