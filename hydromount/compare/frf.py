@@ -152,6 +152,12 @@ def h1_frequency_response(
     ``detrend="constant"`` (each segment's mean removed) and density scaling; the scaling
     cancels in K and γ².  H1 is unbiased by noise on F and biased low by noise on x.
 
+    What the window leaves (tests/compare/test_frf.py): a multisine whose period is the
+    segment is exact at its lines only when the neighbouring bins hold no line (Hann's DFT
+    mixes ¼ of each neighbour into a bin); an exponential sweep's H1 is off by up to about
+    |dK/df| / (√8 L) for a segment of L seconds (2π b / (√8 L) for F = k x + b ẋ), since each
+    segment sees the sweep pass a frequency at one instant of its window.
+
     Examples
     --------
     >>> t = np.arange(8000) / 1000.0

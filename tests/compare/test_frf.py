@@ -28,10 +28,10 @@ def kelvin_voigt(f_hz):
 
 
 def test_periodic_multisine_is_exact_at_its_lines():
-    """Period = segment, lines on even k only: every segment holds whole periods and the
-    half-segment shift is a whole period of the odd-free signal... so a Hann segment's DFT at an
+    """Period = segment, lines on even k only (so x repeats every half segment too): every
+    segment holds whole periods, all segments are the same, and a Hann segment's DFT at an
     excited bin k is ½ X_k exactly (Hann's DFT reaches only bins k ± 1, which hold no line).
-    With all k excited the bins would mix ¼ of each neighbour (K_{k±1}): not leakage-free."""
+    With all k excited each bin would mix in ¼ of each neighbour (K_{k±1}): not exact."""
     fs, period = 2000.0, 1.0
     lines = np.arange(4, 201, 2)  # 4–200 Hz every 2 Hz
     t, x, v = multisine(fs, period, lines, periods=6)
