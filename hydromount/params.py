@@ -408,16 +408,24 @@ def _top_sections():
     return [sec for sec in component_sections() if "." not in sec.path and sec.within is None]
 
 
-def _within(raw: Any, table: str, file: str | None) -> tuple[Any, list]:
-    """A base table with the keys of the components' sections written in it taken out
-    (:attr:`~.components.section.ParamSection.within`): (the rest, [(path, values)])."""
-    out = []
+def split_within(raw: Any, table: str) -> tuple[Any, dict[str, Any]]:
+    """A base table (``rubber``) split into its own keys and those of the components'
+    sections written in it (:attr:`~.components.section.ParamSection.within`, the Maxwell
+    branches'): (the rest, {section path: its keys})."""
+    out = {}
     for sec in component_sections():
         if sec.within == table:
             raw, own = sec.split(raw)
             if own is not None:
-                out.append((sec.path, sec.read(own, file)))
+                out[sec.path] = own
     return raw, out
+
+
+def _within(raw: Any, table: str, file: str | None) -> tuple[Any, list]:
+    """:func:`split_within`, each section's keys read: (the rest, [(path, values)])."""
+    raw, own = split_within(raw, table)
+    by_path = {sec.path: sec for sec in component_sections()}
+    return raw, [(path, by_path[path].read(keys, file)) for path, keys in own.items()]
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,9 @@ hydromount_bench
 paper_bench_files
     The full set for the paper's mount (code N): ``upper``, ``lower``, ``track1``, ``track2``,
     ``rubber`` → paths.
+
+``BenchFiles.drive_record`` writes a rig's drive record (a sine sweep, a multi-sine or a
+two-tone stroke) of a mount of known parameters, with sensor noise.
 """
 
 from __future__ import annotations
@@ -79,6 +82,44 @@ class BenchFiles:
     def rubber(self, name: str = "rubber.csv", **kwargs: Any) -> Path:
         """A top-element test (K, φ over frequency); see ``write_rubber_csv`` for the truth."""
         return write_rubber_csv(self.folder / name, **kwargs)
+
+    def drive_record(
+        self,
+        name: str = "drive.csv",
+        params: Any = "kim-singh-1993-N",
+        kind: str = "sweep",
+        seed: int = 0,
+        noise: dict[str, float] | None = None,
+        **drive: Any,
+    ) -> tuple[Path, Any]:
+        """A measured drive record of a mount of known parameters (the truth): the drive of
+        ``kind`` (``sweep``, ``multisine``, ``twotone``; keyword arguments go to
+        :mod:`hydromount.datasets.drive`'s ``sweep_drive``, ``multisine_drive``,
+        ``twotone_drive``), simulated from the static state (``simulate --drive``), with
+        sensor noise (``noise``: ``x_noise_m``, ``force_noise_N``, ``p1_noise_pa`` of
+        :func:`~hydromount.datasets.synthetic.timehistory.drive_as_measured`).
+
+        Returns the file and the parameter set it was made from.
+        """
+        from .datasets import drive as drives
+        from .datasets import load_params
+        from .datasets.synthetic.timehistory import drive_as_measured
+        from .datasets.timehistory import write_timehistory
+        from .simulate.drive import simulate_drive
+
+        makers = {"sweep": drives.sweep_drive, "multisine": drives.multisine_drive,
+                  "twotone": drives.twotone_drive}  # fmt: skip
+        if kind not in makers:
+            raise ValueError(f"unknown drive {kind!r}: expected one of {', '.join(makers)}")
+        options = {"sweep": {"f1": 5.0, "f2": 50.0, "amplitude_m": 0.5e-3, "duration_s": 4.0,
+                             "sample_rate_hz": 2000.0}}.get(kind, {})  # fmt: skip
+        options.update(drive)
+        truth = load_params(params)
+        x = makers[kind](**options)
+        sim = simulate_drive(truth, x.t, x.x).to_timehistory(dict(x.metadata))
+        rec = drive_as_measured(sim, seed=seed, note=f"{truth.name}; {x.metadata.get('drive')}",
+                                **(noise or {}))  # fmt: skip
+        return write_timehistory(self.folder / name, rec), truth
 
     def paper_mount(self, channel: str = "N", seed: int = 0) -> dict[str, Path]:
         """Every bench file of the paper's mount: both chambers, both track paths, the rubber."""

@@ -8,8 +8,9 @@ Run from the repository root:  ``python scripts/make_sample_data.py``.  Files go
 - ``track-N1.csv`` … ``track-A2.csv`` — steady-flow tests of Table 1's four paths through the
   three flowmeters of section 3.2;
 - ``rubber.csv`` — a top-element test, K and φ at six frequencies;
-- ``measured/*.csv`` — rig time histories and one measured spectrum, simulated from the "true
-  mount" below, with sensor noise and no DC in F_T (a piezoelectric transducer).
+- ``measured/*.csv`` — rig time histories, one sine-sweep drive record and one measured
+  spectrum, simulated from the "true mount" below, with sensor noise and no DC in F_T (a
+  piezoelectric transducer).
 
 The true mount is the paper's code N set with V̄_air = 0.040 cc (the paper: 0.025 cc) and the
 rubber of ``rubber.csv`` (k_r rising 2 % per e-fold of frequency, b_r = 150 N s/m).  A mount
@@ -45,6 +46,10 @@ RUBBER_FREQUENCIES_HZ = np.array([1.0, 2.0, 5.0, 10.0, 20.0, 50.0])
 RIG_TESTS = [(7.0, 0.5), (10.0, 0.5), (15.0, 0.5), (20.0, 0.5), (15.0, 1.0)]
 SPECTRUM_FREQUENCIES_HZ = np.arange(2.0, 51.0, 4.0)
 SPECTRUM_AMPLITUDE_MM = 1.0
+#: The drive record: an exponential sine sweep 5-50 Hz of 0.5 mm over 8 s at 1 kHz (20 samples
+#: per cycle at its top), the sensors' noise of ``drive_as_measured``.
+SWEEP_DRIVE = {"f1": 5.0, "f2": 50.0, "amplitude_m": 0.5e-3, "duration_s": 8.0,
+               "sample_rate_hz": 1000.0}  # fmt: skip
 
 
 def true_mount():
@@ -74,9 +79,15 @@ def write_bench_samples(folder: Path = SAMPLES) -> list[Path]:
     ]
 
 
-def write_rig_samples(folder: Path = SAMPLES, tests=RIG_TESTS, spectrum: bool = True):
-    """The synthetic rig measurements of the true mount: time histories and a spectrum."""
+def write_rig_samples(
+    folder: Path = SAMPLES, tests=RIG_TESTS, spectrum: bool = True, drive: bool = True
+):
+    """The synthetic rig measurements of the true mount: time histories, a sweep drive record
+    and a spectrum."""
+    from hydromount.datasets.drive import sweep_drive
+    from hydromount.datasets.synthetic.timehistory import drive_as_measured
     from hydromount.simulate import steady_state, sweep
+    from hydromount.simulate.drive import simulate_drive
 
     written = []
     mount = true_mount()
@@ -94,6 +105,12 @@ def write_rig_samples(folder: Path = SAMPLES, tests=RIG_TESTS, spectrum: bool = 
             note=note,
         )
         written.append(write_timehistory(folder / "measured" / f"N_{f:g}Hz_{x_mm:g}mm.csv", rec))
+    if drive:
+        x = sweep_drive(**SWEEP_DRIVE)
+        sim = simulate_drive(mount, x.t, x.x).to_timehistory(dict(x.metadata))
+        rec = drive_as_measured(sim, seed=200, note=f"{note}; {x.metadata['drive']}")
+        name = f"N_sweep_{SWEEP_DRIVE['f1']:g}-{SWEEP_DRIVE['f2']:g}Hz_0.5mm.csv"
+        written.append(write_timehistory(folder / "measured" / name, rec))
     if not spectrum:
         return written
     spec = sweep(mount, SPECTRUM_FREQUENCIES_HZ, [SPECTRUM_AMPLITUDE_MM * 1e-3])

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import sys
 
+import numpy as np
+
 from ..errors import InputError
 from .common import (
     EXIT_FAILED,
@@ -28,7 +30,11 @@ def _add_compare(sub: argparse._SubParsersAction) -> None:
                 "Score a predicted time history (a timehistory CSV, or a parameter file or "
                 "built-in set, simulated at the measured frequency and amplitude) against a "
                 "measured one: nrmse and fit of F_T and p1, K and phi_K errors, loop area and "
-                "shape. Two sweep CSVs compare K and phi_K per point. See docs/scores.md."
+                "shape. Two sweep CSVs compare K and phi_K per point. A drive record "
+                "('# excitation: drive'): the time-domain scores after --skip and the H1 "
+                "frequency response K(f) = S_xF/S_xx of both with the measured coherence "
+                "(frf_K_error_percent, frf_phi_error_deg, frf_band_Hz). See docs/scores.md "
+                "and docs/time-domain.md."
             ),
         )
     )
@@ -56,15 +62,30 @@ def _add_compare(sub: argparse._SubParsersAction) -> None:
         help="two sweep CSVs on different grids: score the measured points the predicted grid "
         "covers and count the others (default: refuse, naming them)",
     )
+    p.add_argument(
+        "--skip",
+        type=float,
+        default=None,
+        metavar="S",
+        help="a drive record: the start left out of every score (default 0.1 s)",
+    )
+    p.add_argument("--segment", type=float, default=None, metavar="S",
+                   help="a drive record: the FRF's Welch segment, Hann windows with 50 %% "
+                   "overlap (default 1 s)")  # fmt: skip
     p.set_defaults(handler=_run_compare)
 
 
 def _run_compare(args: argparse.Namespace) -> int:
     from ..compare import compare
 
+    for name in ("skip", "segment"):
+        v = getattr(args, name)
+        if v is not None and not (np.isfinite(v) and (v >= 0 if name == "skip" else v > 0)):
+            raise InputError(f"--{name} {v:g}: expected a time "
+                             f"{'>= 0' if name == 'skip' else '> 0'} s")  # fmt: skip
     result = compare(
         args.measured, args.predicted, keep_mean=args.keep_mean, allow_gaps=args.allow_gaps,
-        allow_partial=args.allow_partial,
+        allow_partial=args.allow_partial, skip_s=args.skip, segment_s=args.segment,
     )  # fmt: skip
     left = result.to_dict().get("points_left_out", [])
     if left:

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .._callable import make_callable
-from .drive import DriveScores, drive_scores
+from .drive import DriveScores, compare_drive, drive_scores
 from .frf import FrequencyResponse, h1_frequency_response
 from .histories import CompareResult, compare_analyses, compare_histories, compare_timehistory
 from .records import RecordAnalysis, analyse_record
@@ -34,6 +34,7 @@ __all__ = [
     "analyse_record",
     "compare",
     "compare_analyses",
+    "compare_drive",
     "compare_histories",
     "compare_spectra",
     "compare_timehistory",
@@ -52,7 +53,9 @@ def compare(
     harmonics: int = 5,
     allow_gaps: bool = False,
     allow_partial: bool = False,
-) -> CompareResult | SpectraResult:
+    skip_s: float | None = None,
+    segment_s: float | None = None,
+) -> CompareResult | SpectraResult | DriveScores:
     """Compare a measured file (or record) with a prediction, whichever kind the inputs are.
 
     Parameters
@@ -69,10 +72,13 @@ def compare(
     allow_partial : bool, optional
         As for :func:`compare_spectra` (two sweeps only): score the measured points the
         predicted grid covers and count the others, instead of refusing.
+    skip_s, segment_s : float, optional
+        A drive record's (``# excitation: drive``; :func:`compare_drive`): the start left
+        out of every score (default 0.1 s) and the FRF's segment (default 1 s) [s].
 
     Returns
     -------
-    CompareResult or SpectraResult
+    CompareResult, SpectraResult or DriveScores
     """
     from ..datasets.sweepfile import SweepData, read_sweep
     from ..datasets.table import read_kind
@@ -82,8 +88,15 @@ def compare(
     else:
         kind = "sweep" if isinstance(measured, SweepData) else "timehistory"
     if kind == "timehistory":
+        from ..datasets.timehistory import TimeHistory, read_timehistory
+
+        meas = measured if isinstance(measured, TimeHistory) else read_timehistory(measured)
+        if meas.excitation == "drive":
+            drive = {k: v for k, v in (("skip_s", skip_s), ("segment_s", segment_s))
+                     if v is not None}  # fmt: skip
+            return compare_drive(meas, predicted, keep_mean=keep_mean, **drive)
         return compare_timehistory(
-            measured, predicted, keep_mean=keep_mean, harmonics=harmonics, allow_gaps=allow_gaps
+            meas, predicted, keep_mean=keep_mean, harmonics=harmonics, allow_gaps=allow_gaps
         )
     meas = measured if isinstance(measured, SweepData) else read_sweep(measured)
     if isinstance(predicted, SweepData):

@@ -29,6 +29,7 @@ leakage skirts or the rig's noise floor (typically −40 dB and below for a serv
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -37,7 +38,15 @@ from ..errors import InputError
 from .frf import SEGMENT_S, FrequencyResponse, h1_frequency_response
 from .scores import finite_or_none, signal_scores
 
-__all__ = ["BAND_FRACTION", "COHERENCE_MIN", "SKIP_S", "DriveScores", "drive_band", "drive_scores"]
+__all__ = [
+    "BAND_FRACTION",
+    "COHERENCE_MIN",
+    "SKIP_S",
+    "DriveScores",
+    "compare_drive",
+    "drive_band",
+    "drive_scores",
+]
 
 #: Default start of a record left out of every score [s] (the DESIGN's ``--skip``).
 SKIP_S = 0.1
@@ -90,6 +99,9 @@ class DriveScores:
         The contract's scores (:meth:`to_dict`).
     reason : str or None
         Why the FRF scores are None (no frequency qualified), else None.
+    p1_min_predicted_pa : float or None
+        The lowest predicted p1 after the skip, absolute (the report's cavitation warning),
+        None without a predicted p1 [Pa].
     """
 
     t: np.ndarray
@@ -104,6 +116,7 @@ class DriveScores:
     used: np.ndarray
     scores: dict[str, Any] = field(default_factory=dict)
     reason: str | None = None
+    p1_min_predicted_pa: float | None = None
 
     @property
     def K_ratio(self) -> np.ndarray:
@@ -157,6 +170,31 @@ class DriveScores:
         ``skip_s``, ``keep_mean``.
         """
         return dict(self.scores)
+
+    def summary(self) -> str:
+        """A plain-text table with units: the time-domain scores, then the FRF's."""
+        s = self.scores
+        n = len(self.t)
+        lines = [
+            f"drive record: {n} samples over {self.t[-1] - self.t[0]:.6g} s; scores after the "
+            f"first {self.skip_s:g} s",
+        ]
+        for name in ("F_T", "p1"):
+            if s.get(name):
+                lines.append(f"  {name:<5} nrmse {s[name]['nrmse']:.4g}   fit "
+                             f"{s[name]['fit_percent']:.2f} %")  # fmt: skip
+        lo, hi = s["frf_drive_band_Hz"]
+        lines.append(f"  FRF   H1, Hann windows of {s['frf_segment_s']:g} s, 50 % overlap, "
+                     f"{s['frf_segments']} segments; band {lo:.4g}-{hi:.4g} Hz")  # fmt: skip
+        if s["frf_band_Hz"] is None:
+            lines.append(f"  FRF   not scored: {s['frf_reason']}")
+        else:
+            a, b = s["frf_band_Hz"]
+            lines.append(f"  FRF   K error {s['frf_K_error_percent']:.3g} % (median), phi_K error "
+                         f"{s['frf_phi_error_deg']:.3g} deg (median) over {a:.4g}-{b:.4g} Hz, "
+                         f"{s['frf_frequencies_used']} frequencies with coherence >= "
+                         f"{s['frf_coherence_min']:g}")  # fmt: skip
+        return "\n".join(lines)
 
     def plot(self, path: Any = None):
         """Draw F_T(t) overlaid, |K(f)|, φ_K(f) and γ²(f) (:func:`.drive_plot.plot_drive`).
@@ -305,7 +343,65 @@ def drive_scores(
             "keep_mean": bool(keep_mean),
         }
     )
+    p1_pred = predicted.get("p1")
+    p1_min = (
+        float(np.min(_signal(predicted, "p1", n, "predicted")[keep]))
+        if p1_pred is not None
+        else None
+    )
     return DriveScores(
         t, x, sig["measured", "F_T"], sig["predicted", "F_T"], float(skip_s), meas, pred,
-        band, band_hz is not None, used, scores, reason,
+        band, band_hz is not None, used, scores, reason, p1_min,
     )  # fmt: skip
+
+
+def compare_drive(
+    measured: Any,
+    predicted: Any,
+    *,
+    skip_s: float = SKIP_S,
+    segment_s: float = SEGMENT_S,
+    keep_mean: bool = False,
+) -> DriveScores:
+    """Score a prediction — a drive record, its file, or a parameter set simulated on the
+    measured x(t) (:func:`hydromount.simulate.drive.simulate_drive`) — against a measured
+    drive record (:func:`drive_scores`).
+
+    Raises
+    ------
+    InputError
+        The measured record has no F_T; a predicted record on other sample times.
+    """
+    from ..datasets.timehistory import TimeHistory, read_timehistory
+
+    meas = measured if isinstance(measured, TimeHistory) else read_timehistory(measured)
+    label = meas.path
+    if meas.F_T is None:
+        raise InputError("a drive record to compare needs its measured F_T [N]", file=label,
+                         column="F_T")  # fmt: skip
+    if isinstance(predicted, TimeHistory) or (
+        isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv"
+    ):
+        pred = predicted if isinstance(predicted, TimeHistory) else read_timehistory(predicted)
+        if pred.F_T is None:
+            raise InputError("the predicted record has no F_T", file=pred.path, column="F_T")
+        dt = float(np.median(np.diff(meas.t)))
+        if len(pred.t) != len(meas.t) or np.max(np.abs(pred.t - meas.t)) > 1e-6 * dt:
+            raise InputError(
+                f"the predicted record ({len(pred.t)} samples, {pred.t[0]:.6g}-{pred.t[-1]:.6g} "
+                f"s) is not on the measured record's sample times ({len(meas.t)} samples, "
+                f"{meas.t[0]:.6g}-{meas.t[-1]:.6g} s): simulate the measured drive "
+                "(hydromount simulate PARAMS --drive MEASURED.csv)",
+                file=pred.path,
+            )
+        got = {"F_T": pred.F_T, **({"p1": pred.p1} if pred.p1 is not None else {})}
+    else:
+        from ..datasets.paramfile import load_params
+        from ..simulate.drive import simulate_drive  # the simulator sits below compare
+
+        params = load_params(predicted)
+        sim = simulate_drive(params, meas.t, meas.x)
+        got = {"F_T": sim.F_T, "p1": sim.p1}
+    want = {"F_T": meas.F_T, **({"p1": meas.p1} if meas.p1 is not None else {})}
+    return drive_scores(meas.t, meas.x, want, got, skip_s, segment_s, keep_mean=keep_mean,
+                        label=label)  # fmt: skip

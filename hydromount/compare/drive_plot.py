@@ -1,9 +1,12 @@
 """The figure of a drive comparison: F_T(t) overlaid, |K(f)|, φ_K(f) and the coherence γ²(f).
 
 Built like :mod:`.plot` (a :class:`matplotlib.figure.Figure`, no pyplot; measured solid black,
-predicted dashed red).  The skipped start is greyed in F_T(t); the frequencies scored (measured
+predicted dashed red; a long record's F_T(t) solid, thin and not anti-aliased).  The
+skipped start is greyed in F_T(t); the frequencies scored (measured
 γ² ≥ 0.9 in the band) are shaded in the spectra, which span the drive's band widened by an
-octave each side on a logarithmic frequency axis.
+octave each side on a logarithmic frequency axis labelled in plain numbers (1, 2, 5, 10, ...:
+the figures draw text as text, no mathtext); |K| and φ_K are drawn inside the band only, where
+x has power (outside it K = S_xF / S_xx divides noise by nearly nothing).
 """
 
 from __future__ import annotations
@@ -24,6 +27,8 @@ if TYPE_CHECKING:
 __all__ = ["plot_drive"]
 
 _SKIPPED = {"color": "0.85", "zorder": 0}
+#: Above this many samples the predicted F_T(t) is drawn solid and thin over the measured.
+_DENSE = 2400
 _USED = {"color": "tab:green", "alpha": 0.08, "zorder": 0}
 
 
@@ -38,6 +43,18 @@ def _runs(f: np.ndarray, used: np.ndarray) -> list[tuple[float, float]]:
     edges = np.diff(np.concatenate(([0], used.astype(int), [0])))
     starts, stops = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
     return [(float(f[a]) - half, float(f[b]) + half) for a, b in zip(starts, stops, strict=True)]
+
+
+def _overlay(ax: Any, t: np.ndarray, measured: np.ndarray, predicted: np.ndarray) -> None:
+    """F_T measured and predicted against t.  A long record's lines are solid, thin and not
+    anti-aliased: hundreds of overlaid cycles stay readable (dashes over them are noise) and
+    the figure stays small in a report's page (a third of its anti-aliased size)."""
+    if len(t) <= _DENSE:
+        ax.plot(t, measured, label="measured", **_MEAS)
+        ax.plot(t, predicted, label="predicted", **_PRED)
+        return
+    ax.plot(t, measured, label="measured", color=_MEAS["color"], lw=0.8, antialiased=False)
+    ax.plot(t, predicted, label="predicted", color=_PRED["color"], lw=0.6, antialiased=False)
 
 
 def plot_drive(res: DriveScores, path: Any = None, *, title: str | None = None) -> Figure:
@@ -57,13 +74,13 @@ def plot_drive(res: DriveScores, path: Any = None, *, title: str | None = None) 
     matplotlib.figure.Figure
     """
     from matplotlib.figure import Figure
+    from matplotlib.ticker import LogLocator, NullFormatter, StrMethodFormatter
 
     fig = Figure(figsize=(_WIDTH_IN, 9.0), layout="constrained")
     ax_t, ax_k, ax_p, ax_c = fig.subplots(4, 1, height_ratios=[1.2, 1, 1, 0.7])
     t0 = float(res.t[0])
     ax_t.axvspan(0.0, res.skip_s, label=f"skipped ({res.skip_s:g} s)", **_SKIPPED)
-    ax_t.plot(res.t - t0, res.F_T_measured, label="measured", **_MEAS)
-    ax_t.plot(res.t - t0, res.F_T_predicted, label="predicted", **_PRED)
+    _overlay(ax_t, res.t - t0, res.F_T_measured, res.F_T_predicted)
     ax_t.set_xlabel("t [s]")
     ax_t.set_ylabel("F_T [N]")
     ax_t.set_xlim(0.0, float(res.t[-1] - t0))
@@ -73,17 +90,24 @@ def plot_drive(res: DriveScores, path: Any = None, *, title: str | None = None) 
     lo, hi = res.band_hz
     shown = (m.f >= max(lo / 2, m.f[0])) & (m.f <= 2 * hi)
     f = m.f[shown]
+    slack = 1e-6 / m.segment_s
+    band = ((f >= lo - slack) & (f <= hi + slack)).astype(float)
+    band[band == 0] = np.nan  # 1 inside the band, NaN (not drawn) outside
     runs = _runs(m.f, res.used)
+    plain = StrMethodFormatter("{x:g}")  # (a report pickles its figures: no lambda)
     for ax in (ax_k, ax_p, ax_c):
         for a, b in runs:
             ax.axvspan(a, b, lw=0, **_USED)
         ax.set_xscale("log")
         ax.set_xlim(f[0], f[-1])
-    ax_k.plot(f, m.magnitude[shown] * 1e-3, label="measured", **_MEAS)
-    ax_k.plot(f, p.magnitude[shown] * 1e-3, label="predicted", **_PRED)
+        ax.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(plain)
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    ax_k.plot(f, band * m.magnitude[shown] * 1e-3, label="measured", **_MEAS)
+    ax_k.plot(f, band * p.magnitude[shown] * 1e-3, label="predicted", **_PRED)
     ax_k.set_ylabel("|K| [N/mm]")
-    ax_p.plot(f, m.phase_deg[shown], **_MEAS)
-    ax_p.plot(f, p.phase_deg[shown], **_PRED)
+    ax_p.plot(f, band * m.phase_deg[shown], **_MEAS)
+    ax_p.plot(f, band * p.phase_deg[shown], **_PRED)
     ax_p.set_ylabel("φ_K [deg]")
     ax_c.plot(f, m.coherence[shown], label="measured γ²", **_MEAS)
     ax_c.axhline(COHERENCE_MIN, color="tab:green", lw=1.0, ls=":", label=f"γ² = {COHERENCE_MIN:g}")

@@ -43,13 +43,14 @@ __all__ = ["SCORES", "Case", "Manifest", "Threshold", "parse_thresholds", "read_
 _PREFIXES = ("max_abs_", "min_", "max_")
 
 #: The scores a threshold may name: the numeric keys of ``compare --json`` flattened, for a
-#: time history and for a spectrum (docs/scores.md).  A threshold on any other name would be
-#: checked against nothing and pass, so it is an error naming the key.
+#: time history, a drive record and a spectrum (docs/scores.md).  A threshold on any other
+#: name would be checked against nothing and pass, so it is an error naming the key.
 SCORES = (
     "F_T_fit_percent", "F_T_nrmse", "p1_fit_percent", "p1_nrmse", "p1_min_error_kPa",
     "K_error_percent", "phi_error_deg", "K_error_rms_percent", "phi_error_rms_deg",
     "loop_area_error_percent", "loop_shape_distance", "loss_angle_energy_error_deg",
     "points_compared", "points_interpolated",
+    "frf_K_error_percent", "frf_phi_error_deg", "frf_frequencies_used",
     *(f"worst_{q}_error_at_{c}" for q in ("K", "phi") for c in ("frequency_hz", "amplitude_mm")),
     *(f"{side}_{name}" for side in ("measured", "predicted") for name in (
         "K_N_per_mm", "phi_K_deg", "amplitude_mm", "amplitude_metadata_mm", "frequency_hz",
@@ -60,7 +61,7 @@ SCORES = (
 #: Score names numbered by harmonic (``harmonic_ratio_2``, ``measured_F_T_harmonics_percent_3``).
 _NUMBERED = re.compile(r"^(harmonic_ratio|(measured|predicted)_F_T_harmonics_percent)_\d+$")
 #: Scores that cannot be negative: a ``max_`` limit on them below 0 fails every case.
-_NON_NEGATIVE = re.compile(r"(nrmse|distance|rms_percent|rms_deg|^points_\w+|cycles_\w+)$")
+_NON_NEGATIVE = re.compile(r"(nrmse|distance|rms_percent|rms_deg|^points_\w+|cycles_\w+|^frf_\w+)$")
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from typing import Any
 from ..datasets.paramfile import builtin_params, read_toml
 from ..datasets.provenance import file_record, now_iso
 from ..errors import InputError
-from ..params import SCHEMA, Chamber, Fluid, MountParams, Rubber, TrackPath
+from ..params import SCHEMA, Chamber, Fluid, MountParams, Rubber, TrackPath, split_within
 
 __all__ = ["DEFAULTS_SET", "build_params"]
 
@@ -183,7 +183,7 @@ def build_params(
 
     if "rubber" in loaded:
         data, file, _ = loaded["rubber"]
-        rsec = dict(data["rubber"])
+        rsec, within = split_within(dict(data["rubber"]), "rubber")  # (the branches' keys)
         area = choose(
             "rubber.piston_area_m2",
             piston_area_m2,
@@ -191,6 +191,7 @@ def build_params(
             paper.rubber.piston_area_m2,
         )
         rub = Rubber.from_dict({**rsec, "piston_area_m2": area}, file)
+        rubber_d = {**rub.to_dict(), **{k: v for keys in within.values() for k, v in keys.items()}}
     else:
         area = choose("rubber.piston_area_m2", piston_area_m2, None, paper.rubber.piston_area_m2)
         for key in ("stiffness_N_m", "damping_N_s_m"):
@@ -199,6 +200,7 @@ def build_params(
                 "source": f"built-in {DEFAULTS_SET} (no rubber fragment given)",
             }
         rub = Rubber(area, paper.rubber.stiffness_N_m, paper.rubber.damping_N_s_m)
+        rubber_d = rub.to_dict()
 
     preload = choose("operating.preload_N", preload_N, None, paper.operating.preload_N)
     p_atm = choose("operating.p_atm_kPa", p_atm_kPa, None, paper.operating.p_atm_kPa)
@@ -220,7 +222,7 @@ def build_params(
         "upper_chamber": up_d,
         "lower_chamber": low.to_dict(),
         "track": {"paths": [p.to_dict() for p in paths]},
-        "rubber": rub.to_dict(),
+        "rubber": rubber_d,
         "operating": {"preload_N": preload, "p_atm_kPa": p_atm},
         "provenance": provenance,
     }

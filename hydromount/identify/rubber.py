@@ -1,8 +1,11 @@
 """The top element: a frequency table of k_r(ω), b_r(ω) from a rubber test (section 2.2).
 
-There is no law to fit: the table is the measurement, sorted by frequency, with repeated
-frequencies averaged (each such group is reported), and :class:`hydromount.params.Rubber`
-interpolates it linearly for the simulator (held constant beyond its ends).
+There is no law to fit in the frequency domain: the table is the measurement, sorted by
+frequency, with repeated frequencies averaged (each such group is reported), and
+:class:`hydromount.params.Rubber` interpolates it linearly for the simulator (held constant
+beyond its ends).  For the time domain the table's Maxwell branches are fitted with it
+(:func:`hydromount.components.maxwell.fit_branches`) and written with their largest error
+over the band.
 """
 
 from __future__ import annotations
@@ -12,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from ..components.maxwell import PARAMS as MAXWELL
+from ..components.maxwell import BranchFit, fit_branches
 from ..datasets.rubber import RubberData
 from ..errors import InputError, LeftOutRow
 from ..params import Rubber
@@ -43,6 +48,8 @@ class RubberFit:
         The file.
     form : str
         ``"k_r, b_r"`` or ``"K, phi"``.
+    branches : BranchFit or None
+        The table's Maxwell branches (the time domain's rubber) and their largest errors.
     """
 
     frequency_hz: np.ndarray
@@ -55,6 +62,7 @@ class RubberFit:
     form: str
     duplicates: list[dict[str, Any]] = field(default_factory=list)
     metadata: dict[str, Any] = field(default_factory=dict, repr=False)
+    branches: BranchFit | None = None
 
     def to_rubber(self, piston_area_m2: float | None = None) -> Rubber:
         """The ``[rubber]`` section, validated (A_p from the argument, else the file's)."""
@@ -64,7 +72,8 @@ class RubberFit:
                 "no piston area: give one (the file has no '# piston_area: ...' line)",
                 file=self.source,
             )
-        return Rubber.from_dict({**self.section(), "piston_area_m2": area})
+        table, _branches = MAXWELL.split(self.section())  # (the branches: their own section)
+        return Rubber.from_dict({**table, "piston_area_m2": area})
 
     def section(self) -> dict[str, Any]:
         """The fragment's ``[rubber]`` table (``piston_area_m2`` only if the file gave it)."""
@@ -73,6 +82,9 @@ class RubberFit:
             "stiffness_N_m": self.stiffness_N_m.tolist(),
             "damping_N_s_m": self.damping_N_s_m.tolist(),
         }
+        if self.branches is not None:
+            d["maxwell_stiffness_N_m"] = list(self.branches.stiffness_N_m)
+            d["maxwell_time_s"] = list(self.branches.time_s)
         if self.piston_area_m2 is not None:
             d["piston_area_m2"] = self.piston_area_m2
         return d
@@ -107,6 +119,14 @@ class RubberFit:
             "frequency_range_Hz": [float(self.frequency_hz[0]), float(self.frequency_hz[-1])],
             "form": self.form,
             "file": self.source,
+            **(
+                {}
+                if self.branches is None
+                else {
+                    "maxwell_max_error_percent": self.branches.max_error_percent,
+                    "maxwell_max_phase_error_deg": self.branches.max_phase_error_deg,
+                }
+            ),
         }
 
     def summary(self) -> str:
@@ -131,6 +151,15 @@ class RubberFit:
             f"  averaged   {d['frequency_Hz']:g} Hz: lines {', '.join(map(str, d['rows']))}"
             for d in self.duplicates
         ]
+        br = self.branches
+        if br is not None:
+            lines.append(
+                f"  Maxwell    k_0 {br.stiffness_N_m[0] / 1e3:.5g} N/mm and {len(br.time_s)} "
+                f"branches (tau {br.time_s[-1] * 1e3:.3g}-{br.time_s[0] * 1e3:.3g} ms), the "
+                f"time domain's rubber: within {br.max_error_percent:.2f} % in |K*| and "
+                f"{br.max_phase_error_deg:.2f} deg of the table over "
+                f"{br.band_hz[0]:g}-{br.band_hz[1]:g} Hz"
+            )
         return "\n".join(lines)
 
 
@@ -181,4 +210,5 @@ def fit_rubber(data: RubberData) -> RubberFit:
         form=data.form,
         duplicates=dups,
         metadata=dict(data.all_metadata),
+        branches=fit_branches(uniq, k, b),
     )

@@ -97,10 +97,12 @@ def _params_info(params: Any) -> dict[str, Any]:
 
 def _compare_case(measured: Path, params: Any) -> tuple[str, Any]:
     """Run the comparison a case asks for; returns (kind, result with to_dict/summary/plot)."""
-    from ..compare import SpectraResult, compare
+    from ..compare import DriveScores, SpectraResult, compare
 
     result = compare(measured, params)
-    return ("sweep" if isinstance(result, SpectraResult) else "timehistory"), result
+    if isinstance(result, SpectraResult):
+        return "sweep", result
+    return ("drive" if isinstance(result, DriveScores) else "timehistory"), result
 
 
 def evaluate_case(case: Case) -> CaseOutcome:

@@ -12,9 +12,13 @@ __all__ = ["cavitation_warnings"]
 
 
 def cavitation_warnings(result: Any, params: Any) -> list[str]:
-    """Warnings for a compared case (time history or spectra) whose predicted p1 reaches the
+    """Warnings for a compared case (time history, drive or spectra) whose predicted p1 reaches the
     vapour pressure (the set's ``upper_chamber.gas.vapour_pressure_kPa``, else 7.4 kPa)."""
     p_v = vapour_pressure(params)
+    if hasattr(result, "p1_min_predicted_pa"):  # a drive record's scores
+        p1_min = result.p1_min_predicted_pa
+        hit = p1_min is not None and cavitates(p1_min, p_v)
+        return ["predicted " + cavitation_message(p1_min, p_v)] if hit else []
     predicted = result.predicted
     p1_min = getattr(predicted, "p1_min_pa", None)  # a time history's analysis
     if p1_min is not None:

@@ -4,9 +4,9 @@
    (Table 1, Eq. 17) and the rubber — and write the parameter fragments and their plots;
 2. build the mount's parameter file from the fragments;
 3. sweep it over 1–50 Hz at three amplitudes (Figs. 9–10);
-4. compare it with the shipped synthetic measured time histories and measured spectrum, which
-   were made (``scripts/make_sample_data.py``) from a model that is not exactly the fitted one:
-   more trapped air, a damped rubber, sensor noise, no DC in F_T;
+4. compare it with the shipped synthetic measured time histories, sine-sweep drive record and
+   spectrum, which were made (``scripts/make_sample_data.py``) from a model that is not
+   exactly the fitted one: more trapped air, a damped rubber, sensor noise, no DC in F_T;
 5. write the validation report (``index.html``, ``report.pdf``, ``scores.csv``,
    ``scores-all.csv``).
 """
@@ -41,6 +41,9 @@ DEMO_THRESHOLDS = {
 #: The measured spectrum's own limits: its worst point over 1-50 Hz is held to 10 % in K (as
 #: in the manifest example of docs/formats.md), which the report's overview shades for it.
 DEMO_SPECTRUM_THRESHOLDS = {"max_abs_K_error_percent": 10.0}
+#: The sine-sweep record's: the medians of its FRF errors over the band with γ² ≥ 0.9, held as
+#: the stepped-sine records' K and φ_K are.
+DEMO_DRIVE_THRESHOLDS = {"max_frf_K_error_percent": 5.0, "max_frf_phi_error_deg": 2.0}
 
 
 def sample_files() -> Path:
@@ -193,6 +196,8 @@ def run_demo(
     for case in cases:
         if "spectrum" in case["name"]:
             case["thresholds"] = DEMO_SPECTRUM_THRESHOLDS
+        elif "sweep" in case["name"]:
+            case["thresholds"] = DEMO_DRIVE_THRESHOLDS
     manifest = {
         "title": "hydromount demo: fitted mount against synthetic rig measurements",
         "thresholds": DEMO_THRESHOLDS,

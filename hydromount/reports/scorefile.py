@@ -29,6 +29,8 @@ KEY_SCORES = (
     "phi_error_deg",
     "F_T_fit_percent",
     "p1_fit_percent",
+    "frf_K_error_percent",
+    "frf_phi_error_deg",
     "loop_area_error_percent",
     "p1_min_error_kPa",
     "K_error_rms_percent",

@@ -56,6 +56,8 @@ _LABELS = {
     "K_error_rms_percent": "K error, rms over points",
     "phi_error_rms_deg": "φ_K error, rms over points",
     "loss_angle_energy_error_deg": "loss angle from loop area, error",
+    "frf_K_error_percent": "FRF |K| error, median",
+    "frf_phi_error_deg": "FRF φ_K error, median",
 }
 
 

@@ -22,7 +22,8 @@ def _script():
 
 def test_every_shipped_file_is_marked_synthetic():
     files = sorted(sample_files().rglob("*.csv"))
-    assert len(files) == 13  # 2 compliance, 4 track, 1 rubber, 5 rig records, 1 spectrum
+    # 2 compliance, 4 track, 1 rubber, 5 rig records, 1 sweep drive record, 1 spectrum
+    assert len(files) == 14
     for f in files:
         assert (
             read_table(f, ("compliance", "track", "rubber", "timehistory", "sweep")).meta(
@@ -38,7 +39,10 @@ def test_bench_samples_are_reproduced_exactly(tmp_path):
 
 
 def test_a_rig_sample_is_reproduced(tmp_path):
-    (made,) = _script().write_rig_samples(tmp_path, tests=[(15.0, 0.5)], spectrum=False)
+    made, *others = _script().write_rig_samples(
+        tmp_path, tests=[(15.0, 0.5)], spectrum=False, drive=False
+    )
+    assert not others
     new = read_timehistory(made)
     old = read_timehistory(sample_files() / "measured" / made.name)
     for name in ("x", "F_T"):
@@ -47,3 +51,17 @@ def test_a_rig_sample_is_reproduced(tmp_path):
         # significant digits: 1e-8 of the signal's range is far above both
         assert_allclose(a, b, rtol=0, atol=1e-8 * np.ptp(b))
     assert_allclose(new.p1, old.p1, rtol=1e-8)
+
+
+def test_the_drive_sample_is_reproduced(tmp_path):
+    (made,) = _script().write_rig_samples(tmp_path, tests=[], spectrum=False, drive=True)
+    new = read_timehistory(made)
+    old = read_timehistory(sample_files() / "measured" / made.name)
+    assert new.excitation == old.excitation == "drive"
+    assert_allclose(new.t, old.t, rtol=0, atol=1e-12)
+    for name in ("x", "F_T", "p1"):
+        a, b = getattr(new, name), getattr(old, name)
+        # the compiled drive loop is deterministic; 10 significant digits in the file and the
+        # step control's rtol 1e-6 (were a platform's roundoff to change a step): 1e-5 of the
+        # range is above both
+        assert_allclose(a, b, rtol=0, atol=1e-5 * np.ptp(b))

@@ -164,7 +164,7 @@ def test_export_says_the_fmu_rubber_is_its_maxwell_branches(fmu):
     notes = [line for line in err.splitlines() if line.startswith("note:")]
     assert len(notes) == 1  # one line
     assert "the rubber is a frequency table (1-50 Hz)" in notes[0]
-    assert "Maxwell branches, fitted to the table" in notes[0]
+    assert "Maxwell branches, the file's" in notes[0]  # (fit rubber wrote them)
     assert not [line for line in err.splitlines() if line.startswith("warning:")]
 
 

@@ -12,7 +12,7 @@ from hydromount.datasets.synthetic.rubber import rubber_truth, write_rubber_csv
 from hydromount.errors import InputError
 from hydromount.identify.fragments import rubber_fragment
 from hydromount.identify.rubber import fit_rubber
-from hydromount.params import Rubber
+from hydromount.params import Rubber, split_within
 
 
 @pytest.mark.parametrize("form", ["K, phi", "k_r, b_r"])
@@ -68,7 +68,9 @@ def test_table_is_sorted_repeats_averaged_and_interpolated(tmp_path):
     assert_allclose(rubber.stiffness(12.5), 206e3)  # linear between 5 and 20 Hz
     assert_allclose(rubber.stiffness([1.0, 100.0]), [200e3, 212e3])  # held beyond the ends
     frag = rubber_fragment(fit)
-    assert Rubber.from_dict(frag["rubber"]) == rubber
+    table, within = split_within(frag["rubber"], "rubber")  # the table, and its branches
+    assert Rubber.from_dict(table) == rubber
+    assert within["rubber.maxwell"]["maxwell_time_s"] == list(fit.branches.time_s)
     assert frag["provenance"]["files"][0]["file"] == str(tmp_path / "r.csv")
     assert "frequency [Hz]" in fit.summary()
 

@@ -18,13 +18,14 @@ def test_demo_writes_the_report(demo, capsys):
     for name in ("index.html", "scores.csv", "report.pdf", "mount.toml", "sweep.csv"):
         assert (out / name).is_file(), name
     rows = read_scores(out / "scores.csv")
-    assert len(rows) == 6  # five rig time histories and one spectrum ship
+    assert len(rows) == 7  # five rig time histories, one sweep drive record, one spectrum ship
     assert all(r["state"] in ("pass", "fail") for r in rows.values())  # none errors
-    assert check_self_contained(out / "index.html") == 1 + 6  # the overview, then each case
+    assert rows["N_sweep_5-50Hz_0.5mm"]["kind"] == "drive"
+    assert check_self_contained(out / "index.html") == 1 + 7  # the overview, then each case
 
 
 def test_demo_page_is_small_and_starts_with_the_overview(demo):
-    """The issue's bound: the demo's page (7 figures inline) stays under 500 kB."""
+    """The issue's bound: the demo's page (8 figures inline) stays under 500 kB."""
     _code, out = demo
     text = (out / "index.html").read_text(encoding="utf-8")
     assert len(text.encode("utf-8")) <= 500_000

@@ -8,8 +8,13 @@ frequencies, amplitude by amplitude, and matched point by point by
 :func:`~hydromount.compare.compare_spectra`.  So the residuals here and the scores of a later
 ``compare`` are computed by the same functions.
 
+A drive record is simulated on its own x(t) from the static state
+(:func:`~hydromount.simulate.drive.simulate_drive`) and compared sample for sample after its
+skip, as ``compare`` scores it (:func:`~hydromount.compare.drive_scores`).
+
 Residual blocks (raw, before weighting): per time history ``F_T`` [N] and, where measured,
-``p1`` [Pa]: predicted − measured at each settled sample; per spectrum ``K`` (relative,
+``p1`` [Pa]: predicted − measured at each settled sample (a drive record's: at each sample
+after the skip, F_T without its mean on both sides); per spectrum ``K`` (relative,
 (K_pred − K_meas)/K_meas [-]) and ``phi_K`` (φ_pred − φ_meas [rad]) per point.
 """
 
@@ -30,12 +35,13 @@ from ...compare import (
     compare_spectra,
 )
 from ...compare.align import align_prediction, on_phase
+from ...compare.drive import drive_scores
 from ...datasets.sweepfile import SweepData
 from ...errors import ConvergenceWarning, RangeWarning
 from ...params import MountParams
 from ...simulate import SteadyState, equilibrium, fourier_filter, steady_state, sweep
 from ...simulate.steady import DEFAULT_SAMPLES
-from .targets import HistoryTarget, SpectrumTarget
+from .targets import DriveTarget, HistoryTarget, SpectrumTarget
 
 __all__ = [
     "FIT_SAMPLES",
@@ -62,6 +68,7 @@ FIT_SOLVER = {"tol": 1e-9, "rtol": 1e-10}
 #: Compact score keys kept per time history (DESIGN's ``compare --json`` keys).
 HISTORY_SCORE_KEYS = ("F_T", "p1", "K_error_percent", "phi_error_deg",
                       "loop_area_error_percent", "loop_shape_distance")  # fmt: skip
+DRIVE_SCORE_KEYS = ("F_T", "p1", "frf_K_error_percent", "frf_phi_error_deg", "frf_band_Hz")
 SPECTRUM_SCORE_KEYS = ("K_error_percent", "phi_error_deg", "K_error_rms_percent",
                        "phi_error_rms_deg", "points_compared")  # fmt: skip
 
@@ -70,10 +77,11 @@ SPECTRUM_SCORE_KEYS = ("K_error_percent", "phi_error_deg", "K_error_rms_percent"
 class Prediction:
     """The simulated counterpart of one target."""
 
-    target: HistoryTarget | SpectrumTarget
+    target: HistoryTarget | DriveTarget | SpectrumTarget
     analysis: RecordAnalysis | None = None  # time history: the reduced prediction
     aligned: dict[str, np.ndarray] | None = None  # ... on the measured samples
     spectra: SpectraResult | None = None  # spectrum: the point-by-point comparison
+    drive: Any = None  # drive record: the simulated response (simulate.drive.DriveResult)
 
 
 @dataclass(frozen=True)
@@ -172,6 +180,15 @@ def excitation_derivatives(
     return cols, var
 
 
+def _predict_drive(params: MountParams, t: DriveTarget, kw) -> Prediction:
+    from ...simulate.drive import simulate_drive
+
+    rec = t.record
+    rtol = kw.get("rtol")
+    sim = simulate_drive(params, rec.t, rec.x, **({"rtol": rtol} if rtol else {}))
+    return Prediction(t, drive=sim)
+
+
 def _predict_spectrum(params: MountParams, t: SpectrumTarget, kw) -> Prediction:
     cols: dict[str, list[np.ndarray]] = {"frequency": [], "amplitude": [], "K": [], "phi_K": []}
     for amp, freqs in t.groups:
@@ -203,12 +220,15 @@ def predict(
             warnings.simplefilter("ignore", RangeWarning)
             warnings.simplefilter("ignore", ConvergenceWarning)
         eq = equilibrium(params)
-        return [
-            _predict_history(params, eq, t, samples_per_cycle, solver)
-            if isinstance(t, HistoryTarget)
-            else _predict_spectrum(params, t, solver)
-            for t in targets
-        ]
+        out = []
+        for t in targets:
+            if isinstance(t, HistoryTarget):
+                out.append(_predict_history(params, eq, t, samples_per_cycle, solver))
+            elif isinstance(t, DriveTarget):
+                out.append(_predict_drive(params, t, solver))
+            else:
+                out.append(_predict_spectrum(params, t, solver))
+        return out
 
 
 def blocks_of(preds: list[Prediction]) -> list[Block]:
@@ -221,6 +241,11 @@ def blocks_of(preds: list[Prediction]) -> list[Block]:
             out.append(Block(t.label, "F_T", "N", p.aligned["F_T"] - meas.F_T))
             if "p1" in p.aligned:
                 out.append(Block(t.label, "p1", "Pa", p.aligned["p1"] - meas.p1))
+        elif isinstance(t, DriveTarget):
+            F = p.drive.F_T[t.keep]
+            out.append(Block(t.label, "F_T", "N", (F - F.mean()) - t.measured("F_T")))
+            if t.has_p1:
+                out.append(Block(t.label, "p1", "Pa", p.drive.p1[t.keep] - t.measured("p1")))
         else:
             pts = p.spectra.points
             k = np.array([q["K_error_percent"] for q in pts]) / 100.0
@@ -241,6 +266,14 @@ def scores_of(preds: list[Prediction]) -> dict[str, dict[str, Any]]:
         if p.analysis is not None:
             res: CompareResult = compare_analyses(p.target.analysis, p.analysis)
             out[p.target.label] = _compact(res.to_dict(), HISTORY_SCORE_KEYS)
+        elif p.drive is not None:
+            rec = p.target.record
+            meas = {"F_T": rec.F_T, **({"p1": rec.p1} if rec.p1 is not None else {})}
+            span = float(rec.t[-1] - rec.t[0]) - p.target.skip_s
+            pred = {"F_T": p.drive.F_T, "p1": p.drive.p1}
+            seg = min(1.0, span / 2)
+            got = drive_scores(rec.t, rec.x, meas, pred, p.target.skip_s, seg, label=p.target.label)
+            out[p.target.label] = _compact(got.to_dict(), DRIVE_SCORE_KEYS)
         else:
             out[p.target.label] = _compact(p.spectra.to_dict(), SPECTRUM_SCORE_KEYS)
     return out

@@ -74,7 +74,7 @@ def _weight(block: Block, target, noise: dict[str, float]) -> tuple[float, bool]
         return noise[block.signal], True
     if block.signal in DEFAULT_SPECTRUM_NOISE:
         return DEFAULT_SPECTRUM_NOISE[block.signal], False
-    meas = target.analysis.F_T if block.signal == "F_T" else target.analysis.p1
+    meas = target.measured(block.signal)
     rng = float(np.max(meas) - np.min(meas))
     return (rng if rng > 0 else 1.0), False
 

@@ -1,4 +1,5 @@
-"""The figure of a dynamic fit: measured, initial and fitted F_T–x loops; K and φ_K spectra."""
+"""The figure of a dynamic fit: measured, initial and fitted F_T–x loops; F_T(t) of drive
+records; K and φ_K spectra."""
 
 from __future__ import annotations
 
@@ -30,6 +31,20 @@ def _loop(ax, fit: DynamicFit, i: int) -> None:
     ax.set_ylabel("F_T − mean [N]")
 
 
+def _drive(ax, fit: DynamicFit, i: int) -> None:
+    t = fit.targets[i]
+    keep = t.keep
+    ts = t.record.t[keep]
+    ax.plot(ts, t.measured("F_T"), color="0.55", lw=0.6, label="measured")
+    for preds, style, name in ((fit.predictions_before, "--", "initial"),
+                               (fit.predictions_after, "-", "fitted")):  # fmt: skip
+        F = preds[i].drive.F_T[keep]
+        ax.plot(ts, F - F.mean(), style, lw=0.8, label=name)
+    ax.set_title(f"drive, {len(t.record.t)} samples ({t.label.rsplit('/', 1)[-1]})", fontsize=9)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("F_T − mean [N]")
+
+
 def _spectrum(ax_k, ax_p, fit: DynamicFit, i: int) -> None:
     data = fit.targets[i].data.values
     ax_k.plot(data["frequency"], data["K"] * 1e-3, "o", ms=3, color="0.4", label="measured")
@@ -53,16 +68,20 @@ def plot_fit(fit: DynamicFit, path: Any = None):
     import matplotlib.pyplot as plt
 
     hist = [i for i, t in enumerate(fit.targets) if hasattr(t, "analysis")]
-    spec = [i for i, t in enumerate(fit.targets) if not hasattr(t, "analysis")]
-    n = len(hist) + 2 * len(spec)
+    drives = [i for i, t in enumerate(fit.targets) if hasattr(t, "record")]
+    spec = [i for i, t in enumerate(fit.targets) if hasattr(t, "data")]
+    n = len(hist) + len(drives) + 2 * len(spec)
     cols = min(3, n)
     rows = -(-n // cols)
     fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols, 3.4 * rows), squeeze=False)
     flat = list(axes.ravel())
     for k, i in enumerate(hist):
         _loop(flat[k], fit, i)
+    for k, i in enumerate(drives):
+        _drive(flat[len(hist) + k], fit, i)
+    first = len(hist) + len(drives)
     for k, i in enumerate(spec):
-        _spectrum(flat[len(hist) + 2 * k], flat[len(hist) + 2 * k + 1], fit, i)
+        _spectrum(flat[first + 2 * k], flat[first + 2 * k + 1], fit, i)
     for ax in flat[n:]:
         ax.set_visible(False)
     flat[0].legend(fontsize=7)

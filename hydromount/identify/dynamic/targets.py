@@ -1,8 +1,9 @@
 """The measured records of a dynamic fit, each analysed once, before the optimizer runs.
 
-A ``timehistory`` is reduced by the comparator (:func:`hydromount.compare.analyse_record`:
-sine fit of x, settled whole cycles, mean of F_T removed); a ``sweep`` is kept as read, its
-points grouped by amplitude.  The optimizer then only simulates.
+A sine ``timehistory`` is reduced by the comparator (:func:`hydromount.compare.analyse_record`:
+sine fit of x, settled whole cycles, mean of F_T removed); a drive record (``# excitation:
+drive``) is kept as read, its samples after the skip scored (:class:`DriveTarget`); a ``sweep``
+is kept as read, its points grouped by amplitude.  The optimizer then only simulates.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from ...compare import RecordAnalysis, analyse_record
+from ...compare.drive import SKIP_S
 from ...compare.spectra import AMPLITUDE_RTOL
 from ...datasets.provenance import sha256
 from ...datasets.sweepfile import SweepData, read_sweep
@@ -22,7 +24,7 @@ from ...datasets.table import read_kind
 from ...datasets.timehistory import TimeHistory, read_timehistory
 from ...errors import InputError
 
-__all__ = ["HistoryTarget", "SpectrumTarget", "load_targets"]
+__all__ = ["DriveTarget", "HistoryTarget", "SpectrumTarget", "load_targets"]
 
 
 @dataclass
@@ -47,6 +49,41 @@ class HistoryTarget:
     @property
     def has_p1(self) -> bool:
         return self.analysis.p1 is not None
+
+    def measured(self, signal: str) -> np.ndarray:
+        """The residual's measured side: ``F_T`` (mean removed) [N] or ``p1`` [Pa]."""
+        return self.analysis.F_T if signal == "F_T" else self.analysis.p1
+
+
+@dataclass
+class DriveTarget:
+    """A measured drive record x(t), F_T(t) (and p1): scored after its first ``skip_s``
+    seconds (the prediction starts from the static state), F_T without its mean as for a
+    sine record (:func:`hydromount.compare.drive_scores`)."""
+
+    record: TimeHistory
+    label: str
+    file: str | None = None
+    sha256: str | None = None
+    skip_s: float = SKIP_S
+
+    @property
+    def keep(self) -> np.ndarray:
+        """The samples scored: from ``skip_s`` after the first on."""
+        t = self.record.t
+        return t >= t[0] + self.skip_s - 1e-9 * abs(t[-1] - t[0])
+
+    @property
+    def has_p1(self) -> bool:
+        return self.record.p1 is not None
+
+    def measured(self, signal: str) -> np.ndarray:
+        """The residual's measured side after the skip: ``F_T`` (mean removed) [N] or ``p1``
+        [Pa]."""
+        if signal == "F_T":
+            F = self.record.F_T[self.keep]
+            return F - F.mean()
+        return self.record.p1[self.keep]
 
 
 @dataclass
@@ -80,12 +117,21 @@ def _spectrum(data: SweepData, label: str, file: str | None) -> SpectrumTarget:
     return SpectrumTarget(data, label, file, sha256(file) if file else None, _groups(data))
 
 
-def _history(th: TimeHistory, label: str, file: str | None) -> HistoryTarget:
+def _history(th: TimeHistory, label: str, file: str | None) -> HistoryTarget | DriveTarget:
+    digest = sha256(file) if file else None
+    if th.excitation == "drive":
+        if th.F_T is None:
+            raise InputError("a drive record to fit needs its measured F_T [N]", file=label,
+                             column="F_T")  # fmt: skip
+        if th.t[-1] - th.t[0] <= 2 * SKIP_S:
+            raise InputError(f"a drive record to fit must be longer than {2 * SKIP_S:g} s "
+                             f"(its first {SKIP_S:g} s are skipped)", file=label)  # fmt: skip
+        return DriveTarget(th, label, file, digest)
     rec = analyse_record(th, "measured", label=label)
-    return HistoryTarget(rec, label, file, sha256(file) if file else None)
+    return HistoryTarget(rec, label, file, digest)
 
 
-def load_targets(measured: Sequence[Any]) -> list[HistoryTarget | SpectrumTarget]:
+def load_targets(measured: Sequence[Any]) -> list[HistoryTarget | DriveTarget | SpectrumTarget]:
     """Read and analyse each measured record once.
 
     Parameters
@@ -95,7 +141,7 @@ def load_targets(measured: Sequence[Any]) -> list[HistoryTarget | SpectrumTarget
 
     Returns
     -------
-    list of HistoryTarget and SpectrumTarget, in the order given.
+    list of HistoryTarget, DriveTarget and SpectrumTarget, in the order given.
 
     Raises
     ------
@@ -106,7 +152,7 @@ def load_targets(measured: Sequence[Any]) -> list[HistoryTarget | SpectrumTarget
         measured = [measured]
     if not measured:
         raise InputError("no measured record given")
-    out: list[HistoryTarget | SpectrumTarget] = []
+    out: list[HistoryTarget | DriveTarget | SpectrumTarget] = []
     for i, m in enumerate(measured):
         if isinstance(m, TimeHistory):
             out.append(_history(m, m.path or f"<measured record {i + 1}>", m.path))
