@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ..conditions import RunConditions, at_record_conditions
 from ..errors import InputError
 from .frf import SEGMENT_S, FrequencyResponse, h1_frequency_response
 from .scores import finite_or_none, signal_scores
@@ -102,6 +103,9 @@ class DriveScores:
     p1_min_predicted_pa : float or None
         The lowest predicted p1 after the skip, absolute (the report's cavitation warning),
         None without a predicted p1 [Pa].
+    conditions : RunConditions or None
+        The preload the parameter set was run at, when it was simulated
+        (:func:`hydromount.conditions.at_record_conditions`).
     """
 
     t: np.ndarray
@@ -117,6 +121,7 @@ class DriveScores:
     scores: dict[str, Any] = field(default_factory=dict)
     reason: str | None = None
     p1_min_predicted_pa: float | None = None
+    conditions: RunConditions | None = None
 
     @property
     def K_ratio(self) -> np.ndarray:
@@ -167,9 +172,13 @@ class DriveScores:
         the other two when no frequency qualified, ``frf_reason`` then says why); then
         ``frf_frequencies_used``, ``frf_drive_band_Hz`` (the band searched),
         ``frf_drive_band_given``, ``frf_coherence_min``, ``frf_segment_s``, ``frf_segments``,
-        ``skip_s``, ``keep_mean``.
+        ``skip_s``, ``keep_mean``; with a simulated parameter set, ``conditions``
+        (:meth:`RunConditions.to_dict`).
         """
-        return dict(self.scores)
+        out = dict(self.scores)
+        if self.conditions is not None:
+            out["conditions"] = self.conditions.to_dict()
+        return out
 
     def summary(self) -> str:
         """A plain-text table with units: the time-domain scores, then the FRF's."""
@@ -194,6 +203,8 @@ class DriveScores:
                          f"{s['frf_phi_error_deg']:.3g} deg (median) over {a:.4g}-{b:.4g} Hz, "
                          f"{s['frf_frequencies_used']} frequencies with coherence >= "
                          f"{s['frf_coherence_min']:g}")  # fmt: skip
+        if self.conditions is not None:
+            lines.append(f"  {self.conditions.note}")
         return "\n".join(lines)
 
     def plot(self, path: Any = None):
@@ -379,6 +390,7 @@ def compare_drive(
     if meas.F_T is None:
         raise InputError("a drive record to compare needs its measured F_T [N]", file=label,
                          column="F_T")  # fmt: skip
+    conditions = None
     if isinstance(predicted, TimeHistory) or (
         isinstance(predicted, (str, Path)) and Path(predicted).suffix.lower() == ".csv"
     ):
@@ -399,9 +411,11 @@ def compare_drive(
         from ..datasets.paramfile import load_params
         from ..simulate.drive import simulate_drive  # the simulator sits below compare
 
-        params = load_params(predicted)
+        params, conditions = at_record_conditions(load_params(predicted), meas)
         sim = simulate_drive(params, meas.t, meas.x)
         got = {"F_T": sim.F_T, "p1": sim.p1}
     want = {"F_T": meas.F_T, **({"p1": meas.p1} if meas.p1 is not None else {})}
-    return drive_scores(meas.t, meas.x, want, got, skip_s, segment_s, keep_mean=keep_mean,
-                        label=label)  # fmt: skip
+    out = drive_scores(meas.t, meas.x, want, got, skip_s, segment_s, keep_mean=keep_mean,
+                       label=label)  # fmt: skip
+    out.conditions = conditions
+    return out

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..conditions import RunConditions, at_record_conditions
 from ..datasets.timehistory import TimeHistory, read_timehistory
 from ..errors import InputError, MetadataWarning
 from ..params import MountParams
@@ -93,6 +94,9 @@ class CompareResult:
         The parameter set the prediction was simulated from, if it was.
     scores : dict
         The top-level scores of ``to_dict()`` (filled by :func:`compare_analyses`).
+    conditions : RunConditions or None
+        The preload the parameter set was run at, when it was simulated
+        (:func:`hydromount.conditions.at_record_conditions`).
     """
 
     measured: RecordAnalysis
@@ -100,6 +104,7 @@ class CompareResult:
     aligned: dict[str, np.ndarray]
     params_name: str | None = None
     scores: dict[str, Any] = field(default_factory=dict)
+    conditions: RunConditions | None = None
 
     def __repr__(self) -> str:
         from pathlib import PurePath
@@ -137,9 +142,12 @@ class CompareResult:
         ``K_error_percent``, ``phi_error_deg``, ``loop_area_error_percent``,
         ``loop_shape_distance``; then ``loss_angle_energy_error_deg``, ``loss_angle_flag``,
         ``harmonic_ratio_2``, ``harmonic_ratio_3``, ``p1_min_error_kPa``, ``keep_mean``,
-        ``params``, and ``measured`` / ``predicted`` with each record's own figures.
+        ``params``, and ``measured`` / ``predicted`` with each record's own figures; with a
+        simulated parameter set, ``conditions`` (:meth:`RunConditions.to_dict`).
         """
         out = dict(self.scores)
+        if self.conditions is not None:
+            out["conditions"] = self.conditions.to_dict()
         gaps = [{"record": r.role, **g} for r in (self.measured, self.predicted) for g in r.gaps]
         if gaps:  # only with allow_gaps: the irregular sample intervals scored across
             out["gaps"] = gaps
@@ -151,7 +159,8 @@ class CompareResult:
         """A plain-text table with units: each record's figures, the errors, the scores."""
         from .text import compare_table
 
-        return compare_table(self.to_dict())
+        text = compare_table(self.to_dict())
+        return text if self.conditions is None else f"{text}\n  {self.conditions.note}"
 
     def plot(self, path: Any = None):
         """Draw F_T(t) with x(t), the F_T–x loops, p1(t) and the p1–x loops (Figs. 6 and 8).
@@ -339,14 +348,14 @@ def compare_timehistory(
           "allow_gaps": allow_gaps}  # fmt: skip
     meas_th = measured if isinstance(measured, TimeHistory) else read_timehistory(measured)
     meas = analyse_record(meas_th, "measured", **kw)
-    params_name = None
+    params_name, conditions = None, None
     if _is_params(predicted):
         from ..datasets.paramfile import load_params
-
-        params = load_params(predicted)
         from ..simulate import steady_state  # the simulator sits below compare
 
+        params = load_params(predicted)
         params_name = params.name or str(predicted)
+        params, conditions = at_record_conditions(params, meas_th)
         sim = steady_state(params, meas.sine.frequency_hz, meas.sine.amplitude_m)
         pred_th = sim.to_timehistory()
         kw["label"] = pred_th.path or f"<simulated from {params_name}>"
@@ -355,4 +364,6 @@ def compare_timehistory(
     else:
         pred_th = read_timehistory(predicted)
     pred = analyse_record(pred_th, "predicted", **kw)
-    return compare_analyses(meas, pred, params_name)
+    out = compare_analyses(meas, pred, params_name)
+    out.conditions = conditions
+    return out

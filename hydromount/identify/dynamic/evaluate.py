@@ -36,6 +36,7 @@ from ...compare import (
 )
 from ...compare.align import align_prediction, on_phase
 from ...compare.drive import drive_scores
+from ...conditions import RunConditions, at_record_conditions
 from ...datasets.sweepfile import SweepData
 from ...errors import ConvergenceWarning, RangeWarning
 from ...params import MountParams
@@ -150,6 +151,7 @@ def excitation_derivatives(
     variances from the sine fit's residual σ_x over N samples of span T (whole cycles, x's
     Cramér–Rao bounds): var X = 2σ²/N, var ψ = 2σ²/(X² N), var ω = 24σ²/(X² N T²).
     """
+    params, _ = at_record_conditions(params, t.analysis.history)
     eq = equilibrium(params)
     meas = t.analysis
     sine = meas.sine
@@ -213,22 +215,42 @@ def predict(
     trapped-air edges of F_T and p1, where p1 falls to a few kPa absolute, 512 samples leave
     errors of several N and kPa — more than a rig's noise — which bias V̄_air; more samples
     cost time roughly in proportion (the integrator stops at every sample).  ``solver``:
-    ``tol``, ``rtol`` of the simulator (default its own, as the comparator uses).
+    ``tol``, ``rtol`` of the simulator (default its own, as the comparator uses).  Each record
+    runs at its own preload (:func:`run_params`).
     """
     with warnings.catch_warnings():
         if quiet:
             warnings.simplefilter("ignore", RangeWarning)
             warnings.simplefilter("ignore", ConvergenceWarning)
-        eq = equilibrium(params)
+        static: dict[float, Any] = {}  # the static state per preload, solved once
         out = []
         for t in targets:
+            p = run_params(params, t)
+            key = p.operating.preload_N
             if isinstance(t, HistoryTarget):
-                out.append(_predict_history(params, eq, t, samples_per_cycle, solver))
+                eq = static[key] if key in static else static.setdefault(key, equilibrium(p))
+                out.append(_predict_history(p, eq, t, samples_per_cycle, solver))
             elif isinstance(t, DriveTarget):
-                out.append(_predict_drive(params, t, solver))
+                out.append(_predict_drive(p, t, solver))
             else:
-                out.append(_predict_spectrum(params, t, solver))
+                out.append(_predict_spectrum(p, t, solver))
         return out
+
+
+def run_conditions(params: MountParams, target: Any) -> tuple[MountParams, RunConditions | None]:
+    """The parameter set at a target's own conditions, and what they are: a time history's or
+    a drive record's ``# preload:`` (:func:`hydromount.conditions.at_record_conditions`); a
+    spectrum runs at the file's (None)."""
+    if isinstance(target, HistoryTarget):
+        return at_record_conditions(params, target.analysis.history)
+    if isinstance(target, DriveTarget):
+        return at_record_conditions(params, target.record)
+    return params, None
+
+
+def run_params(params: MountParams, target: Any) -> MountParams:
+    """:func:`run_conditions`' parameter set."""
+    return run_conditions(params, target)[0]
 
 
 def blocks_of(preds: list[Prediction]) -> list[Block]:

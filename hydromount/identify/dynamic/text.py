@@ -78,6 +78,12 @@ def fit_table(fit: DynamicFit) -> str:
             f"    {b['file']} {b['signal']}: sigma {b['sigma'] * k:.4g} {unit} ({how}), "
             f"rms {b['rms_residual'] * k:.4g} {unit}, {b['points']} points"
         )
+    from .evaluate import run_conditions
+
+    notes = [(t.label, c.note) for t in fit.targets if (c := run_conditions(fit.start, t)[1])]
+    if notes:
+        lines += ["", "  conditions (each record at its own preload):"]
+        lines += [f"    {label}: {note}" for label, note in notes]
     lines += ["", "  scores (comparator), before -> after:"]
     for label, before in fit.scores_before.items():
         lines += _score_line(label, before, fit.scores_after[label])
