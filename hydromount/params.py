@@ -21,6 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import laws
 from ._tables import Section, drop_none, listify
+from .components import chambers
 from .components import sections as component_sections
 from .components.gas import PARAMS as GAS_SECTION
 from .components.gas import GasParams
@@ -140,20 +141,21 @@ class Chamber:
         return None if self.trapped_air_cc is None else self.trapped_air_cc * laws.CC_M3
 
     def gauge_pa(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
-        """p − p_atm at a volume increment, positive branch (Eqs. 15–16) [Pa]."""
-        return laws.chamber_pressure(volume_m3, self.exponents, self.coefficients_kPa)
+        """p − p_atm at a volume increment, positive branch (Eqs. 15–16; the chambers
+        component's law) [Pa]."""
+        return chambers.chamber_pressure(volume_m3, self.exponents, self.coefficients_kPa)
 
     def slope(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
-        """dp/dV [Pa/m^3]."""
-        return laws.chamber_slope(volume_m3, self.exponents, self.coefficients_kPa)
+        """dp/dV for V > 0 [Pa/m^3]."""
+        return chambers.chamber_slope(volume_m3, self.exponents, self.coefficients_kPa)
 
     def compliance(self, volume_m3: ArrayLike) -> NDArray[np.float64]:
-        """C(V) = dV/dp [m^3/Pa]."""
-        return laws.chamber_compliance(volume_m3, self.exponents, self.coefficients_kPa)
+        """C(V) = dV/dp for V > 0 [m^3/Pa]."""
+        return chambers.chamber_compliance(volume_m3, self.exponents, self.coefficients_kPa)
 
     def volume_m3(self, gauge_pa: ArrayLike, bracket_m3: tuple[float, float] | None = None):
         """V(p), the inverse law, searched on ``bracket_m3`` (default: the data range) [m^3]."""
-        return laws.chamber_volume(
+        return chambers.chamber_volume(
             gauge_pa, self.exponents, self.coefficients_kPa, bracket_m3 or self.volume_range_m3
         )
 

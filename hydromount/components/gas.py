@@ -2,7 +2,9 @@
 
 State dn = n − V̄_air, the free air (as its volume at p_atm) above its static amount, so that the
 static state is dn = 0 like every other state.  The chamber law of the base model is replaced by
-the consistent relation of :mod:`hydromount.laws_gas`, solved for p1 by Newton's method:
+the consistent relation of :mod:`hydromount.laws_gas`, solved for p1 by Newton's method
+(:func:`gas_core`, written once: :func:`gas_chamber_pressure` is its numpy form, and the wall
+V_wall(p1) of the static state, :func:`static_upper_volume`, is the same chamber series):
 
     V1 = V_wall(p1) + V̄_air − p_atm n / p1,   p1 ← max(p1, p_v)
     dn/dt = D / τ,  D = N − n − V_l Ba p1 / p_atm,  τ = τ_r (D > 0), τ_a (D ≤ 0); 0 at n = 0, D ≤ 0
@@ -16,17 +18,32 @@ p_atm ∮ n d ln p1 over a cycle; the wall and the vapour volume store no energy
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .. import laws, laws_gas
-from .chambers import CC, UPPER, chamber_series
-from .kernelfn import kernel_function
+from .chambers import CC, UPPER, chamber_series, law_section
+from .kernelfn import kernel_function, numpy_form
 from .section import Field, ParamSection
 from .spec import C_AIR, C_PATM, SIG_HEAD, Component, Output, Slot, State
 
-__all__ = ["COMPONENT", "PARAMS", "GasParams", "gas_law", "gas_pressure", "gas_rows"]
+__all__ = [
+    "COMPONENT",
+    "PARAMS",
+    "GasParams",
+    "gas_chamber_pressure",
+    "gas_core",
+    "gas_law",
+    "gas_pressure",
+    "gas_rows",
+    "static_upper_volume",
+    "wall_onset",
+    "wall_volume",
+]
 
 #: The ``[upper_chamber.gas]`` section of a parameter file (docs/gas-release.md);
 #: ``upper_chamber.trapped_air_cc`` (V̄_air) is the free air of the static state.
@@ -114,47 +131,74 @@ _NEWTON = 60
 
 
 @kernel_function
+def gas_core(t, n, p_atm, v0, c, u):
+    """The consistent chamber law solved for p1, before the vapour floor (docs/gas-release.md).
+
+    Solves T = V_wall(p1) − p_atm n / p1 (Eq. 15's rising branch inverted above p_atm, a
+    rigid wall below; Eq. 26b for n = V̄_air and V1 < 0) by Newton's method on w = V_wall(p1),
+    kept inside its bracket [V0, T + n].
+
+    Parameters
+    ----------
+    t : float
+        T = V1 − V̄_air [cc].
+    n : float
+        The free air as its volume at p_atm, n ≥ 0 [cc].
+    p_atm : float
+        Atmospheric pressure [Pa].
+    v0 : float
+        V0, where Eq. (15)'s rising branch crosses p_atm (:func:`wall_onset`) [cc].
+    c : numpy.ndarray
+        The floats holding the upper chamber's law section (Pa per cc^e).
+    u : int
+        That section's offset in ``c``.
+
+    Returns
+    -------
+    (float, float, float)
+        p1 [Pa] and its partial derivatives dp1/dT, dp1/dn [Pa/cc].
+    """
+    if t <= -n:  # below p_atm: the wall is rigid, the free air alone (Eq. 26b for n = V̄_air)
+        if t < 0.0:
+            return -p_atm * n / t, p_atm * n / (t * t), -p_atm / t
+        return 0.0, 0.0, 0.0
+    if t <= v0 - n:  # the jump of V_wall at p_atm (1e-4 cc for Eq. 15)
+        return p_atm, 0.0, 0.0
+    # above p_atm: w = V_wall(p1) in [V0, T + n], h(w) = w − p_atm n / p(w) − T = 0
+    lo = max(v0, 1e-300)
+    hi = t + n
+    w = hi
+    for _ in range(_NEWTON):
+        g, dg = chamber_series(w, c, u, True)
+        p = p_atm + g
+        h = w - p_atm * n / p - t
+        dh = 1.0 + p_atm * n * dg / (p * p)
+        if h > 0.0:
+            hi = w
+        else:
+            lo = w
+        w_new = w - h / dh if dh > 0.0 else 0.5 * (lo + hi)
+        if not lo < w_new < hi:
+            w_new = 0.5 * (lo + hi)
+        done = abs(w_new - w) <= 1e-14 * (1.0 + w)
+        w = w_new
+        if done:
+            break
+    g, dg = chamber_series(w, c, u, True)
+    p = p_atm + g
+    dh = 1.0 + p_atm * n * dg / (p * p)
+    return p, dg / dh, dg * (p_atm / p) / dh
+
+
+@kernel_function
 def gas_pressure(V1, y, c, ic):
-    """p1 [Pa] from V1 and n (the consistent law, then the floor), dp1/dV1 and dp1/dn
+    """p1 [Pa] from V1 and n (:func:`gas_core`, then the floor p_v), dp1/dV1 and dp1/dn
     [Pa/m^3] (zero on the floor)."""
     o = ic[SECTION]
-    u = ic[UPPER]
-    p_atm = c[C_PATM]
     n = (c[C_AIR] + y[ic[DN]]) / CC
     n = max(n, 0.0)
     t = (V1 - c[C_AIR]) / CC
-    v0 = c[o + G_V0]
-    if t <= -n:  # below p_atm: the wall is rigid, the free air alone (Eq. 26b for n = V̄_air)
-        if t < 0.0:
-            p, dpt, dpn = -p_atm * n / t, p_atm * n / (t * t), -p_atm / t
-        else:
-            p, dpt, dpn = 0.0, 0.0, 0.0
-    elif t <= v0 - n:  # the jump of V_wall at p_atm (1e-4 cc for Eq. 15)
-        p, dpt, dpn = p_atm, 0.0, 0.0
-    else:  # above p_atm: w = V_wall(p1) in [V0, T + n], h(w) = w − p_atm n / p(w) − T = 0
-        lo = max(v0, 1e-300)
-        hi = t + n
-        w = hi
-        for _ in range(_NEWTON):
-            g, dg = chamber_series(w, c, u, True)
-            p = p_atm + g
-            h = w - p_atm * n / p - t
-            dh = 1.0 + p_atm * n * dg / (p * p)
-            if h > 0.0:
-                hi = w
-            else:
-                lo = w
-            w_new = w - h / dh if dh > 0.0 else 0.5 * (lo + hi)
-            if not lo < w_new < hi:
-                w_new = 0.5 * (lo + hi)
-            done = abs(w_new - w) <= 1e-14 * (1.0 + w)
-            w = w_new
-            if done:
-                break
-        g, dg = chamber_series(w, c, u, True)
-        p = p_atm + g
-        dh = 1.0 + p_atm * n * dg / (p * p)
-        dpt, dpn = dg / dh, dg * (p_atm / p) / dh
+    p, dpt, dpn = gas_core(t, n, c[C_PATM], c[o + G_V0], c, ic[UPPER])
     if p < c[o + G_PV]:  # the vapour floor: a vapour cavity takes up the rest of V1
         return c[o + G_PV], 0.0, 0.0
     return p, dpt / CC, dpn / CC
@@ -199,6 +243,177 @@ def gas_rows(dp, p1, p2, x, xd, y, c, ic, f, J, jac, sig, r_p1, r_p2, ncol):
         J[i, i] -= inv
 
 
+def _wall_section(exponents, coefficients_kpa) -> np.ndarray:
+    """The wall law's section (Eq. 15) in Pa per cc^e, powers as pow(v, e − 1)·v."""
+    return law_section(
+        exponents, np.asarray(coefficients_kpa, dtype=float) * laws.KPA_PA, powers="shifted"
+    )
+
+
+def wall_onset(exponents: Sequence[float], coefficients_kpa: Sequence[float]) -> float:
+    """V0, the volume where the rising branch of the wall law crosses p_atm [m^3].
+
+    Eq. (15) (−6.4 V + 29.2 V^(7/6), kPa and cc) dips below zero gauge for V < (6.4/29.2)^6 =
+    1.1e-4 cc; V_wall jumps from 0 to V0 at p_atm (negligible, docs/gas-release.md).  A law that
+    is positive from V = 0 on has V0 = 0.
+
+    Examples
+    --------
+    >>> round(wall_onset([1.0, 7 / 6], [-6.4, 29.2]) / 1e-6 * 1e4, 3)  # 1e-4 cc
+    1.109
+    """
+    return _wall_onset(tuple(map(float, exponents)), tuple(map(float, coefficients_kpa)))
+
+
+@functools.lru_cache(maxsize=64)
+def _wall_onset(exponents: tuple, coefficients_kpa: tuple) -> float:
+    sec = _wall_section(exponents, coefficients_kpa)
+    lo, hi = 0.0, 1e-12
+    while chamber_series(hi, sec, 0, False)[0] <= 0.0:
+        lo, hi = hi, hi * 2.0
+        if hi > 1e3:
+            raise ValueError("the wall law is not positive anywhere below 1000 cc")
+    if lo == 0.0:
+        return 0.0
+    for _ in range(200):  # bisection on the sign change (the dip's far end)
+        mid = 0.5 * (lo + hi)
+        if chamber_series(mid, sec, 0, False)[0] <= 0.0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-15 * hi:
+            break
+    return hi * laws.CC_M3
+
+
+def wall_volume(
+    p1_pa: ArrayLike, exponents: Sequence[float], coefficients_kpa: Sequence[float], p_atm_pa: float
+) -> NDArray[np.float64]:
+    """V_wall(p1): the rising branch of Eq. (15) inverted above p_atm, 0 below [m^3].
+
+    Parameters
+    ----------
+    p1_pa : array_like
+        Absolute upper-chamber pressure [Pa].
+    exponents, coefficients_kpa : sequence of float
+        The wall law, Eq. (15) [-, kPa/cc^e].
+    p_atm_pa : float
+        Atmospheric pressure [Pa].
+
+    Examples
+    --------
+    >>> round(float(wall_volume(116487.0, [1.0, 7 / 6], [-6.4, 29.2], 101325.0)) / 1e-6, 4)
+    0.7148
+    """
+    sec = _wall_section(exponents, coefficients_kpa)
+    v0_cc = wall_onset(exponents, coefficients_kpa) / laws.CC_M3
+    p1 = np.asarray(p1_pa, float)
+    out = np.zeros(p1.shape)
+    for i in np.ndindex(p1.shape):
+        if p1[i] > p_atm_pa:  # the gas-free law (n = 0) gives T = V_wall(p1)
+            lo, hi = v0_cc, max(2.0 * v0_cc, 1e-6)
+            while p_atm_pa + chamber_series(hi, sec, 0, False)[0] < p1[i]:
+                lo, hi = hi, 2.0 * hi
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if p_atm_pa + chamber_series(mid, sec, 0, False)[0] < p1[i]:
+                    lo = mid
+                else:
+                    hi = mid
+                if hi - lo <= 1e-15 * hi:
+                    break
+            out[i] = 0.5 * (lo + hi) * laws.CC_M3
+    return out
+
+
+def static_upper_volume(
+    p_bar_pa: float,
+    air_m3: float,
+    exponents: Sequence[float],
+    coefficients_kpa: Sequence[float],
+    p_atm_pa: float,
+) -> float:
+    """V̄1 of the static state: V_wall(p̄) + V̄_air (1 − p_atm / p̄) [m^3] (docs/gas-release.md).
+
+    Parameters
+    ----------
+    p_bar_pa : float
+        p̄, the static pressure (absolute) [Pa].
+    air_m3 : float
+        V̄_air, the free air at rest (``trapped_air_cc``) [m^3].
+    exponents, coefficients_kpa : sequence of float
+        The wall law, Eq. (15) [-, kPa/cc^e].
+    p_atm_pa : float
+        Atmospheric pressure [Pa].
+    """
+    wall = float(wall_volume(p_bar_pa, exponents, coefficients_kpa, p_atm_pa))
+    return wall + air_m3 * (1.0 - p_atm_pa / p_bar_pa)
+
+
+#: :func:`gas_core` on arrays (t, n broadcast; the section and its offset passed whole).
+_gas_core = numpy_form(gas_core, outputs=3, excluded=(4, 5))
+
+
+def gas_chamber_pressure(
+    V1_m3: ArrayLike,
+    n_m3: ArrayLike,
+    air_m3: float,
+    exponents: Sequence[float],
+    coefficients_kpa: Sequence[float],
+    p_atm_pa: float,
+    vapour_pressure_pa: float = 0.0,
+    derivatives: bool = False,
+):
+    """Absolute p1 of the upper chamber with free air n and the vapour floor [Pa], on arrays.
+
+    The numpy form of the kernel's law (:func:`gas_core`, then the floor as in
+    :func:`gas_pressure`), for the tests and the plots.
+
+    Parameters
+    ----------
+    V1_m3 : array_like
+        Upper-chamber volume increment V1 (Eq. 25) [m^3].
+    n_m3 : array_like
+        Free air as its volume at p_atm [m^3].
+    air_m3 : float
+        V̄_air, the free air of the static state (``trapped_air_cc``) [m^3].
+    exponents, coefficients_kpa : sequence of float
+        The wall law, Eq. (15) [-, kPa/cc^e].
+    p_atm_pa : float
+        Atmospheric pressure [Pa].
+    vapour_pressure_pa : float, optional
+        p_v, the floor (absolute), default 0 (no floor) [Pa].
+    derivatives : bool, optional
+        Also return dp1/dV1 and dp1/dn [Pa/m^3] (zero where the floor holds).
+
+    Returns
+    -------
+    numpy.ndarray or tuple of numpy.ndarray
+        p1 [Pa]; with ``derivatives``, (p1, dp1/dV1, dp1/dn).
+
+    Notes
+    -----
+    V1 = V_wall(p1) + V̄_air − p_atm n / p1 (docs/gas-release.md); for n = V̄_air and
+    V1 < 0 this is Eq. (26b), p1 = p_atm V̄_air / (V̄_air + |V1|).
+
+    Examples
+    --------
+    >>> p = gas_chamber_pressure(-0.5e-6, 1e-6, 1e-6, [1.0, 7 / 6], [-6.4, 29.2], 101325.0)
+    >>> round(float(p))  # Eq. (26b): 101325 * 1 / 1.5
+    67550
+    """
+    sec = law_section(exponents, np.asarray(coefficients_kpa, dtype=float) * laws.KPA_PA)
+    v0_cc = wall_onset(exponents, coefficients_kpa) / CC
+    t = (np.asarray(V1_m3, dtype=float) - air_m3) / CC
+    n = np.maximum(np.asarray(n_m3, dtype=float), 0.0) / CC
+    p, dv, dn = _gas_core(t, n, p_atm_pa, v0_cc, sec, 0)
+    floored = p < vapour_pressure_pa
+    p = np.where(floored, vapour_pressure_pa, p)
+    if not derivatives:
+        return p
+    return p, np.where(floored, 0.0, dv / CC), np.where(floored, 0.0, dn / CC)
+
+
 def _states(params):
     def volume(X, omega, s):
         return s.piston_area_m2 * X
@@ -218,7 +433,7 @@ def _pack(params, system):
     sec[G_RELEASE] = 1.0 / gas.release_time_s
     sec[G_ABSORB] = 1.0 / gas.absorption_time_s
     sec[G_PV] = gas.vapour_pressure_pa
-    sec[G_V0] = laws_gas.wall_onset(up.exponents, up.coefficients_kPa) / CC
+    sec[G_V0] = wall_onset(up.exponents, up.coefficients_kPa) / CC
     return {"air": sec}
 
 

@@ -66,20 +66,21 @@ def source_files() -> list[Path]:
     return sorted({Path(inspect.getsourcefile(fn)).resolve() for fn in _REGISTRY.values()})
 
 
-def numpy_form(fn, outputs: int = 1):
+def numpy_form(fn, outputs: int = 1, excluded: tuple[int, ...] = ()):
     """The numpy form of a scalar kernel function: the same source, element by element.
 
     The law is written once, as the kernel function that numba compiles into the model; this
     gives it to the equilibrium, the fits and the plots on arrays, with numpy's broadcasting of
     the arguments.  A function returning a tuple gives one array per element of the tuple
     (``outputs`` of them).  It runs the interpreted function per element (about a microsecond
-    each): for data, not for inner loops.
+    each): for data, not for inner loops.  The arguments at the positions ``excluded`` (a
+    section of floats, its offset) are passed whole, not broadcast.
     """
-    vec = np.vectorize(fn, otypes=[float] * outputs)
+    vec = np.vectorize(fn, otypes=[float] * outputs, excluded=set(excluded))
 
     @functools.wraps(fn)
     def form(*args):
-        out = vec(*(np.asarray(a, dtype=float) for a in args))
+        out = vec(*(a if i in excluded else np.asarray(a, dtype=float) for i, a in enumerate(args)))
         if outputs == 1:
             return out[()] if isinstance(out, np.ndarray) and out.ndim == 0 else out
         return tuple(o[()] if o.ndim == 0 else o for o in out)

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..components.chambers import power_series
 from ..datasets.compliance import ComplianceData
 from ..datasets.provenance import merged_metadata
 from ..errors import InputError, LeftOutRow
@@ -264,10 +265,7 @@ def _compliance_check(v, exps, coefs) -> tuple[bool, float | None]:
     if positive.size == 0:
         return False, None
     grid = np.linspace(positive.min(), positive.max(), _GRID)
-    e = np.asarray(exps)
-    c = np.asarray(coefs)
-    nz = e != 0
-    slope = (c[nz] * e[nz] * grid[:, None] ** (e[nz] - 1.0)).sum(axis=1)  # kPa/cc
+    slope = power_series(grid, exps, coefs, slope=True)[1]  # kPa/cc (Eqs. 15–16)
     if not np.all(slope > 0):
         return False, None
     return True, float(np.min(1.0 / slope))

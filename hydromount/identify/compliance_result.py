@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from ..components.chambers import power_series
 from ..errors import LeftOutRow
 from ..params import SCHEMA, Chamber
 from .exponents import _term, format_exponent
@@ -148,10 +149,7 @@ class ComplianceFit:
 
     def gauge_kpa(self, volume_cc) -> np.ndarray:
         """p − p_atm of the fitted law [kPa] at volumes [cc]."""
-        v = np.asarray(volume_cc, dtype=float)
-        return np.power(v[..., None], np.asarray(self.exponents)) @ np.asarray(
-            self.coefficients_kPa
-        )
+        return np.array(power_series(volume_cc, self.exponents, self.coefficients_kPa)[0])[()]
 
     def to_chamber(self) -> Chamber:
         """The fitted law as a :class:`hydromount.params.Chamber` (SI methods, stored units)."""

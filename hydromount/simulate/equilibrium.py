@@ -9,14 +9,16 @@ The paper (Eq. 18) drops V̄1 ("V̄1 + V̄2 ≈ V̄2 since C1 ≪ C2"), solves f
 Eq. (16) and V̄1 from Eq. (15): ``method="paper"``.  ``method="exact"`` keeps V̄1 in the balance
 (one equation in V̄2 with V̄1 = V1(p2(V̄2))).  An ``[equilibrium]`` section of the parameter file
 overrides the computed values.  With ``[upper_chamber.gas]`` the free air V̄_air is compressed
-at p̄ too: V̄1 = V_wall(p̄) + V̄_air (1 − p_atm/p̄) (docs/gas-release.md, :mod:`hydromount.laws_gas`).
+at p̄ too: V̄1 = V_wall(p̄) + V̄_air (1 − p_atm/p̄) (docs/gas-release.md,
+:func:`hydromount.components.gas.static_upper_volume`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .. import laws, laws_gas
+from .. import laws
+from ..components.gas import static_upper_volume
 from ..errors import DomainError, InputError
 from ..params import MountParams
 from ..plausibility import check_static_state
@@ -112,7 +114,7 @@ def _upper_volume(params: MountParams, gauge_pa: float) -> float:
     upper = params.upper_chamber
     p_atm = params.operating.p_atm_pa
     if upper.gas is not None:  # the gas model's static state, V_wall(p̄) + V̄_air (1 − p_atm/p̄)
-        return laws_gas.static_upper_volume(
+        return static_upper_volume(
             p_atm + gauge_pa, upper.trapped_air_m3, upper.exponents, upper.coefficients_kPa, p_atm
         )
     if gauge_pa <= 0.0:  # the trapped-air branch, Eq. (26b), inverted

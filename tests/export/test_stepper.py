@@ -3,8 +3,8 @@ the outputs of every built-in set, against the plain laws (not the compiled kern
 
 import numpy as np
 import pytest
+from reference_laws import gas_chamber_pressure
 
-from hydromount import laws_gas
 from hydromount.datasets import BUILTIN_SETS, load_params
 from hydromount.export.stepper import TimeStepper, outputs_of
 from hydromount.simulate import equilibrium
@@ -60,7 +60,7 @@ def test_static_state_is_a_rest_point(stepper):
 def test_outputs_are_the_models_laws(stepper):
     # away from rest: p1 from the plain laws at V1 = V1-bar + V - A_p x (+ A_d x_d) (Eq. 25) --
     # Eq. (15) for the base model and the decoupler, the consistent law with the free air n for
-    # the gas model (laws_gas, its own Newton code) -- and F_T from Eq. (14)
+    # the gas model (tests/reference_laws.py, its own Newton code) -- and F_T from Eq. (14)
     name, st = stepper
     params = load_params(name)
     eq, s = st.equilibrium, st.system
@@ -75,7 +75,7 @@ def test_outputs_are_the_models_laws(stepper):
     if st.layout.has("gas"):
         y[st.layout.slot("dn")] = 0.3e-6  # 0.3 cc of air released: a different p1 from Eq. (15)
         n = up.trapped_air_m3 + 0.3e-6
-        p1 = float(laws_gas.gas_chamber_pressure(
+        p1 = float(gas_chamber_pressure(
             v1, n, up.trapped_air_m3, up.exponents, up.coefficients_kPa, s.p_atm_pa,
             up.gas.vapour_pressure_pa))  # fmt: skip
         assert abs(p1 - (s.p_atm_pa + float(up.gauge_pa(v1)))) > 1e3  # the laws differ here

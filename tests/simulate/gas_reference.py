@@ -1,7 +1,8 @@
 """An independent integration of the gas model for the tests: scipy's LSODA on the plain laws.
 
-It uses only :mod:`hydromount.laws_gas` (the consistent chamber law solved by its own Newton
-code, the kinetics), the parameter objects and the static state, never the compiled kernel,
+It uses only ``reference_laws.gas_chamber_pressure`` (the consistent chamber law solved by its
+own Newton code, tests/reference_laws.py), :mod:`hydromount.laws_gas` (the kinetics), the
+parameter objects and the static state, never the compiled kernel,
 and reaches the periodic state by plain time stepping (many cycles): slow, but a different
 road to the same orbit.
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from reference_laws import gas_chamber_pressure
 from scipy.integrate import solve_ivp
 
 from hydromount import laws_gas
@@ -51,7 +53,7 @@ def reference_cycle(params, frequency_hz, amplitude_m, cycles=40, samples=2001):
 
     def p1_of(V1, n):
         return float(
-            laws_gas.gas_chamber_pressure(
+            gas_chamber_pressure(
                 V1, max(n, 0.0), air, up.exponents, up.coefficients_kPa, p_atm,
                 gas.vapour_pressure_pa,
             )

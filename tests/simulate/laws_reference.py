@@ -2,7 +2,7 @@
 tests that check the simulator against them."""
 
 import numpy as np
-from reference_laws import track_drop
+from reference_laws import chamber_gauge, track_drop, upper_chamber
 
 from hydromount import laws
 
@@ -20,9 +20,9 @@ def laws_rhs(p, eq, f_hz, y, x, xd):
     a_p = p.rubber.piston_area_m2
     V1 = eq.V1_m3 + y[0] - a_p * x  # Eq. (25)
     V2 = eq.V2_m3 - y[0]  # Eq. (23)
-    p1 = laws.upper_chamber_pressure(V1, up.exponents, up.coefficients_kPa, p_atm,
+    p1 = upper_chamber(V1, up.exponents, up.coefficients_kPa, p_atm,
                                      up.trapped_air_cc * laws.CC_M3)  # fmt: skip
-    p2 = p_atm + laws.chamber_pressure(V2, lo.exponents, lo.coefficients_kPa)
+    p2 = p_atm + chamber_gauge(V2, lo.exponents, lo.coefficients_kPa)
     f = np.empty_like(np.asarray(y, float))
     f[0] = y[1:].sum(axis=0)  # Eq. (22)
     loss = 0.0

@@ -5,8 +5,8 @@ from dataclasses import replace
 
 import pytest
 from numpy.testing import assert_allclose
+from reference_laws import upper_chamber
 
-from hydromount import laws
 from hydromount.errors import DomainError, RangeWarning
 from hydromount.params import EquilibriumOverride
 from hydromount.simulate import equilibrium
@@ -22,7 +22,7 @@ def test_equilibrium_below_atmosphere_inverts_the_trapped_air_law(params_n):
             eq = equilibrium(p)
         up = params_n.upper_chamber
         assert eq.V1_m3 < 0
-        back = laws.upper_chamber_pressure(
+        back = upper_chamber(
             eq.V1_m3, up.exponents, up.coefficients_kPa, params_n.operating.p_atm_pa,
             up.trapped_air_m3,
         )  # fmt: skip

@@ -7,8 +7,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from reference_laws import chamber_gauge
 
-from hydromount import laws
+from hydromount.components.chambers import chamber_volume
 from hydromount.errors import DomainError, InputError, RangeWarning
 from hydromount.params import EquilibriumOverride
 from hydromount.simulate.equilibrium import Equilibrium, _zero_crossing, equilibrium
@@ -39,7 +40,7 @@ def test_repr_and_table_are_in_cc_kpa_and_mm():
 def _first_positive(exponents, coefficients):
     """The first 1e-15 · 2^k m^3 where the law is positive (stopping at 1e-3 m^3)."""
     v = 1e-15
-    while laws.chamber_pressure(v, exponents, coefficients) <= 0 and v < 1e-3:
+    while chamber_gauge(v, exponents, coefficients) <= 0 and v < 1e-3:
         v *= 2
     return v
 
@@ -115,24 +116,24 @@ def test_a_lower_law_below_atmosphere_where_the_rubber_alone_carries_the_load(pa
 
 def test_exact_and_paper_roots_against_brentq_on_the_laws(params_n):
     """Eq. (18) as printed (V̄2 alone) and with V̄1 kept, solved by scipy's brentq on the laws
-    (V̄1 from Eq. 15 by laws.chamber_volume): the same V̄1, V̄2, p̄ to 1e-9."""
+    (V̄1 from Eq. 15 by chambers.chamber_volume): the same V̄1, V̄2, p̄ to 1e-9."""
     from scipy.optimize import brentq
 
     up, lo = params_n.upper_chamber, params_n.lower_chamber
     a_p, k, load = 5.027e-3, 2e5, 1200.0
 
     def v1_of(g):
-        return laws.chamber_volume(g, up.exponents, up.coefficients_kPa, (2e-10, 7.07e-6))
+        return chamber_volume(g, up.exponents, up.coefficients_kPa, (2e-10, 7.07e-6))
 
     for method in ("paper", "exact"):
 
         def balance(v2, method=method):
-            g = laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa)
+            g = chamber_gauge(v2, lo.exponents, lo.coefficients_kPa)
             extra = float(v1_of(g)) if method == "exact" else 0.0
             return a_p * g + k * (v2 + extra) / a_p - load
 
         v2 = brentq(balance, 20e-6, 40e-6, xtol=1e-18, rtol=1e-14)
-        g = float(laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa))
+        g = float(chamber_gauge(v2, lo.exponents, lo.coefficients_kPa))
         eq = equilibrium(params_n, method)
         assert eq.method == method
         assert_allclose([eq.V2_m3, eq.p_pa, eq.V1_m3], [v2, 101_325.0 + g, float(v1_of(g))],
@@ -168,7 +169,7 @@ def _neg_law(params_n):
     lo = replace(params_n.lower_chamber, exponents=(1.0, 2.5, 3.0),
                  coefficients_kPa=(-1.0, 5.26e-3, 0.0))  # fmt: skip
     v = _first_positive((1.0, 2.5, 3.0), (-1.0, 5.26e-3, 0.0))
-    g = float(laws.chamber_pressure(v, (1.0, 2.5, 3.0), (-1.0, 5.26e-3, 0.0)))
+    g = float(chamber_gauge(v, (1.0, 2.5, 3.0), (-1.0, 5.26e-3, 0.0)))
     rubber = 5.027e-3 * g + 2e5 * v / 5.027e-3  # the balance at the crossing, without the load
     return replace(params_n, lower_chamber=lo), v, rubber
 

@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from gas_reference import reference_cycle
 from numpy.testing import assert_allclose
+from reference_laws import gas_chamber_pressure, trapped_air
 from test_spec import _fd_jacobian
 
-from hydromount import laws, laws_gas
+from hydromount import laws
 from hydromount.components.spec import N_ROWS_EXTRA, R_F, R_P1, R_P2, R_V1, R_V2
 from hydromount.datasets import load_params
 from hydromount.simulate import steady_state, sweep
@@ -77,8 +78,8 @@ def test_jacobian_against_central_differences(gas_set, regime):
 
 
 def test_switched_off_is_the_constant_air_law_and_eq26b(gas_set):
-    """τ → ∞ and p_v = 0: dn/dt = 0, and p1 is the constant-air consistent law (laws_gas,
-    an independent Newton code) everywhere and Eq. (26b) for V1 < 0."""
+    """τ → ∞ and p_v = 0: dn/dt = 0, and p1 is the constant-air consistent law (tests/
+    reference_laws.py, an independent Newton code) everywhere and Eq. (26b) for V1 < 0."""
     params = gas_set.with_values({**OFF, "upper_chamber.trapped_air_cc": 0.5})
     s = system(params, 15.0)
     up = params.upper_chamber
@@ -88,11 +89,11 @@ def test_switched_off_is_the_constant_air_law_and_eq26b(gas_set):
     ev = evaluate(s, y, 0.0, 0.0)
     assert_allclose(ev.f[s.layout.slot("dn")], 0.0, atol=1e-18)  # 1e-18 m^3/s: τ = 1e12 s
     air = up.trapped_air_m3
-    ref = laws_gas.gas_chamber_pressure(v1, air, air, up.exponents, up.coefficients_kPa,
+    ref = gas_chamber_pressure(v1, air, air, up.exponents, up.coefficients_kPa,
                                         s.p_atm_pa)  # fmt: skip
     assert_allclose(ev.p1, ref, rtol=1e-12)  # two Newton codes, each to ~1e-14
     neg = v1 < 0
-    assert_allclose(ev.p1[neg], laws.trapped_air_pressure(v1[neg], s.p_atm_pa, air), rtol=1e-13)
+    assert_allclose(ev.p1[neg], trapped_air(v1[neg], s.p_atm_pa, air), rtol=1e-13)
 
 
 @pytest.mark.slow

@@ -12,7 +12,7 @@ from dataclasses import replace
 
 import numpy as np
 from numpy.testing import assert_allclose
-from reference_laws import track_drop_slope
+from reference_laws import chamber_slope, track_drop_slope
 
 from hydromount import laws
 from hydromount.params import Rubber
@@ -31,8 +31,8 @@ RT = 1e-10
 def _closed_form(p, eq, f):
     """K* [N/m] and Q_j* = q_j / (s x) [m^2] of the hand-linearized model at f [Hz] (array)."""
     up, lo = p.upper_chamber, p.lower_chamber
-    s1 = laws.chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)  # 1/C1
-    s2 = laws.chamber_slope(eq.V2_m3, lo.exponents, lo.coefficients_kPa)  # 1/C2
+    s1 = chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)  # 1/C1
+    s2 = chamber_slope(eq.V2_m3, lo.exponents, lo.coefficients_kPa)  # 1/C2
     a_p = p.rubber.piston_area_m2
     s = 2j * np.pi * np.asarray(f, float)
     imp = [laws.inertance(p.fluid.density_kg_m3, t.length_cm * 1e-2, t.area_cm2 * 1e-4) * s
@@ -99,8 +99,8 @@ def test_track_resonance_is_sqrt_of_the_chamber_stiffnesses_over_the_inertance(p
     given static state; 21.5 Hz for code N (linear.py's test of the quadratic law)."""
     for eq in (equilibrium(params_n), equilibrium(params_n, "exact")):
         up, lo = params_n.upper_chamber, params_n.lower_chamber
-        s1 = laws.chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)
-        s2 = laws.chamber_slope(eq.V2_m3, lo.exponents, lo.coefficients_kPa)
+        s1 = chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)
+        s2 = chamber_slope(eq.V2_m3, lo.exponents, lo.coefficients_kPa)
         inv_i = sum(1 / laws.inertance(1059.0, t.length_cm * 1e-2, t.area_cm2 * 1e-4)
                     for t in params_n.track)  # fmt: skip
         ft = np.sqrt((s1 + s2) * inv_i) / (2 * np.pi)

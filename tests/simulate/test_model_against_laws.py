@@ -13,9 +13,8 @@ import numpy as np
 import pytest
 from laws_reference import laws_rhs
 from numpy.testing import assert_allclose, assert_array_equal
-from reference_laws import track_drop
+from reference_laws import chamber_gauge, chamber_slope, track_drop, upper_chamber
 
-from hydromount import laws
 from hydromount.components.spec import C_AIR, C_AP, C_BR, C_KR, C_PATM, C_PBAR, C_V1B, C_V2B
 from hydromount.datasets import load_params
 from hydromount.params import Rubber
@@ -197,19 +196,19 @@ def test_chamber_pressure_wrappers_are_the_laws_with_their_slopes(params_n):
     V1 = np.array([[-0.02e-6, -1e-9, 0.3e-6], [0.7e-6, 2.0e-6, 6.5e-6]])
     p, dp = upper_pressure(V1, s, slope=True)
     assert p.shape == dp.shape == (2, 3)
-    assert_allclose(p, laws.upper_chamber_pressure(V1, up.exponents, up.coefficients_kPa,
+    assert_allclose(p, upper_chamber(V1, up.exponents, up.coefficients_kPa,
                                                    p_atm, air), rtol=RT)  # fmt: skip
     neg = V1 < 0
     assert_allclose(dp[neg], p_atm * air / (air - V1[neg]) ** 2, rtol=RT)
-    assert_allclose(dp[~neg], laws.chamber_slope(V1[~neg], up.exponents, up.coefficients_kPa),
+    assert_allclose(dp[~neg], chamber_slope(V1[~neg], up.exponents, up.coefficients_kPa),
                     rtol=1e-10)  # fmt: skip
     assert_array_equal(upper_pressure(V1, s), p)
     V2 = np.array([[5e-6, 28e-6], [40e-6, 63e-6]])
     p2, dp2 = lower_pressure(V2, s, slope=True)
     assert p2.shape == (2, 2)
-    assert_allclose(p2, p_atm + laws.chamber_pressure(V2, lo.exponents, lo.coefficients_kPa),
+    assert_allclose(p2, p_atm + chamber_gauge(V2, lo.exponents, lo.coefficients_kPa),
                     rtol=RT)  # fmt: skip
-    assert_allclose(dp2, laws.chamber_slope(V2, lo.exponents, lo.coefficients_kPa), rtol=1e-10)
+    assert_allclose(dp2, chamber_slope(V2, lo.exponents, lo.coefficients_kPa), rtol=1e-10)
     assert_array_equal(lower_pressure(V2, s), p2)
     assert np.ndim(upper_pressure(0.5e-6, s)) == 0  # a scalar in, a scalar out
 

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from laws_reference import laws_rhs
 from numpy.testing import assert_allclose
+from reference_laws import chamber_slope
 
 from hydromount import laws
 from hydromount.errors import DomainError
@@ -117,7 +118,7 @@ def test_force_scale_uses_the_slope_of_p1_at_the_static_state(damped):
     eq = equilibrium(damped)
     s = system(damped, 10.0, eq)
     up = damped.upper_chamber
-    slope = laws.chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)
+    slope = chamber_slope(eq.V1_m3, up.exponents, up.coefficients_kPa)
     Xs = np.array([1e-4, 1e-3])
     assert_allclose(force_scale(s, Xs), (2e5 + 5.027e-3**2 * slope) * Xs, rtol=1e-12)
     low = system(damped, 10.0, Equilibrium(-0.01e-6, eq.V2_m3, 9e4, eq.x_m, "override"))

@@ -19,10 +19,9 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from reference_laws import track_drop
+from reference_laws import chamber_gauge, track_drop, upper_chamber
 from scipy.integrate import cumulative_trapezoid, solve_ivp
 
-from hydromount import laws
 from hydromount.datasets.sweepfile import read_sweep
 from hydromount.errors import ConvergenceWarning
 from hydromount.simulate import equilibrium, linear_stiffness, steady_state, sweep
@@ -70,12 +69,10 @@ def test_every_sample_obeys_the_laws(cycle):
     p, ss = cycle
     up, lo = p.upper_chamber, p.lower_chamber
     p_atm = p.operating.p_atm_pa
-    p1 = laws.upper_chamber_pressure(
-        ss.V1, up.exponents, up.coefficients_kPa, p_atm, up.trapped_air_m3
-    )
+    p1 = upper_chamber(ss.V1, up.exponents, up.coefficients_kPa, p_atm, up.trapped_air_m3)
     np.testing.assert_allclose(ss.p1, p1, rtol=1e-12)
     assert ss.V1.min() < 0 < ss.V1.max()  # both branches of Eq. (26) are sampled
-    p2 = p_atm + laws.chamber_pressure(ss.V2, lo.exponents, lo.coefficients_kPa)
+    p2 = p_atm + chamber_gauge(ss.V2, lo.exponents, lo.coefficients_kPa)
     np.testing.assert_allclose(ss.p2, p2, rtol=1e-12)
     eq = ss.equilibrium
     a_p = p.rubber.piston_area_m2
@@ -148,10 +145,8 @@ def _laws_rhs(p, eq, f, X):
     def fun(t, y):
         v2, q = y[0], y[1:]
         v1 = eq.V1_m3 + (eq.V2_m3 - v2) - a_p * X * np.sin(w * t)
-        p1 = laws.upper_chamber_pressure(
-            v1, up.exponents, up.coefficients_kPa, p_atm, up.trapped_air_m3
-        )
-        p2 = p_atm + laws.chamber_pressure(v2, lo.exponents, lo.coefficients_kPa)
+        p1 = upper_chamber(v1, up.exponents, up.coefficients_kPa, p_atm, up.trapped_air_m3)
+        p2 = p_atm + chamber_gauge(v2, lo.exponents, lo.coefficients_kPa)
         drops = np.array([track_drop(qj, *c) for qj, c in zip(q, coef, strict=True)])
         return np.concatenate([[-q.sum()], (p2 - p1 - drops) / inert])
 

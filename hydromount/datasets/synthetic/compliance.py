@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import laws
+from ...components.chambers import chamber_pressure, chamber_volume
 from ..atomic import atomic_write
 from ..units import to_si
 
@@ -172,7 +173,7 @@ def write_compliance_csv(
 
     # Bracket of the inverse law: grow until the law passes the highest set-point.
     hi = 1e-6
-    while float(laws.chamber_pressure(hi, exps, coefs)) < setpoints[-1] * laws.KPA_PA:
+    while float(chamber_pressure(hi, exps, coefs)) < setpoints[-1] * laws.KPA_PA:
         hi *= 1.5
         if hi > 1.0:
             raise ValueError("the law does not reach the highest set-point below 1 m^3")
@@ -182,7 +183,7 @@ def write_compliance_csv(
         v_true_cc[i] = (
             0.0
             if p == 0
-            else float(laws.chamber_volume(p * laws.KPA_PA, exps, coefs, (lo, hi))) / laws.CC_M3
+            else float(chamber_volume(p * laws.KPA_PA, exps, coefs, (lo, hi))) / laws.CC_M3
         )
 
     rng = np.random.default_rng(seed)
