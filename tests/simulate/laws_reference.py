@@ -1,5 +1,6 @@
-"""The base model's equations (14)–(26) written with ``laws.py`` alone (no simulator code), for
-tests that check the simulator against them."""
+"""The base model's equations (14)–(26) written with ``laws.py`` and the independent references
+of ``tests/reference_laws.py`` alone (no simulator code), for tests that check the simulator
+against them."""
 
 import numpy as np
 from reference_laws import chamber_gauge, track_drop, upper_chamber

@@ -1,8 +1,8 @@
-"""The model's packing and its array wrappers against the laws written with ``laws.py``.
+"""The model's packing and its array wrappers against the laws of ``tests/reference_laws.py``.
 
 ``system()`` must carry every number of the parameter set at the frequency asked for, in SI;
 ``evaluate`` and the wrappers (``upper_pressure``, ``lower_pressure``, ``chamber_volumes``,
-``track_drops``, ``transmitted_force``, ``rhs``) must give Eqs. (14)–(26) as ``laws.py`` writes
+``track_drops``, ``transmitted_force``, ``rhs``) must give Eqs. (14)–(26) as the references write
 them, for any array shape.  Every path, chamber and rubber number differs from the others, so a
 swapped or dropped one shows.
 """

@@ -1,11 +1,12 @@
 """The simulated cycle against truths computed here, independently of the simulator.
 
 Each test goes through the public API only (``steady_state``, ``sweep``, ``linear_stiffness``,
-``laws.*``), so it survives a rewrite of the kernel (issue 8) and pins what the rewrite must keep:
+``laws.*``, ``reference_laws.*``), so it survives a rewrite of the kernel (issue 8) and pins
+what the rewrite must keep:
 
 * the higher harmonics 2–5 that the kernel integrates as quadratures, against an FFT of the
   sampled cycle (an independent filter on an independent re-integration);
-* every sample of the stored cycle obeys the governing equations written with ``laws.py``
+* every sample of the stored cycle obeys the governing equations written with the references
   (Eqs. 14–16, 19–26): a sign error in the simulator's own copy of a law cannot pass;
 * the units of the derived outputs (φ_K in degrees where promised), on the linear limit
   whose phase is known analytically;
