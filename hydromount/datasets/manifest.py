@@ -50,7 +50,9 @@ SCORES = (
     "K_error_percent", "phi_error_deg", "K_error_rms_percent", "phi_error_rms_deg",
     "loop_area_error_percent", "loop_shape_distance", "loss_angle_energy_error_deg",
     "points_compared", "points_interpolated",
-    "frf_K_error_percent", "frf_phi_error_deg", "frf_frequencies_used",
+    "frf_K_error_percent", "frf_phi_error_deg", "frf_frequencies_used", "frf_coherence_min",
+    "frf_segment_s", "frf_segments", "skip_s",
+    "conditions_preload_N", "conditions_params_preload_N",
     *(f"worst_{q}_error_at_{c}" for q in ("K", "phi") for c in ("frequency_hz", "amplitude_mm")),
     *(f"{side}_{name}" for side in ("measured", "predicted") for name in (
         "K_N_per_mm", "phi_K_deg", "amplitude_mm", "amplitude_metadata_mm", "frequency_hz",

@@ -36,11 +36,18 @@ _STATE_ORDER = {ERROR: 0, FAIL: 1, PASS: 2}
 _PACKAGES = ("hydromount", "numpy", "scipy", "pandas", "lmfit", "matplotlib", "pint", "tomli-w")
 
 
+#: ``compare --json`` keys that hold text or None (never a number): not scores of the table.
+TEXT_SCORES = frozenset({"frf_reason"})
+
+
 def flatten_scores(scores: Mapping[str, Any], prefix: str = "") -> dict[str, Any]:
-    """``{"F_T": {"nrmse": 0.1}}`` → ``{"F_T_nrmse": 0.1}``: numeric (or None) leaves only."""
+    """``{"F_T": {"nrmse": 0.1}}`` → ``{"F_T_nrmse": 0.1}``: numeric (or None) leaves only
+    (text, and :data:`TEXT_SCORES` when None, left out)."""
     out: dict[str, Any] = {}
     for k, v in scores.items():
         name = f"{prefix}{k}"
+        if name in TEXT_SCORES:
+            continue
         if isinstance(v, Mapping):
             out.update(flatten_scores(v, name + "_"))
         elif v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)):

@@ -61,7 +61,9 @@ def test_the_drive_sample_is_reproduced(tmp_path):
     assert_allclose(new.t, old.t, rtol=0, atol=1e-12)
     for name in ("x", "F_T", "p1"):
         a, b = getattr(new, name), getattr(old, name)
-        # the compiled drive loop is deterministic; 10 significant digits in the file and the
-        # step control's rtol 1e-6 (were a platform's roundoff to change a step): 1e-5 of the
-        # range is above both
-        assert_allclose(a, b, rtol=0, atol=1e-5 * np.ptp(b))
+        # the compiled drive loop is deterministic here; elsewhere another roundoff may change
+        # the step sequence, and at the trapped-air kinks (V1 crossing 0, where F_T is ~1e3
+        # times as sensitive to V1) the integrator's own error at rtol 1e-8 is up to 2.2e-4 of
+        # F_T's range (benchmarks/drive.py): 1e-3 of the range holds that; a changed model
+        # moves F_T by per cent
+        assert_allclose(a, b, rtol=0, atol=1e-3 * np.ptp(b))

@@ -27,6 +27,4 @@ def test_trapped_air_from_a_record_at_another_preload(tmp_path):
     # file's -1200 N, gives 0.096 cc: the fit absorbs the other static state into the air
     assert abs(value - 0.040) <= 4 * se
     assert abs(value / 0.040 - 1) < 0.02
-    assert "run at the record's preload -800 N (the parameter file's is -1200 N)" in (
-        fit.summary()
-    )
+    assert "run at the record's preload -800 N (the parameter file's is -1200 N)" in (fit.summary())

@@ -54,7 +54,9 @@ def test_limits_of_the_right_sign_are_read():
     assert [t[k].limit for k in t] == [-20.0, -1.0, 0.0]
 
 
-@pytest.mark.parametrize("name", ["N_10Hz_0.5mm.csv", "N_spectrum_1mm.csv"])
+@pytest.mark.parametrize(
+    "name", ["N_10Hz_0.5mm.csv", "N_spectrum_1mm.csv", "N_sweep_5-50Hz_0.5mm.csv"]
+)
 def test_every_numeric_score_compare_gives_may_carry_a_threshold(name):
     """The known truth is compare's own output: each numeric flattened score is a valid name."""
     scores = flatten_scores(compare(MEAS / name, "kim-singh-1993-N").to_dict())
