@@ -27,6 +27,7 @@ import numpy as np
 
 from ..components.kernelfn import HAVE_NUMBA, NUMBA_ERROR
 from .jit import build, default_backend
+from .kernel_dopri import cycle_settings
 
 __all__ = [
     "BACKENDS",
@@ -200,13 +201,12 @@ def cycle(
         else np.empty((L, 1, 1)),
         record=np.empty((L, n_samples + 1, n_rec)) if n_samples > 0 else np.empty((L, 1, 1)),
     )
-    fn(
-        y0, X, h0, float(rtol), np.ascontiguousarray(atol_y, float),
-        np.ascontiguousarray(atol_f, float), int(harmonics), bool(jacobian), int(n_samples),
-        int(max_steps), replay, grid, grid_n, system.c, system.ic, float(system.omega),
-        out.y_end, out.quad, out.extremes, out.status, out.jac, out.record, out.steps, out.h_next,
-        out.sens,
-    )  # fmt: skip
+    lanes = (y0, X, h0, np.ascontiguousarray(atol_y, float), np.ascontiguousarray(atol_f, float))
+    ctrl, opts = cycle_settings(float(rtol), float(system.omega), int(harmonics), bool(jacobian),
+                                int(n_samples), int(max_steps), replay)  # fmt: skip
+    fn(lanes, ctrl, opts, (grid, grid_n), system.c, system.ic,
+       (out.y_end, out.quad, out.extremes, out.status, out.jac, out.record, out.steps,
+        out.h_next, out.sens))  # fmt: skip
     if not replay:  # keep only the steps taken (the budget can be millions of rows)
         grid = grid[:, : max(int(grid_n.max()), 1)].copy()
     out.grid, out.grid_n = grid, grid_n

@@ -36,7 +36,21 @@ from ..components.spec import (
     SIG_V2,
 )
 
-__all__ = ["N_RECORD", "cycle_sizes", "cycle_work", "make_cycle"]
+__all__ = [
+    "CYCLE_JAC", "CYCLE_M", "CYCLE_MAX_STEPS", "CYCLE_OMEGA", "CYCLE_REPLAY", "CYCLE_RTOL",
+    "CYCLE_SAMPLES", "N_CYCLE_CTRL", "N_CYCLE_OPTS", "N_RECORD", "cycle_settings", "cycle_sizes",
+    "cycle_work", "make_cycle",
+]  # fmt: skip
+
+#: The entries of the cycle's float settings ``ctrl``: the step control's relative tolerance
+#: [-], the angular frequency ω [rad/s].
+CYCLE_RTOL, CYCLE_OMEGA = 0, 1
+N_CYCLE_CTRL = 2
+#: The entries of the cycle's integer settings ``opts``: the harmonics M of F_T integrated, the
+#: variational equations on (1) or off (0), the sample points per cycle (0: none), the most
+#: steps (accepted + rejected) per lane, a replay of the given grid (1) or adaptive steps (0).
+CYCLE_M, CYCLE_JAC, CYCLE_SAMPLES, CYCLE_MAX_STEPS, CYCLE_REPLAY = 0, 1, 2, 3, 4
+N_CYCLE_OPTS = 5
 
 # Dormand–Prince 5(4) tableau
 _C2, _C3, _C4, _C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
@@ -118,22 +132,61 @@ def cycle_work(ic, M):
     )  # fmt: skip
 
 
+def cycle_settings(rtol, omega, harmonics, jacobian, n_samples, max_steps, replay) -> tuple:
+    """The cycle's settings as its kernels take them: ``ctrl`` (float64, indexed by
+    ``CYCLE_RTOL``, ``CYCLE_OMEGA``) and ``opts`` (int64, indexed by ``CYCLE_M``, ``CYCLE_JAC``,
+    ``CYCLE_SAMPLES``, ``CYCLE_MAX_STEPS``, ``CYCLE_REPLAY``)."""
+    ctrl = np.empty(N_CYCLE_CTRL)
+    ctrl[CYCLE_RTOL], ctrl[CYCLE_OMEGA] = rtol, omega
+    opts = np.empty(N_CYCLE_OPTS, np.int64)
+    opts[CYCLE_M], opts[CYCLE_JAC], opts[CYCLE_SAMPLES] = harmonics, jacobian, n_samples
+    opts[CYCLE_MAX_STEPS], opts[CYCLE_REPLAY] = max_steps, replay
+    return ctrl, opts
+
+
 def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None = None):
     """The cycle integrator for a layout key (see :func:`~.jit.build`); ``ic_const`` fixes the
     integer table (see :func:`~.rhs.make_rhs`), ``harmonics`` the number of harmonics M (the
-    ``M`` argument is then ignored: the loops' lengths are constants for the compiler)."""
+    ``M`` setting is then ignored: the loops' lengths are constants for the compiler).
+
+    Returns ``cycle`` and ``steps``, which take the lanes' cycles in a few grouped arguments:
+
+    Parameters
+    ----------
+    lanes : tuple of numpy.ndarray
+        Per lane (L of them): ``y0`` (L, S) the start states [their units], ``X`` (L,) the
+        stroke amplitudes [m], ``h0`` (L,) the first steps [rad], ``atol_y`` (L, S) the states'
+        absolute tolerances [their units], ``atol_f`` (L,) the F_T quadratures' [N rad].
+    ctrl : numpy.ndarray, float64, shape (N_CYCLE_CTRL,)
+        The float settings, by ``CYCLE_RTOL`` [-] and ``CYCLE_OMEGA`` ω [rad/s].
+    opts : numpy.ndarray, int64, shape (N_CYCLE_OPTS,)
+        The integer settings, by ``CYCLE_M`` (harmonics), ``CYCLE_JAC`` (variational equations
+        0/1), ``CYCLE_SAMPLES`` (sample points, 0: none), ``CYCLE_MAX_STEPS`` (accepted +
+        rejected per lane) and ``CYCLE_REPLAY`` (replay ``grids``: 1, adapt the steps: 0).
+    grids : tuple of numpy.ndarray
+        ``grid`` (L, G) the step grid [rad] and ``grid_n`` (L,) int64 its steps per lane: read
+        when replaying, written otherwise.
+    c, ic : numpy.ndarray
+        The model's float and integer tables (:func:`~.model.system`).
+    out : tuple of numpy.ndarray
+        Filled per lane: ``y_end`` (L, S), ``quad`` (L, NQ), ``extremes`` (L, 2, NE),
+        ``status`` (L, 4), ``jac`` (L, S, S), ``record`` (L, n_samples + 1, S + N_RECORD),
+        ``steps`` (L, 2) accepted and rejected, ``h_next`` (L,) [rad], ``sens`` (L, NSENS, S)
+        (see :class:`~.kernel.CycleOut`; ``jac``, ``sens``, ``record`` of shape (L, 1, 1) when
+        not asked for).
+    work : tuple of numpy.ndarray
+        ``steps`` only: the work arrays of :func:`cycle_work` (``cycle`` allocates them).
+    """
     KEY = (key, ic_const, harmonics)
     CONST = ic_const is not None
     ICT = tuple(int(i) for i in ic_const) if CONST else (0,)
     M_FIXED = harmonics is not None
     MC = int(harmonics) if M_FIXED else 0
 
-    def cycle(
-        y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
-        grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out,
-        h_out, sens_out,
-    ):  # fmt: skip
+    def cycle(lanes, ctrl, opts, grids, c, ic, out):
+        """The lanes' cycles (see :func:`make_cycle`)."""
         _ = KEY  # part of the compiled function's cache key
+        M = opts[CYCLE_M]
         if M_FIXED:
             M = MC
         # This wrapper runs interpreted on both backends (compiled, it cost ~1 s of the first
@@ -142,23 +195,24 @@ def make_cycle(key: tuple, ic_const: tuple | None = None, harmonics: int | None 
         # inlined kernel function were half of a stage's time).  ``ic`` goes on as it came, an
         # array, as from the compiled Newton iteration, so that _steps is compiled once (with a
         # fixed table it uses its constants).
-        work = cycle_work(ic, M)
-        _steps(
-            y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay,
-            grid, grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out,
-            steps_out, h_out, sens_out, work[0], work[1], work[2], work[3], work[4], work[5],
-            work[6], work[7], work[8],
-        )  # fmt: skip
+        _steps(lanes, ctrl, opts, grids, c, ic, out, cycle_work(ic, M))
 
-    def steps(
-        y0, X_all, h0, rtol, atol_y, atol_f, M, want_jac, n_samples, max_steps, replay, grid,
-        grid_n, c, ic, w, y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out,
-        h_out, sens_out, k, info, z, zt, zn, f, gF, Jm, sig,
-    ):  # fmt: skip
+    def steps(lanes, ctrl, opts, grids, c, ic, out, work):
         """The lanes' cycles (see :func:`make_cycle`), in the work arrays ``cycle`` made."""
         _ = KEY
+        y0, X_all, h0, atol_y, atol_f = lanes
+        grid, grid_n = grids
+        y_out, quad_out, ext_out, status_out, jac_out, rec_out, steps_out, h_out, sens_out = out
+        k, info, z, zt, zn, f, gF, Jm, sig = work
+        rtol = ctrl[CYCLE_RTOL]
+        w = ctrl[CYCLE_OMEGA]
+        want_jac = opts[CYCLE_JAC] != 0
+        n_samples = opts[CYCLE_SAMPLES]
+        max_steps = opts[CYCLE_MAX_STEPS]
+        replay = opts[CYCLE_REPLAY] != 0
         if CONST:
             ic = ICT
+        M = opts[CYCLE_M]
         if M_FIXED:
             M = MC
         L = y0.shape[0]

@@ -172,14 +172,13 @@ def march(params, eq, f, X, i0, i1, ys, h, like, solver) -> tuple[int, RunSoluti
         hist_y[k] = y
     steps_h = np.full(L, kernel.FIRST_STEP) if h is None else np.array(h, float)
     fn = kernel.build(lay.key, solver["backend"] or kernel.default_backend()).march_for(s0.ic, M)
+    ctrl, opts = periodic._settings(rtols, float(solver["tol"]), omega, M,
+                                    int(solver["max_cycles"]), bool(solver["reuse"]), budget,
+                                    max_steps)  # fmt: skip
     j, _n = fn(
-        np.ascontiguousarray(f[i0:i1], float), 0, n, n_hist, hist_f, hist_y, steps_h,
-        X, scale, atol_y, atol_f, rtols, float(solver["tol"]), M,
-        int(solver["max_cycles"]), bool(solver["reuse"]), np.full((L, S, S), np.nan),
-        periodic._sens_rows(lay, M), budget, max_steps, c_run, s0.ic, omega,
-        periodic.JACOBIAN_RESIDUAL, periodic.READAPT_RESIDUAL, periodic.REPLAY_ERROR,
-        periodic.STEP_TOL, out.y0, out.quad, out.extremes, out.cycles, out.delta_F,
-        out.residual, out.converged, out.steps, out.h_next, out.matrix, out.evaluations, fail,
+        np.ascontiguousarray(f[i0:i1], float), (0, n, n_hist), (hist_f, hist_y, steps_h),
+        (X, np.full((L, S, S), np.nan)), (scale, atol_y, atol_f, c_run, ctrl, opts),
+        periodic._sens_rows(lay, M), s0.ic, periodic._outputs(out, fail),
     )  # fmt: skip
     return i0 + int(j), RunSolution(systems, X, out, M, omega)
 

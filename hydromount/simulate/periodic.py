@@ -40,6 +40,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from . import kernel
+from . import periodic_kernel as pk
 
 __all__ = [
     "DEFAULT_RTOL",
@@ -191,14 +192,10 @@ def periodic_states(
     nq = lay.quad_layout(harmonics)["size"]
     out = PeriodicOut.empty((), L, S, nq, len(lay.signals))
     fail = np.zeros((L, 4))
-    fn(
-        np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, atol_f,
-        float(rtol), float(tol), int(harmonics), int(max_cycles), bool(reuse), B,
-        _sens_rows(lay, harmonics), int(budget), int(max_steps), system.c, system.ic,
-        float(system.omega), JACOBIAN_RESIDUAL, READAPT_RESIDUAL, REPLAY_ERROR, STEP_TOL,
-        out.y0, out.quad, out.extremes, out.cycles, out.delta_F, out.residual, out.converged,
-        out.steps, out.h_next, out.matrix, out.evaluations, fail,
-    )  # fmt: skip
+    lanes = (np.ascontiguousarray(y_guess, float), X, h, scale, atol_y, atol_f, B)
+    ctrl, opts = _settings(float(rtol), float(tol), float(system.omega), int(harmonics),
+                           int(max_cycles), bool(reuse), int(budget), int(max_steps))  # fmt: skip
+    fn(lanes, ctrl, opts, _sens_rows(lay, harmonics), system.c, system.ic, _outputs(out, fail))
     if on_failure is not None:
         for lane in np.flatnonzero(fail[:, 0] != 0):
             on_failure(int(lane), fail[lane], X[lane], int(fail[lane, 3]))
@@ -214,6 +211,33 @@ def kernel_inputs(system, X: np.ndarray, rtol: float, force_scale: np.ndarray) -
     atol_f = np.ascontiguousarray(rtol * 2.0 * np.pi * np.asarray(force_scale, float))
     budget = kernel.step_budget(system)
     return scale, rtol * scale, atol_f, budget, max(10 * kernel.MAX_GRID, 2 * budget)
+
+
+def _settings(rtol, tol, omega, harmonics, max_cycles, reuse, budget, max_steps) -> tuple:
+    """The Newton iteration's settings as its kernel takes them (:mod:`.periodic_kernel`):
+    ``ctrl`` (float64, by the ``NEWTON_*`` float indices) and ``opts`` (int64, by the integer
+    ones), with this module's constants for the rest; ``rtol``, ``omega``, ``budget`` and
+    ``max_steps`` may be arrays (one per frequency of a run), the settings then rows."""
+    lead = np.broadcast(rtol, omega, budget, max_steps).shape
+    ctrl = np.empty((*lead, pk.N_NEWTON_CTRL))
+    ctrl[..., pk.NEWTON_RTOL], ctrl[..., pk.NEWTON_TOL], ctrl[..., pk.NEWTON_OMEGA] = (
+        rtol, tol, omega)  # fmt: skip
+    ctrl[..., pk.NEWTON_JAC_RESIDUAL] = JACOBIAN_RESIDUAL
+    ctrl[..., pk.NEWTON_READAPT_RESIDUAL] = READAPT_RESIDUAL
+    ctrl[..., pk.NEWTON_REPLAY_ERROR] = REPLAY_ERROR
+    ctrl[..., pk.NEWTON_STEP_TOL] = STEP_TOL
+    opts = np.empty((*lead, pk.N_NEWTON_OPTS), np.int64)
+    opts[..., pk.NEWTON_M], opts[..., pk.NEWTON_MAX_CYCLES] = harmonics, max_cycles
+    opts[..., pk.NEWTON_REUSE] = reuse
+    opts[..., pk.NEWTON_BUDGET], opts[..., pk.NEWTON_MAX_STEPS] = budget, max_steps
+    return ctrl, opts
+
+
+def _outputs(out: PeriodicOut, fail: np.ndarray) -> tuple:
+    """The Newton iteration's outputs in the order its kernel takes them (``fail``: the
+    failing cycles' status rows)."""
+    return (out.y0, out.quad, out.extremes, out.cycles, out.delta_F, out.residual,
+            out.converged, out.steps, out.h_next, out.matrix, out.evaluations, fail)  # fmt: skip
 
 
 def _sens_rows(lay, harmonics: int) -> np.ndarray:

@@ -22,9 +22,39 @@ import math
 import numpy as np
 
 from ..components.kernelfn import kernel_function
-from .kernel_dopri import cycle_work
+from .kernel_dopri import (
+    CYCLE_JAC,
+    CYCLE_M,
+    CYCLE_MAX_STEPS,
+    CYCLE_OMEGA,
+    CYCLE_REPLAY,
+    CYCLE_RTOL,
+    CYCLE_SAMPLES,
+    N_CYCLE_CTRL,
+    N_CYCLE_OPTS,
+    cycle_work,
+)
 
-__all__ = ["make_periodic"]
+__all__ = [
+    "NEWTON_BUDGET", "NEWTON_JAC_RESIDUAL", "NEWTON_M", "NEWTON_MAX_CYCLES", "NEWTON_MAX_STEPS",
+    "NEWTON_OMEGA", "NEWTON_READAPT_RESIDUAL", "NEWTON_REPLAY_ERROR", "NEWTON_REUSE",
+    "NEWTON_RTOL", "NEWTON_STEP_TOL", "NEWTON_TOL", "N_NEWTON_CTRL", "N_NEWTON_OPTS",
+    "make_periodic",
+]  # fmt: skip
+
+#: The entries of the Newton iteration's float settings ``ctrl``: the integrator's relative
+#: tolerance [-], the convergence tolerance [-], the angular frequency ω [rad/s], the residual
+#: [-] down to which a cycle integrates the monodromy matrix, the residual [-] above which the
+#: grid is adapted again, the replayed grid's largest error estimate [-] before it is, and the
+#: bound on Newton's step [-] (× the tolerance) for a stop on the corrected cycle.
+NEWTON_RTOL, NEWTON_TOL, NEWTON_OMEGA = 0, 1, 2
+NEWTON_JAC_RESIDUAL, NEWTON_READAPT_RESIDUAL, NEWTON_REPLAY_ERROR, NEWTON_STEP_TOL = 3, 4, 5, 6
+N_NEWTON_CTRL = 7
+#: The entries of its integer settings ``opts``: the harmonics M, the most cycles per lane,
+#: Newton's matrix kept between cycles (1) or not (0), the cycle's step budget (the grid's
+#: length) and its most steps (accepted + rejected).
+NEWTON_M, NEWTON_MAX_CYCLES, NEWTON_REUSE, NEWTON_BUDGET, NEWTON_MAX_STEPS = 0, 1, 2, 3, 4
+N_NEWTON_OPTS = 5
 
 _steps = None  # bound by jit.build to the combination's step loop (kernel_dopri.make_cycle)
 
@@ -81,23 +111,58 @@ def _broyden(A, d_new, d_old, x_new, x_old, ss):
 
 
 def make_periodic(key: tuple, ic_const: tuple | None = None):
-    """The lane-by-lane Newton iteration for a layout key (see :func:`~.jit.build`)."""
+    """The lane-by-lane Newton iteration for a layout key (see :func:`~.jit.build`).
+
+    Returns ``periodic(lanes, ctrl, opts, sens_rows, c, ic, out)``:
+
+    Parameters
+    ----------
+    lanes : tuple of numpy.ndarray
+        Per lane (L of them): ``y_guess`` (L, S) the start states [their units], ``X`` (L,)
+        the stroke amplitudes [m], ``h0`` (L,) the first steps [rad], ``scale`` (L, S) the
+        states' scales [their units], ``atol_y`` (L, S) their absolute tolerances [their
+        units], ``atol_f`` (L,) the F_T quadratures' [N rad], ``B_in`` (L, S, S) Newton's
+        matrix to start from (scaled, [-]; NaN: none).
+    ctrl : numpy.ndarray, float64, shape (N_NEWTON_CTRL,)
+        The float settings, by ``NEWTON_RTOL``, ``NEWTON_TOL``, ``NEWTON_OMEGA``,
+        ``NEWTON_JAC_RESIDUAL``, ``NEWTON_READAPT_RESIDUAL``, ``NEWTON_REPLAY_ERROR``,
+        ``NEWTON_STEP_TOL`` (the module's constants).
+    opts : numpy.ndarray, int64, shape (N_NEWTON_OPTS,)
+        The integer settings, by ``NEWTON_M``, ``NEWTON_MAX_CYCLES``, ``NEWTON_REUSE``,
+        ``NEWTON_BUDGET``, ``NEWTON_MAX_STEPS``.
+    sens_rows : numpy.ndarray, int64
+        The quadratures whose sensitivities the cycle integrates.
+    c, ic : numpy.ndarray
+        The model's float and integer tables (:func:`~.model.system`).
+    out : tuple of numpy.ndarray
+        Filled per lane: ``y0`` (L, S) [their units], ``quad`` (L, NQ), ``extremes``
+        (L, 2, NE), ``cycles`` (L,), ``delta_F`` (L,) [-], ``residual`` (L,) [-],
+        ``converged`` (L,) bool, ``steps`` (L,), ``h_next`` (L,) [rad], ``matrix`` (L, S, S)
+        [-], ``evaluations`` (L, 2) and ``fail`` (L, 4): the failing cycle's status row (code,
+        phase [rad], value, its number), code 0 when the lane did not fail (the others as
+        :class:`.periodic.PeriodicOut`).
+    """
     KEY = (key, ic_const)
 
-    def periodic(
-        y_guess, X_all, h0, scale, atol_y, atol_f, rtol, tol, M, max_cycles, reuse, B_in,
-        sens_rows, budget, max_steps, c, ic, w, jac_residual, readapt_residual, replay_error,
-        step_tol, y_out, quad_out, ext_out, cycles_out, delta_out, resid_out, conv_out,
-        steps_out, h_out, B_out, evals_out, fail_out,
-    ):  # fmt: skip
-        """See :func:`.periodic.periodic_states`; the outputs are filled per lane.
-
-        ``fail_out[lane]``: the failing cycle's status row (code, phase, value, its number),
-        code 0 when the lane did not fail.
-        """
+    def periodic(lanes, ctrl, opts, sens_rows, c, ic, out):
+        """See :func:`.periodic.periodic_states` and :func:`make_periodic`; the outputs are
+        filled per lane."""
         _ = KEY  # part of the compiled function's cache key
-        # (an int64, not a literal 0: the cycle is then the one compiled for the other callers)
-        no_samples = max_cycles - max_cycles
+        y_guess, X_all, h0, scale, atol_y, atol_f, B_in = lanes
+        (y_out, quad_out, ext_out, cycles_out, delta_out, resid_out, conv_out, steps_out, h_out,
+         B_out, evals_out, fail_out) = out  # fmt: skip
+        rtol = float(ctrl[NEWTON_RTOL])
+        tol = float(ctrl[NEWTON_TOL])
+        w = float(ctrl[NEWTON_OMEGA])
+        jac_residual = float(ctrl[NEWTON_JAC_RESIDUAL])
+        readapt_residual = float(ctrl[NEWTON_READAPT_RESIDUAL])
+        replay_error = float(ctrl[NEWTON_REPLAY_ERROR])
+        step_tol = float(ctrl[NEWTON_STEP_TOL])
+        M = int(opts[NEWTON_M])
+        max_cycles = int(opts[NEWTON_MAX_CYCLES])
+        reuse = opts[NEWTON_REUSE] != 0
+        budget = int(opts[NEWTON_BUDGET])
+        max_steps = int(opts[NEWTON_MAX_STEPS])
         L, S = y_guess.shape
         NQ = quad_out.shape[1]
         NE = ext_out.shape[2]
@@ -119,7 +184,18 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
         sto = np.zeros((1, 2))
         ho = np.zeros(1)
         seo = np.zeros((1, NR, S))
-        wk, wi, wz, wzt, wzn, wf, wg, wj, ws = cycle_work(ic, M)  # the step loop's work arrays
+        work = cycle_work(ic, M)  # the step loop's work arrays
+        # the cycle's arguments grouped once (the arrays above are refilled per cycle)
+        lanes1 = (y1, x1, h1, ay1, af1)
+        grids1 = (grid, grid_n)
+        out1 = (yo, qo, eo, so, jo, ro, sto, ho, seo)
+        ctrl1 = np.empty(N_CYCLE_CTRL)
+        ctrl1[CYCLE_RTOL] = rtol
+        ctrl1[CYCLE_OMEGA] = w
+        opts1 = np.zeros(N_CYCLE_OPTS, np.int64)
+        opts1[CYCLE_M] = M
+        opts1[CYCLE_SAMPLES] = 0
+        opts1[CYCLE_MAX_STEPS] = max_steps
         # the iteration's state (one lane)
         y = np.zeros(S)
         r = np.zeros(S)
@@ -178,11 +254,9 @@ def make_periodic(key: tuple, ic_const: tuple | None = None):
                 for i in range(S):
                     y1[0, i] = y[i]
                 h1[0] = h
-                _steps(
-                    y1, x1, h1, rtol, ay1, af1, M, jac, no_samples, max_steps, replay, grid,
-                    grid_n, c, ic, w, yo, qo, eo, so, jo, ro, sto, ho, seo, wk, wi, wz, wzt, wzn,
-                    wf, wg, wj, ws,
-                )  # fmt: skip
+                opts1[CYCLE_JAC] = 1 if jac else 0
+                opts1[CYCLE_REPLAY] = 1 if replay else 0
+                _steps(lanes1, ctrl1, opts1, grids1, c, ic, out1, work)
                 cycles += 1
                 n_ev = 6 * int(sto[0, 0] + sto[0, 1]) + 1  # FSAL: 6 per step, 1 more first
                 if jac:

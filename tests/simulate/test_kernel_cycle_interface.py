@@ -16,6 +16,7 @@ from numpy.testing import assert_allclose, assert_array_equal
 
 from hydromount.simulate import kernel
 from hydromount.simulate.equilibrium import equilibrium
+from hydromount.simulate.kernel_dopri import CYCLE_MAX_STEPS
 from hydromount.simulate.model import system
 
 F_HZ, X_M = 15.0, 0.06e-3  # A_p 2X = 0.6 cc < V̄1 = 0.715 cc: p1 stays on Eq. (15), smooth
@@ -286,7 +287,7 @@ def test_default_step_limit_is_the_larger_of_ten_grids_and_twice_the_budget(damp
             fn = self.k.cycle_for(ic, harmonics)
 
             def rec(*args):
-                seen.append(args[9])  # max_steps (after y0, X, h0, rtol, atol_y, atol_f, M, jac, n)
+                seen.append(args[2][CYCLE_MAX_STEPS])  # max_steps, of the integer settings
                 return fn(*args)
 
             return rec
