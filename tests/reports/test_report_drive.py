@@ -49,8 +49,8 @@ def test_the_drive_cases_pass_and_fail_on_their_frf(report):
     assert {k: v["kind"] for k, v in rows.items()} == {"same mount": "drive", "more air": "drive"}
     assert rows["same mount"]["state"] == "pass"
     assert rows["more air"]["state"] == "fail"
-    # 0.025 cc against 0.08 cc of trapped air moves K by several per cent above the track's
-    # resonance; against its truth the FRF error is the sensor noise (0.03 %, compare's test)
+    # 0.025 cc against 0.08 cc of trapped air: the FRF's median |K| error 1.99 % (0.60 deg),
+    # against 0.07 % (0.06 deg) for the sweep of the set itself, the sensor noise on 4 s (measured)
     assert float(rows["same mount"]["frf_K_error_percent"]) < 0.2
     assert float(rows["more air"]["frf_K_error_percent"]) > 1.0
     assert "frf_K_error_percent" in rows["more air"]["failures"]

@@ -25,16 +25,17 @@ F, X, N, SECONDS = 15.0, 1.0e-3, 400, 3.0
 )
 def test_a_sine_through_the_drive_is_the_periodic_steady_state(name):
     """The issue's criterion: the last cycle within 1e-4 of F_T's range, sample for sample.
-    Both solvers integrate to rtol 1e-6; measured 9.5e-6 (N), 1.9e-6 (A), 3.2e-7
-    (decoupler), 6.7e-7 (gas) after 45 cycles from the static state."""
+    Both solvers step at rtol 1e-8 and the periodic one stops at a cycle change below 1e-7;
+    measured 7.6e-6 (N), 2.0e-7 (A), 1.0e-6 (decoupler), 1.6e-6 (gas) after 45 cycles from the
+    static state."""
     params = builtin_params(name)
     t = np.arange(int(SECONDS * F) * N + 1) / (F * N)
     got = simulate_drive(params, t, X * np.sin(2 * np.pi * F * t))
     ss = steady_state(params, F, X, samples_per_cycle=N)
     last = got.F_T[-N - 1 :]
-    ref = np.asarray(ss.F_T)[: N + 1] if len(ss.F_T) > N else np.append(ss.F_T, ss.F_T[0])
+    ref = ss.F_T  # the cycle's N + 1 samples, both ends
     assert np.max(np.abs(last - ref)) <= 1e-4 * np.ptp(ref)
-    p1 = np.asarray(ss.p1)[: N + 1] if len(ss.p1) > N else np.append(ss.p1, ss.p1[0])
+    p1 = ss.p1
     assert np.max(np.abs(got.p1[-N - 1 :] - p1)) <= 1e-4 * np.ptp(p1)
 
 

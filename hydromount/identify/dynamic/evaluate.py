@@ -151,7 +151,7 @@ def excitation_derivatives(
     variances from the sine fit's residual σ_x over N samples of span T (whole cycles, x's
     Cramér–Rao bounds): var X = 2σ²/N, var ψ = 2σ²/(X² N), var ω = 24σ²/(X² N T²).
     """
-    params, _ = at_record_conditions(params, t.analysis.history)
+    params, _ = run_conditions(params, t)
     eq = equilibrium(params)
     meas = t.analysis
     sine = meas.sine
@@ -216,7 +216,7 @@ def predict(
     errors of several N and kPa — more than a rig's noise — which bias V̄_air; more samples
     cost time roughly in proportion (the integrator stops at every sample).  ``solver``:
     ``tol``, ``rtol`` of the simulator (default its own, as the comparator uses).  Each record
-    runs at its own preload (:func:`run_params`).
+    runs at its own preload (:func:`run_conditions`).
     """
     with warnings.catch_warnings():
         if quiet:
@@ -225,7 +225,7 @@ def predict(
         static: dict[float, Any] = {}  # the static state per preload, solved once
         out = []
         for t in targets:
-            p = run_params(params, t)
+            p, _ = run_conditions(params, t)
             key = p.operating.preload_N
             if isinstance(t, HistoryTarget):
                 eq = static[key] if key in static else static.setdefault(key, equilibrium(p))
@@ -246,11 +246,6 @@ def run_conditions(params: MountParams, target: Any) -> tuple[MountParams, RunCo
     if isinstance(target, DriveTarget):
         return at_record_conditions(params, target.record)
     return params, None
-
-
-def run_params(params: MountParams, target: Any) -> MountParams:
-    """:func:`run_conditions`' parameter set."""
-    return run_conditions(params, target)[0]
 
 
 def blocks_of(preds: list[Prediction]) -> list[Block]:
